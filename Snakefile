@@ -1,0 +1,48 @@
+# Gear test-rig workflow: geometry -> FE contact -> rig dynamics -> report.
+#
+# Run `snakemake --cores 2` (or `make run`). Each stage's rules live in
+# rules/<stage>.smk; config values reach rules through `params:` only, and each
+# rule lists its own package's sources as inputs so that a code change reruns
+# that stage and what depends on it.
+
+import json
+import sys
+from pathlib import Path
+
+from pipeline import config as _cfg
+
+configfile: "config.yaml"
+
+# Validate (and fill defaults) before any job is scheduled.
+try:
+    _cfg.validate(config)
+except _cfg.ConfigError as _err:
+    raise SystemExit(f"config.yaml: {_err}")
+
+PY = sys.executable
+RESULTS = "results"
+#: Final outputs; each rules/<stage>.smk appends its own.
+ALL_TARGETS = []
+
+
+def src(package):
+    """The Python sources of one stage package (a rule input: code changes rerun it)."""
+    return sorted(str(p) for p in Path(package).glob("*.py")) + ["pipeline/atomic.py", "pipeline/cli.py"]
+
+
+def as_json(obj):
+    """A config section as JSON text for a stage's --params (quote it with :q)."""
+    return json.dumps(obj, sort_keys=True)
+
+
+include: "rules/geometry.smk"
+include: "rules/fem.smk"
+include: "rules/dynamics.smk"
+include: "rules/modal.smk"
+include: "rules/report.smk"
+
+
+rule all:
+    default_target: True
+    input:
+        ALL_TARGETS,

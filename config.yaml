@@ -1,0 +1,56 @@
+# Gear test-rig workflow configuration. Every key, its unit, its range and its
+# default are in pipeline/schema/<section>.yaml; omitted keys take the default.
+geometry:
+  module_mm: 2.54                    # 10 diametral pitch; with z = 56, 25 deg -> r_b = 64.46 mm
+  pressure_angle_deg: 25.0
+  face_width_mm: 3.0
+  center_distance_mm: null           # null = zero-backlash centre distance of the shifts
+  backlash_mm: 0.075                 # normal backlash along the line of action
+  sector_teeth: 5
+  bore_radius_mm: 45.0
+  gear_a:                            # element 11 (drives; fixed at its bore in the FE)
+    teeth: 56
+    profile_shift_coef: 0.0
+    addendum_coef: 1.0
+    dedendum_coef: 1.25
+    cutter_tip_radius_coef: 0.3
+    relief: {shape: parabolic, v_max_um: 20.0, start_roll_angle_deg: null}  # null = pitch point
+  gear_b:                            # element 12
+    teeth: 56
+    profile_shift_coef: 0.0
+    addendum_coef: 1.0
+    dedendum_coef: 1.25
+    cutter_tip_radius_coef: 0.3
+    relief: {shape: parabolic, v_max_um: 20.0, start_roll_angle_deg: null}
+  figure: {relief_magnification: 20.0}
+fem: {}
+dynamics:
+  rig_file: data/rig_table4.yaml     # lumped 17-DOF rig (paper's table 4)
+  torque_Nm: 150                     # torque locked into the loop by the servo
+  mesh_model: linear                 # law of the steady runs (surveys: one per case)
+  cases: [linear, nonlinear]         # one vibration survey per test-mesh law
+  mesh_damping_ratio: null           # null = the rig file's 0.05
+  survey: {mesh_frequency_start_Hz: 1400, mesh_frequency_end_Hz: 9800, ramp_duration_s: 15, rtol: 1.0e-6}
+  steady: {mesh_frequencies_Hz: [6533], rtol: 1.0e-3, transient_s: 1.0, record_s: 0.2}
+  modal:
+    k_mesh_cases_N_per_m: [30800000.0]   # plus FE min/midrange/max per torque
+    use_fe_tables: true
+analysis:
+  iso6336: {accuracy_grade: 5, running_in_um: 0.0}   # ISO 6336-1 Method B K_V overlay
+  frf: {resolution_Hz: 10.0, f_min_Hz: 1400.0, f_max_Hz: 9800.0, max_model_order: 30}
+  poincare:                          # each (frequency, damping, initial TE) map is its own job
+    include_peak: true               # + the strongest peak of kv_linear.csv, found automatically
+    mesh_frequencies_Hz: [6533.0]
+    mesh_damping_ratios: [0.01, 0.05]
+    initial_dte_um: [0.0, 20.0]
+  sensitivity:                       # each value is its own survey job
+    ramp_duration_s: 5.0             # shorter than the 15 s survey (paper: > 10 s changes little)
+    mesh_damping_ratio: [0.005, 0.01, 0.015, 0.03, 0.05]
+    te_amplitude_scale: [1.0, 1.5, 2.0, 2.5, 3.0]
+    torque_Nm: [50.0, 100.0, 150.0]
+  gauges:                            # user gauge records (CSV: time_s + one column per gauge, 100 kHz)
+    measured_speed_csv: null         # null = compare with the published 1017 microstrain / K_V 1.36
+    measured_reference_csv: null     # the 140 Hz quasi-static reference record
+report:
+  published_file: data/published_results.yaml
+sweeps: {}

@@ -1,0 +1,563 @@
+"""Right-hand side of the rig's vibratory equations of motion (SPEC section 4).
+
+Coordinates
+-----------
+Each element turns as ``theta_i = rho_i phi(t) + q_i``: ``phi`` is the motor
+angle imposed by the speed schedule, ``rho`` the loop ratios (the rigid-body
+mode, :func:`dynamics.rig.loop_ratios`) and ``q`` the vibratory part, which is
+all that is integrated. The motor is a perfect speed source: ``q_motor = 0``
+(an infinitely stiff speed controller), so its row is dropped and the free
+coordinates obey
+
+    J_f q_f'' + C_ff q_f' + K_ff q_f = eps k_p (e_a - e_b)_f - J_f rho_f phi'' - v_f F.
+
+``K``/``C`` are the rig without the test mesh (the rigid rotation stretches
+no spring, ``K rho = 0``). ``phi''`` is constant for a linear mesh-frequency
+ramp and zero at constant speed.
+
+Preload
+-------
+The servo locks the torque in by an imposed relative twist ``eps`` of the
+shaft between the two opposite-hand slave gears on a common shaft (the shaft
+connection whose ends are both non-test gears; elements 4-5 in table 4):
+that shaft stores ``k_p (theta_a - theta_b - eps)^2 / 2``. ``eps`` is sized
+once, at rest, so that the loop closes with the test mesh carrying
+``F0 = M / r_b`` at the mean FE loaded approach; every element of the loop
+then carries the loop torque scaled by its gear ratio. The twist is fixed (a
+position-controlled servo), so the quasi-static mesh force still varies a
+little with the transmission error, in proportion to the loop's compliance.
+
+Test mesh
+---------
+``a = r_11 q_11 + r_12 q_12`` is the approach (dynamic transmission error,
+relative to the rigid rotation) and ``s = a - e(xi)`` the drive-flank
+compression; with half the backlash ``b`` (so the spec's
+``delta = s + b``):
+
+- drive contact ``s >= 0``: ``F = G(xi, s) + c a'``;
+- separated ``-2b < s < 0``: ``F = 0``;
+- back-side contact ``s <= -2b``: ``F = -G(xi, -s - 2b) + c a'``,
+
+``G`` from :mod:`dynamics.meshtable` (``k(xi) s`` for the linear model). The
+damper acts on the approach rate ``a'`` only in contact (on the physical
+tooth deflection rate, not on the fictitious rate of the linear model's
+excitation). Like any Kelvin-Voigt contact it can pull slightly just before
+separation. The mesh phase follows the actual rotation of gear 11:
+``xi = xi_rigid(t) + sign(rho_11) z q_11 / (2 pi)``.
+
+The contact state is a discrete ``mode`` (1, 0, -1) held constant inside an
+integration step, so the right-hand side is smooth there; the integrator
+locates the switching events (:mod:`dynamics.integrator`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections import namedtuple
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+from scipy.optimize import brentq
+
+from dynamics.meshtable import MeshLaw, PeriodicSpline
+from dynamics.rig import Rig, assemble, equivalent_mass, loop_ratios
+
+#: Everything the compiled right-hand side needs (arrays and scalars, SI units).
+System = namedtuple(
+    "System",
+    [
+        "n",  # number of free coordinates (state has 2n entries)
+        "minv",  # 1 / J of each free coordinate
+        "kp", "ki", "kd",  # K_ff in CSR form
+        "cp", "ci", "cd",  # C_ff in CSR form
+        "load",  # constant generalized force (preload + ramp inertia)
+        "mi", "mr",  # test-mesh coordinates and base radii (coupling vector)
+        "c_mesh",  # mesh damper (N s/m), in contact only
+        "half_backlash",  # b (m)
+        "contact",  # 0: bilateral, always in contact (tests); 1: unilateral with backlash
+        "model",  # 0: linear k(xi) s; 1: force-approach table
+        "x0",  # origin of the phase grids
+        "ecoef", "kcoef",  # periodic splines e(xi) (m), k(xi) (N/m)
+        "fnodes", "dnodes", "s_step",  # table law: G and dG/ds at s = j s_step
+        "xi0", "f0", "alpha",  # rigid mesh phase xi0 + f0 t + alpha t^2 / 2 (cycles)
+        "pidx", "pgain",  # phase feedback: cycles per rad of coordinate pidx
+    ],
+)
+
+
+def _csr(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    rows, cols = np.nonzero(A)
+    indptr = np.zeros(A.shape[0] + 1, np.int64)
+    np.add.at(indptr, rows + 1, 1)
+    return np.cumsum(indptr), cols.astype(np.int64), A[rows, cols].astype(float)
+
+
+def make_system(
+    M_diag: np.ndarray,
+    K: np.ndarray,
+    C: np.ndarray,
+    load: np.ndarray,
+    mesh_dofs: tuple[int, int],
+    mesh_radii: tuple[float, float],
+    law: MeshLaw,
+    c_mesh: float,
+    half_backlash: float,
+    contact: int = 1,
+    f0: float = 0.0,
+    alpha: float = 0.0,
+    xi0: float = 0.0,
+    phase_dof: int = 0,
+    phase_gain: float = 0.0,
+) -> System:
+    """Pack a (free-coordinate) model into a :data:`System` for the compiled RHS."""
+    kp, ki, kd = _csr(np.asarray(K, float))
+    cp, ci, cd = _csr(np.asarray(C, float))
+    if law.model == "linear":
+        d = law.stiffness.coef.shape[1]
+        model, fn, dn, hs = 0, np.zeros((1, 1, d)), np.zeros((1, 1, d)), 1.0
+    else:
+        model, fn, dn, hs = 1, law.force_nodes, law.slope_nodes, law.s_step_m
+    if abs(law.excitation.x0 - law.stiffness.x0) > 1e-12:
+        raise ValueError("the mesh law's splines must share one phase grid")
+    return System(
+        int(len(M_diag)),
+        1.0 / np.asarray(M_diag, float),
+        kp, ki, kd, cp, ci, cd,
+        np.asarray(load, float).copy(),
+        np.array(mesh_dofs, np.int64),
+        np.array(mesh_radii, float),
+        float(c_mesh),
+        float(half_backlash),
+        int(contact),
+        int(model),
+        float(law.excitation.x0),
+        np.ascontiguousarray(law.excitation.coef),
+        np.ascontiguousarray(law.stiffness.coef),
+        np.ascontiguousarray(fn),
+        np.ascontiguousarray(dn),
+        float(hs),
+        float(xi0), float(f0), float(alpha),
+        int(phase_dof), float(phase_gain),
+    )  # fmt: skip
+
+
+# --------------------------------------------------------------------------- compiled kernels
+#
+# The compiled code gets the system as four arrays ``Q = (fv, iv, sp, tab)``:
+# passing a namedtuple of ~20 arrays costs a reference-count update per array
+# per call, which dominated the right-hand side. Offsets into ``fv``/``iv``:
+
+I_N, I_CONTACT, I_MODEL, I_PIDX, I_MI0, I_MI1 = 0, 1, 2, 3, 4, 5
+I_KP, I_KI, I_CP, I_CI, I_MINV, I_LOAD, I_KD, I_CD = 6, 7, 8, 9, 10, 11, 12, 13
+F_CMESH, F_HB, F_X0, F_SSTEP, F_XI0, F_F0, F_ALPHA, F_PGAIN, F_MR0, F_MR1 = range(10)
+_HEAD = 16
+
+
+def pack(P: System) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The compiled-code form ``(fv, iv, sp, tab)`` of a :data:`System`."""
+    n = P.n
+    fv = [np.zeros(_HEAD)]
+    iv = [np.zeros(_HEAD, np.int64)]
+    head_f, head_i = fv[0], iv[0]
+    head_f[[F_CMESH, F_HB, F_X0, F_SSTEP, F_XI0, F_F0, F_ALPHA, F_PGAIN, F_MR0, F_MR1]] = [
+        P.c_mesh, P.half_backlash, P.x0, P.s_step, P.xi0, P.f0, P.alpha, P.pgain, P.mr[0], P.mr[1]
+    ]
+    head_i[[I_N, I_CONTACT, I_MODEL, I_PIDX, I_MI0, I_MI1]] = [
+        n, P.contact, P.model, P.pidx, P.mi[0], P.mi[1]
+    ]
+    fo, io = _HEAD, _HEAD
+    for key, arr in ((I_KP, P.kp), (I_KI, P.ki), (I_CP, P.cp), (I_CI, P.ci)):
+        head_i[key] = io
+        iv.append(np.asarray(arr, np.int64))
+        io += len(arr)
+    for key, arr in ((I_MINV, P.minv), (I_LOAD, P.load), (I_KD, P.kd), (I_CD, P.cd)):
+        head_i[key] = fo
+        fv.append(np.asarray(arr, float))
+        fo += len(arr)
+    if P.ecoef.shape[0] != P.kcoef.shape[0]:
+        raise ValueError("e(xi) and k(xi) must share one phase grid")
+    sp = np.ascontiguousarray(np.stack([P.ecoef, P.kcoef]))
+    tab = np.ascontiguousarray(np.stack([P.fnodes, P.dnodes]))
+    return np.concatenate(fv), np.concatenate(iv), sp, tab
+
+
+@njit(cache=True, inline="always")
+def _seg(n, x0, x):
+    u = x - x0
+    u = (u - math.floor(u)) * n
+    i = int(u)
+    if i >= n:
+        i = n - 1
+    return i, u - i
+
+
+@njit(cache=True, inline="always")
+def _poly(c, u):
+    m = c.shape[0]
+    v = c[m - 1]
+    for p in range(m - 2, -1, -1):
+        v = v * u + c[p]
+    return v
+
+
+@njit(cache=True, inline="always")
+def spline_value(coef, x0, x):
+    """Periodic spline value at phase ``x``."""
+    i, u = _seg(coef.shape[0], x0, x)
+    return _poly(coef[i], u)
+
+
+@njit(cache=True, inline="always")
+def spline_slope(coef, x0, x):
+    """Periodic spline derivative d/dx at phase ``x``."""
+    n, m = coef.shape
+    i, u = _seg(n, x0, x)
+    c = coef[i]
+    v = (m - 1) * c[m - 1]
+    for p in range(m - 2, 0, -1):
+        v = v * u + p * c[p]
+    return n * v
+
+
+@njit(cache=True, inline="always")
+def n_free(Q):
+    """Number of free coordinates (the state has twice as many entries)."""
+    return Q[1][I_N]
+
+
+@njit(cache=True, inline="always")
+def half_backlash(Q):
+    return Q[0][F_HB]
+
+
+@njit(cache=True, inline="always")
+def contact_law(Q):
+    return Q[1][I_CONTACT]
+
+
+@njit(cache=True, inline="always")
+def mesh_dof(Q, m):
+    return Q[1][I_MI0 + m]
+
+
+@njit(cache=True, inline="always")
+def phase_dof(Q):
+    return Q[1][I_PIDX]
+
+
+@njit(cache=True, inline="always")
+def mesh_g(Q, xi, s):
+    """Contact force ``G(xi, s)`` of the drive flank, smoothly extended to ``s < 0``."""
+    fv, iv, sp, tab = Q
+    x0 = fv[F_X0]
+    if iv[I_MODEL] == 0:
+        return spline_value(sp[1], x0, xi) * s
+    fn = tab[0]
+    dn = tab[1]
+    i, u = _seg(fn.shape[1], x0, xi)
+    h = fv[F_SSTEP]
+    ns = fn.shape[0]
+    if s <= 0.0:
+        return _poly(dn[0, i], u) * s
+    w = s / h
+    j = int(w)
+    if j >= ns - 1:
+        return _poly(fn[ns - 1, i], u) + _poly(dn[ns - 1, i], u) * (s - (ns - 1) * h)
+    w -= j
+    f0 = _poly(fn[j, i], u)
+    f1 = _poly(fn[j + 1, i], u)
+    d0 = _poly(dn[j, i], u) * h
+    d1 = _poly(dn[j + 1, i], u) * h
+    w2 = w * w
+    w3 = w2 * w
+    return (
+        (2.0 * w3 - 3.0 * w2 + 1.0) * f0
+        + (w3 - 2.0 * w2 + w) * d0
+        + (-2.0 * w3 + 3.0 * w2) * f1
+        + (w3 - w2) * d1
+    )
+
+
+@njit(cache=True, inline="always")
+def mesh_phase(t, y, Q):
+    """Mesh phase (cycles, not wrapped) from the rigid schedule and gear 11's vibration."""
+    fv = Q[0]
+    return fv[F_XI0] + t * (fv[F_F0] + 0.5 * fv[F_ALPHA] * t) + fv[F_PGAIN] * y[Q[1][I_PIDX]]
+
+
+@njit(cache=True, inline="always")
+def mesh_eval(t, y, mode, Q):
+    """``(F, s, e, xi)``: mesh force in ``mode``, compression, excitation, phase."""
+    fv, iv, sp, tab = Q
+    n = iv[I_N]
+    m0, m1 = iv[I_MI0], iv[I_MI1]
+    r0, r1 = fv[F_MR0], fv[F_MR1]
+    xi = mesh_phase(t, y, Q)
+    e = spline_value(sp[0], fv[F_X0], xi)
+    s = r0 * y[m0] + r1 * y[m1] - e
+    if iv[I_CONTACT] == 0 or mode == 1:
+        F = mesh_g(Q, xi, s) + fv[F_CMESH] * (r0 * y[n + m0] + r1 * y[n + m1])
+    elif mode == -1:
+        F = -mesh_g(Q, xi, -s - 2.0 * fv[F_HB]) + fv[F_CMESH] * (r0 * y[n + m0] + r1 * y[n + m1])
+    else:
+        F = 0.0
+    return F, s, e, xi
+
+
+@njit(cache=True, inline="always")
+def compression_rate(t, y, dy, Q):
+    """``ds/dt`` from the state and its derivative (for event bracketing)."""
+    fv, iv, sp, tab = Q
+    n = iv[I_N]
+    xi = mesh_phase(t, y, Q)
+    aw = fv[F_MR0] * y[n + iv[I_MI0]] + fv[F_MR1] * y[n + iv[I_MI1]]
+    xid = fv[F_F0] + fv[F_ALPHA] * t + fv[F_PGAIN] * dy[iv[I_PIDX]]
+    return aw - spline_slope(sp[0], fv[F_X0], xi) * xid
+
+
+@njit(cache=True)
+def acceleration(y, i, F, Q):
+    """Vibratory acceleration of free coordinate ``i`` given the mesh force ``F``."""
+    fv, iv, sp, tab = Q
+    n = iv[I_N]
+    okp, oki, ocp, oci = iv[I_KP], iv[I_KI], iv[I_CP], iv[I_CI]
+    acc = fv[iv[I_LOAD] + i]
+    for jj in range(iv[okp + i], iv[okp + i + 1]):
+        acc -= fv[iv[I_KD] + jj] * y[iv[oki + jj]]
+    for jj in range(iv[ocp + i], iv[ocp + i + 1]):
+        acc -= fv[iv[I_CD] + jj] * y[n + iv[oci + jj]]
+    if i == iv[I_MI0]:
+        acc -= fv[F_MR0] * F
+    if i == iv[I_MI1]:
+        acc -= fv[F_MR1] * F
+    return acc * fv[iv[I_MINV] + i]
+
+
+@njit(cache=True)
+def rhs(t, y, mode, Q, dy):
+    """Write ``dy/dt`` into ``dy``; return the mesh force (N)."""
+    fv, iv, sp, tab = Q
+    n = iv[I_N]
+    F = mesh_eval(t, y, mode, Q)[0]
+    okp, oki, ocp, oci = iv[I_KP], iv[I_KI], iv[I_CP], iv[I_CI]
+    ominv, oload, okd, ocd = iv[I_MINV], iv[I_LOAD], iv[I_KD], iv[I_CD]
+    for i in range(n):
+        acc = fv[oload + i]
+        for jj in range(iv[okp + i], iv[okp + i + 1]):
+            acc -= fv[okd + jj] * y[iv[oki + jj]]
+        for jj in range(iv[ocp + i], iv[ocp + i + 1]):
+            acc -= fv[ocd + jj] * y[n + iv[oci + jj]]
+        dy[i] = y[n + i]
+        dy[n + i] = acc * fv[ominv + i]
+    m0, m1 = iv[I_MI0], iv[I_MI1]
+    dy[n + m0] -= fv[ominv + m0] * fv[F_MR0] * F
+    dy[n + m1] -= fv[ominv + m1] * fv[F_MR1] * F
+    return F
+
+
+# --------------------------------------------------------------------------- NumPy reference
+
+
+class NumpyRHS:
+    """The same equations in plain NumPy, for ``scipy.integrate.solve_ivp`` references.
+
+    Dense matrices, the :class:`MeshLaw`'s NumPy spline evaluation, and the
+    contact state decided afresh from ``s`` at every call (the spec's law
+    literally, no event handling).
+    """
+
+    def __init__(self, system: System, law: MeshLaw, M: np.ndarray, K: np.ndarray, C: np.ndarray):
+        self.P = system
+        self.law = law
+        self.minv = 1.0 / np.asarray(M, float)
+        self.K = np.asarray(K, float)
+        self.C = np.asarray(C, float)
+        self.v = np.zeros(system.n)
+        for d, r in zip(system.mi, system.mr, strict=True):
+            self.v[d] += r
+        self.nfev = 0
+
+    def force(self, t: float, y: np.ndarray) -> tuple[float, int]:
+        P = self.P
+        n = P.n
+        q, w = y[:n], y[n:]
+        xi = P.xi0 + t * (P.f0 + 0.5 * P.alpha * t) + P.pgain * q[P.pidx]
+        s = float(self.v @ q - self.law.excitation(xi))
+        aw = float(self.v @ w)
+        b = P.half_backlash
+        if P.contact == 0 or s >= 0.0:
+            return float(self.law.force(xi, s)) + P.c_mesh * aw, 1
+        if s <= -2.0 * b:
+            return -float(self.law.force(xi, -s - 2.0 * b)) + P.c_mesh * aw, -1
+        return 0.0, 0
+
+    def __call__(self, t: float, y: np.ndarray) -> np.ndarray:
+        self.nfev += 1
+        n = self.P.n
+        F = self.force(t, y)[0]
+        acc = self.minv * (self.P.load - self.K @ y[:n] - self.C @ y[n:] - self.v * F)
+        return np.concatenate([y[n:], acc])
+
+
+# --------------------------------------------------------------------------- the rig
+
+
+@dataclass
+class RigModel:
+    """The rig's vibratory model for one run (speed schedule, preload, mesh law)."""
+
+    system: System
+    law: MeshLaw
+    free: np.ndarray  # element rows kept (all but the motor)
+    ratios: np.ndarray  # loop ratios of all elements
+    ids: tuple[int, ...]
+    M: np.ndarray  # inertias of the free coordinates
+    K: np.ndarray
+    C: np.ndarray
+    static_force_N: float
+    preload_twist_rad: float
+    preload_shaft: tuple[int, int]
+    motor_accel_rad_per_s2: float
+    mesh_rigid_accel: tuple[float, float]  # rigid angular acceleration of gears 11, 12
+    teeth: int
+    y0: np.ndarray  # static equilibrium at t = 0
+    mode0: int
+
+    @property
+    def n_state(self) -> int:
+        return 2 * self.system.n
+
+
+def preload_shaft(rig: Rig) -> tuple[int, int]:
+    """The shaft between two non-test gears (the servo's common slave shaft)."""
+    gears = {e.id for e in rig.elements if e.kind == "gear" and e.role != "test"}
+    for c in rig.connections:
+        if c.kind == "shaft" and c.a in gears and c.b in gears:
+            return c.a, c.b
+    raise ValueError("the rig has no shaft between two slave gears to lock the preload into")
+
+
+def rig_model(
+    rig: Rig,
+    law: MeshLaw,
+    teeth: int,
+    half_backlash_m: float,
+    damping_ratio: float,
+    f0_Hz: float,
+    alpha_Hz_per_s: float = 0.0,
+) -> RigModel:
+    """Assemble the free-coordinate model, size the preload and find the static state.
+
+    Parameters
+    ----------
+    law
+        Test-mesh law; its ``static_force_N`` is ``M / r_b``.
+    teeth
+        Tooth count of gear 11 (mesh phase per revolution).
+    half_backlash_m
+        ``b``: half the total free play along the line of action.
+    damping_ratio
+        Test-mesh damping ratio; ``c = 2 zeta sqrt(k_mean m_eq)`` at the mean
+        stiffness of the law.
+    f0_Hz, alpha_Hz_per_s
+        Mesh-frequency schedule ``f(t) = f0 + alpha t``.
+    """
+    k_mean = law.stiffness.mean()
+    mats = assemble(rig, k_test_N_per_m=k_mean)
+    test = rig.test_mesh
+    c_mesh = 2.0 * damping_ratio * math.sqrt(k_mean * equivalent_mass(rig, test))
+    motors = [e.id for e in rig.elements if e.kind == "motor"]
+    motor = motors[0] if motors else rig.elements[0].id
+    im = rig.index(motor)
+    free = np.array([i for i in range(rig.n_dof) if i != im])
+    pos = {int(r): k for k, r in enumerate(free)}
+    ratios = loop_ratios(rig, motor)
+    J = np.diag(mats.M)[free]
+    K = mats.K_rest[np.ix_(free, free)]
+    C = mats.C_rest[np.ix_(free, free)]
+    i11, i12 = rig.index(test.a), rig.index(test.b)
+    r11 = rig.element(test.a).base_radius_m
+    r12 = rig.element(test.b).base_radius_m
+    d11, d12 = pos[i11], pos[i12]
+    v = np.zeros(len(free))
+    v[d11] += r11
+    v[d12] += r12
+
+    # Preload: an imposed twist eps in the slave shaft, sized at rest.
+    pa, pb = preload_shaft(rig)
+    kp = next(c.stiffness for c in rig.connections if {c.a, c.b} == {pa, pb})
+    tvec = np.zeros(len(free))
+    tvec[pos[rig.index(pa)]] += kp
+    tvec[pos[rig.index(pb)]] -= kp
+    F0 = law.static_force_N
+    a0 = law.lste.mean()
+    n = len(free)
+    A = np.zeros((n + 1, n + 1))
+    A[:n, :n] = K
+    A[:n, n] = -tvec
+    A[n, :n] = v
+    rhs_vec = np.concatenate([-v * F0, [a0]])
+    eps = float(np.linalg.solve(A, rhs_vec)[n])
+
+    # Speed schedule: mesh frequency f = z |rho_11| phi' / (2 pi).
+    rho11 = ratios[i11]
+    phi_dd = 2.0 * math.pi * alpha_Hz_per_s / (teeth * abs(rho11))
+    load = eps * tvec - J * ratios[free] * phi_dd
+    system = make_system(
+        J, K, C, load, (d11, d12), (r11, r12), law, c_mesh, half_backlash_m,
+        contact=1, f0=f0_Hz, alpha=alpha_Hz_per_s, xi0=0.0,
+        phase_dof=d11, phase_gain=math.copysign(teeth / (2.0 * math.pi), rho11),
+    )  # fmt: skip
+    y0, mode0 = static_state(system, K, v, law)
+    return RigModel(
+        system=system,
+        law=law,
+        free=free,
+        ratios=ratios,
+        ids=rig.ids,
+        M=J,
+        K=K,
+        C=C,
+        static_force_N=F0,
+        preload_twist_rad=eps,
+        preload_shaft=(pa, pb),
+        motor_accel_rad_per_s2=phi_dd,
+        mesh_rigid_accel=(ratios[i11] * phi_dd, ratios[i12] * phi_dd),
+        teeth=teeth,
+        y0=y0,
+        mode0=mode0,
+    )
+
+
+def static_state(system: System, K: np.ndarray, v: np.ndarray, law: MeshLaw):
+    """Static equilibrium at ``t = 0`` (zero velocities) and its contact mode.
+
+    ``q = K^-1 (T - v F)`` so the approach is ``a = A - B F``; the force solves
+    ``F = G(xi, a - e(xi))`` (``xi`` moves with ``q_11``: a few fixed-point passes).
+    """
+    P = system
+    Kinv_T = np.linalg.solve(K, P.load)
+    Kinv_v = np.linalg.solve(K, v)
+    A, B = float(v @ Kinv_T), float(v @ Kinv_v)
+    F = 0.0
+    for _ in range(20):
+        q = Kinv_T - Kinv_v * F
+        xi = P.xi0 + P.pgain * q[P.pidx]
+        s0 = A - float(law.excitation(xi))
+        if s0 <= 0.0:
+            F_new = 0.0
+        else:
+            F_new = brentq(lambda f, xi=xi, s0=s0: float(law.force(xi, s0 - B * f)) - f, 0.0, s0 / B)
+        if abs(F_new - F) <= 1e-12 * max(1.0, abs(F_new)):
+            F = F_new
+            break
+        F = F_new
+    q = Kinv_T - Kinv_v * F
+    y0 = np.concatenate([q, np.zeros_like(q)])
+    return y0, (1 if F > 0.0 else 0)
+
+
+def spline_of(law: MeshLaw, which: str) -> PeriodicSpline:
+    """Convenience accessor used by checks and plots."""
+    return {"excitation": law.excitation, "stiffness": law.stiffness, "lste": law.lste}[which]

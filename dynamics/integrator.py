@@ -1,0 +1,606 @@
+"""Compiled adaptive Dormand-Prince 8(5,3) integrator with contact events.
+
+The scheme is the explicit Runge-Kutta pair of Dormand and Prince of order 8
+with the 5th/3rd-order combined error estimate and the 7th-order dense output
+(Hairer, Norsett, Wanner, *Solving ODEs I*, section II.10), the method of
+``scipy.integrate.solve_ivp(method="DOP853")``; its tableau is taken from
+SciPy's tabulated coefficients so that the two agree to the last digit. The
+step loop, the error control, the dense output and the event handling are
+compiled with numba for the rig's right-hand side :func:`dynamics.equations.rhs`.
+
+Contact events
+--------------
+The contact mode (drive contact, separated, back-side contact) is held fixed
+within a step, so the right-hand side the step sees is smooth and the error
+controller never has to resolve a kink. After each accepted step the switching
+function of the mode (``s`` or ``s + 2 b``) is checked at the step end and, by
+a cubic Hermite interpolant of its values and rates, inside the step; a sign
+change is bracketed on the dense output and bisected to round-off, the step is
+cut at the event, the mode switches and the integration restarts there (the
+restart point is taken just on the new side of the switching surface).
+
+Output
+------
+The solution is resampled from the dense output on a fixed grid
+``t_k = t_s + k dt`` (the rig's 100 kHz acquisition by default): approach,
+excitation, mesh force, mode and the two test gears' vibratory accelerations
+(and, optionally, the whole state). Long runs are integrated in chunks so a
+progress bar can be updated; the state carries over exactly.
+
+Failures (step-size underflow, a non-finite state, endless event chattering)
+return a status code that :func:`integrate` turns into :class:`IntegrationError`
+naming the run and the time.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from numba import njit
+from scipy.integrate._ivp import dop853_coefficients as _dc
+
+from dynamics.equations import (
+    System,
+    acceleration,
+    compression_rate,
+    contact_law,
+    half_backlash,
+    mesh_dof,
+    mesh_eval,
+    n_free,
+    pack,
+    phase_dof,
+    rhs,
+)
+
+_NS = _dc.N_STAGES  # 12
+_A = np.ascontiguousarray(_dc.A, dtype=np.float64)  # (16, 16), rows 13..15: dense-output stages
+_B = np.ascontiguousarray(_dc.B, dtype=np.float64)
+_C = np.ascontiguousarray(_dc.C, dtype=np.float64)
+_E3 = np.ascontiguousarray(_dc.E3, dtype=np.float64)
+_E5 = np.ascontiguousarray(_dc.E5, dtype=np.float64)
+_D = np.ascontiguousarray(_dc.D, dtype=np.float64)  # (4, 16)
+
+SAFETY, MIN_FACTOR, MAX_FACTOR = 0.9, 0.2, 10.0
+BETA = 0.12
+OK, STEP_UNDERFLOW, NOT_FINITE, CHATTER, TOO_MANY_STEPS = 0, 1, 2, 3, 4
+_STATUS = {
+    STEP_UNDERFLOW: "step size underflow (the step controller cannot meet the tolerance)",
+    NOT_FINITE: "non-finite state (NaN or inf) and step size underflow",
+    CHATTER: "endless contact-event chattering (events without time progress)",
+    TOO_MANY_STEPS: "too many steps in one chunk",
+}
+# stats[]: accepted, rejected, rhs evaluations, events, events stored
+N_STATS = 5
+
+
+class IntegrationError(RuntimeError):
+    """The integration failed numerically; the message names the run and the time."""
+
+
+# --------------------------------------------------------------------------- kernels
+
+
+@njit(cache=True)
+def _norm_scaled(x, y, atol, rtol):
+    acc = 0.0
+    for i in range(x.shape[0]):
+        sc = atol[i] + rtol * abs(y[i])
+        acc += (x[i] / sc) ** 2
+    return math.sqrt(acc / x.shape[0])
+
+
+@njit(cache=True)
+def initial_step(t, y, f, mode, P, rtol, atol, h_max, yref):
+    """Hairer's starting step estimate for an 8th-order method."""
+    ny = y.shape[0]
+    u = y - yref
+    d0 = _norm_scaled(u, u, atol, rtol)
+    d1 = _norm_scaled(f, u, atol, rtol)
+    if d0 < 1e-5 or d1 < 1e-5:
+        h0 = 1e-6
+    else:
+        h0 = 0.01 * d0 / d1
+    h0 = min(h0, h_max)
+    y1 = y + h0 * f
+    f1 = np.empty(ny)
+    rhs(t + h0, y1, mode, P, f1)
+    d2 = _norm_scaled(f1 - f, u, atol, rtol) / h0
+    if d1 <= 1e-15 and d2 <= 1e-15:
+        h1 = max(1e-6, h0 * 1e-3)
+    else:
+        h1 = (0.01 / max(d1, d2)) ** (1.0 / 8.0)
+    return min(100 * h0, h1, h_max)
+
+
+@njit(cache=True)
+def _dense_coefficients(t, y, ynew, f, fnew, h, mode, P, K, Fd, ytmp):
+    """The 7 dense-output coefficient rows (3 extra stages)."""
+    ny = y.shape[0]
+    for s in range(_NS + 1, _NS + 4):
+        for i in range(ny):
+            ytmp[i] = y[i]
+        for j in range(s):
+            a = h * _A[s, j]
+            if a != 0.0:
+                for i in range(ny):
+                    ytmp[i] += a * K[j, i]
+        rhs(t + _C[s] * h, ytmp, mode, P, K[s])
+    for i in range(ny):
+        dy = ynew[i] - y[i]
+        Fd[0, i] = dy
+        Fd[1, i] = h * f[i] - dy
+        Fd[2, i] = 2.0 * dy - h * (fnew[i] + f[i])
+    for r in range(4):
+        for i in range(ny):
+            Fd[3 + r, i] = 0.0
+        for j in range(_NS + 4):
+            d = h * _D[r, j]
+            if d != 0.0:
+                for i in range(ny):
+                    Fd[3 + r, i] += d * K[j, i]
+
+
+@njit(cache=True)
+def _dense_component(Fd, y, i, x):
+    v = 0.0
+    for r in range(6, -1, -1):
+        v += Fd[r, i]
+        if (6 - r) % 2 == 0:
+            v *= x
+        else:
+            v *= 1.0 - x
+    return v + y[i]
+
+
+@njit(cache=True)
+def _dense_state(Fd, y, x, out):
+    ny = y.shape[0]
+    for i in range(ny):
+        out[i] = 0.0
+    for r in range(6, -1, -1):
+        w = x if (6 - r) % 2 == 0 else 1.0 - x
+        for i in range(ny):
+            out[i] = (out[i] + Fd[r, i]) * w
+    for i in range(ny):
+        out[i] += y[i]
+
+
+@njit(cache=True)
+def _switch_value(t, y, P, which):
+    """Switching function: ``s`` (drive flank) or ``s + 2 b`` (back flank)."""
+    s = mesh_eval(t, y, 0, P)[1]
+    if which == 0:
+        return s
+    return s + 2.0 * half_backlash(P)
+
+
+@njit(cache=True)
+def _g_dense(Fd, y, t0, h, x, P, which, ytmp):
+    # Only the mesh and phase coordinates are needed for the switching function.
+    n = n_free(P)
+    for d in (mesh_dof(P, 0), mesh_dof(P, 1), phase_dof(P)):
+        ytmp[d] = _dense_component(Fd, y, d, x)
+        ytmp[n + d] = 0.0
+    return _switch_value(t0 + x * h, ytmp, P, which)
+
+
+@njit(cache=True)
+def _hermite(g0, g1, d0, d1, h, x):
+    x2 = x * x
+    x3 = x2 * x
+    return (
+        (2 * x3 - 3 * x2 + 1) * g0
+        + (x3 - 2 * x2 + x) * h * d0
+        + (-2 * x3 + 3 * x2) * g1
+        + (x3 - x2) * h * d1
+    )
+
+
+@njit(cache=True)
+def _find_event(t, y, ynew, f, fnew, h, mode, P, Fd, ytmp, dense_ready, K, ytmp2):
+    """Earliest switching event in the step: ``(x in (0,1], new mode)`` or ``(2, mode)``.
+
+    ``dense_ready[0]`` tells whether ``Fd`` already holds this step's dense output.
+    """
+    if contact_law(P) == 0:
+        return 2.0, mode
+    best_x = 2.0
+    best_mode = mode
+    for which in range(2):
+        # sign: +1 when the function must stay positive in this mode.
+        if mode == 1:
+            if which == 1:
+                continue
+            sign, new = 1.0, 0
+        elif mode == 0:
+            if which == 0:
+                sign, new = -1.0, 1
+            else:
+                sign, new = 1.0, -1
+        else:
+            if which == 0:
+                continue
+            sign, new = -1.0, 0
+        g0 = sign * _switch_value(t, y, P, which)
+        g1 = sign * _switch_value(t + h, ynew, P, which)
+        x_hi = -1.0
+        x_lo = 0.0
+        if g1 < 0.0:
+            x_hi = 1.0
+        else:
+            d0 = sign * compression_rate(t, y, f, P)
+            d1 = sign * compression_rate(t + h, ynew, fnew, P)
+            for k in range(1, 8):
+                xk = k / 8.0
+                if _hermite(g0, g1, d0, d1, h, xk) < 0.0:
+                    x_hi = xk
+                    x_lo = (k - 1) / 8.0
+                    break
+        if x_hi < 0.0:
+            continue
+        if not dense_ready[0]:
+            _dense_coefficients(t, y, ynew, f, fnew, h, mode, P, K, Fd, ytmp2)
+            dense_ready[0] = True
+        if x_hi < 1.0:
+            # A suspected dip inside the step: confirm it on the dense output.
+            if sign * _g_dense(Fd, y, t, h, x_hi, P, which, ytmp) >= 0.0:
+                continue
+        if x_lo > 0.0 and sign * _g_dense(Fd, y, t, h, x_lo, P, which, ytmp) < 0.0:
+            x_lo = 0.0
+        for _ in range(60):
+            xm = 0.5 * (x_lo + x_hi)
+            if sign * _g_dense(Fd, y, t, h, xm, P, which, ytmp) < 0.0:
+                x_hi = xm
+            else:
+                x_lo = xm
+            if x_hi - x_lo < 1e-14:
+                break
+        if x_hi < best_x:
+            best_x = x_hi
+            best_mode = new
+    return best_x, best_mode
+
+
+@njit(cache=True)
+def _sample(t, y, mode, P, k, out_a, out_e, out_F, out_state, out_acc0, out_acc1, out_y, out_xi):
+    F, s, e, xi = mesh_eval(t, y, mode, P)
+    out_xi[k] = xi - math.floor(xi)
+    out_a[k] = s + e
+    out_e[k] = e
+    out_F[k] = F
+    out_state[k] = 1 if contact_law(P) == 0 else mode
+    out_acc0[k] = acceleration(y, mesh_dof(P, 0), F, P)
+    out_acc1[k] = acceleration(y, mesh_dof(P, 1), F, P)
+    if out_y.shape[0] > 0:
+        for i in range(y.shape[0]):
+            out_y[k, i] = y[i]
+
+
+@njit(cache=True)
+def integrate_chunk(
+    st, y, f, t_end, P, rtol, atol, h_max, ts0, dt, kcur,
+    out_a, out_e, out_F, out_state, out_acc0, out_acc1, out_y, out_xi,
+    ev_t, ev_mode, stats, max_steps, yref,
+):  # fmt: skip
+    """Advance ``(st[0]=t, y, f)`` to ``t_end``; fill output samples; return a status.
+
+    ``st = [t, h_suggested, mode]``, ``kcur[0]`` the next output sample index
+    (``t_k = ts0 + k dt``, ``k < len(out_a)``). ``f`` is ``rhs`` at ``(t, y)``.
+    The error is measured relative to ``|y - yref|``.
+    """
+    ny = y.shape[0]
+    K = np.empty((_NS + 4, ny))
+    ytmp = np.empty(ny)
+    ytmp2 = np.empty(ny)
+    ynew = np.empty(ny)
+    Fd = np.empty((7, ny))
+    err5 = np.empty(ny)
+    err3 = np.empty(ny)
+    yd = np.empty(ny)
+    dyd = np.empty(ny)
+    dense_ready = np.zeros(1, np.bool_)
+    nout = out_a.shape[0]
+    t = st[0]
+    h = st[1]
+    mode = int(st[2])
+    err_exp = -1.0 / 8.0
+    # Lund/Gustafsson PI stabilisation of the accepted-step controller (Hairer's beta)
+    acc_exp = -(1.0 / 8.0 - 0.75 * BETA)
+    err_old = 1e-4
+    steps = 0
+    stalls = 0
+    saw_nan = False
+    rejected = False
+    # samples exactly at the start
+    while kcur[0] < nout and ts0 + kcur[0] * dt <= t:
+        if ts0 + kcur[0] * dt >= t - 1e-12 * dt:
+            _sample(t, y, mode, P, kcur[0], out_a, out_e, out_F, out_state,
+                    out_acc0, out_acc1, out_y, out_xi)  # fmt: skip
+        kcur[0] += 1
+    while t < t_end:
+        steps += 1
+        if steps > max_steps:
+            st[0], st[1], st[2] = t, h, mode
+            return TOO_MANY_STEPS
+        min_step = 10.0 * abs(np.nextafter(t, np.inf) - t)
+        h = min(h, h_max)
+        last = False
+        if t + h >= t_end:
+            h_try = t_end - t
+            last = True
+        else:
+            h_try = h
+        if h_try < min_step and not last:
+            st[0], st[1], st[2] = t, h, mode
+            return NOT_FINITE if saw_nan else STEP_UNDERFLOW
+        # --- one step attempt (stage sums row by row: contiguous, vectorisable)
+        for i in range(ny):
+            K[0, i] = f[i]
+        for s in range(1, _NS):
+            for i in range(ny):
+                ytmp[i] = y[i]
+            for j in range(s):
+                a = h_try * _A[s, j]
+                if a != 0.0:
+                    for i in range(ny):
+                        ytmp[i] += a * K[j, i]
+            rhs(t + _C[s] * h_try, ytmp, mode, P, K[s])
+        for i in range(ny):
+            ynew[i] = y[i]
+        for j in range(_NS):
+            b = h_try * _B[j]
+            if b != 0.0:
+                for i in range(ny):
+                    ynew[i] += b * K[j, i]
+        rhs(t + h_try, ynew, mode, P, K[_NS])
+        stats[2] += _NS
+        # error estimate (5th and 3rd order combination, as in DOP853)
+        for i in range(ny):
+            err5[i] = 0.0
+            err3[i] = 0.0
+        for j in range(_NS + 1):
+            c5 = _E5[j]
+            c3 = _E3[j]
+            for i in range(ny):
+                err5[i] += c5 * K[j, i]
+                err3[i] += c3 * K[j, i]
+        e5 = 0.0
+        e3 = 0.0
+        for i in range(ny):
+            sc = atol[i] + rtol * max(abs(y[i] - yref[i]), abs(ynew[i] - yref[i]))
+            e5 += (err5[i] / sc) ** 2
+            e3 += (err3[i] / sc) ** 2
+        if e5 == 0.0 and e3 == 0.0:
+            err = 0.0
+        else:
+            err = h_try * e5 / math.sqrt((e5 + 0.01 * e3) * ny)
+        if not math.isfinite(err):
+            saw_nan = True
+            rejected = True
+            stats[1] += 1
+            h = h_try * MIN_FACTOR
+            if h < min_step:
+                st[0], st[1], st[2] = t, h, mode
+                return NOT_FINITE
+            continue
+        if err > 1.0:
+            rejected = True
+            stats[1] += 1
+            h = h_try * max(MIN_FACTOR, SAFETY * err**err_exp)
+            if h < min_step:
+                st[0], st[1], st[2] = t, h, mode
+                return STEP_UNDERFLOW
+            continue
+        # --- accepted
+        stats[0] += 1
+        if err == 0.0:
+            factor = MAX_FACTOR
+        else:
+            factor = min(MAX_FACTOR, SAFETY * err**acc_exp * err_old**BETA)
+        err_old = max(err, 1e-4)
+        if rejected:
+            # no growth right after a rejection (as Hairer's and SciPy's codes do)
+            factor = min(1.0, factor)
+            rejected = False
+        h_next = h_try * factor if not last else max(h, h_try * factor)
+        dense_ready[0] = False
+        fnew = K[_NS]
+        x_ev, new_mode = _find_event(
+            t, y, ynew, f, fnew, h_try, mode, P, Fd, yd, dense_ready, K, ytmp2
+        )
+        t_valid = t + h_try if x_ev > 1.0 else t + x_ev * h_try
+        # output samples inside (t, t_valid]
+        # (a sample a hair beyond the step end, from round-off in k dt, is taken here)
+        while kcur[0] < nout and ts0 + kcur[0] * dt <= t_valid + 1e-9 * dt:
+            tk = ts0 + kcur[0] * dt
+            if not dense_ready[0]:
+                _dense_coefficients(t, y, ynew, f, fnew, h_try, mode, P, K, Fd, ytmp2)
+                dense_ready[0] = True
+            _dense_state(Fd, y, (tk - t) / h_try, yd)
+            _sample(tk, yd, mode, P, kcur[0], out_a, out_e, out_F, out_state,
+                    out_acc0, out_acc1, out_y, out_xi)  # fmt: skip
+            kcur[0] += 1
+        if x_ev > 1.0:
+            t = t + h_try if not last else t_end
+            for i in range(ny):
+                y[i] = ynew[i]
+                f[i] = fnew[i]
+            h = h_next
+            stalls = 0
+        else:
+            _dense_state(Fd, y, x_ev, yd)
+            for i in range(ny):
+                y[i] = yd[i]
+            t = t_valid
+            mode = new_mode
+            rhs(t, y, mode, P, f)
+            stats[2] += 1
+            k = stats[3]
+            if k < ev_t.shape[0]:
+                ev_t[k] = t
+                ev_mode[k] = mode
+                stats[4] = k + 1
+            stats[3] += 1
+            h = min(h_next, h_try)
+            if x_ev * h_try <= 1e-13 * (1.0 + abs(t)):
+                stalls += 1
+                if stalls > 1000:
+                    st[0], st[1], st[2] = t, h, mode
+                    return CHATTER
+            else:
+                stalls = 0
+    st[0], st[1], st[2] = t, h, mode
+    return OK
+
+
+# --------------------------------------------------------------------------- driver
+
+
+@dataclass
+class Solution:
+    """Resampled output of a run (SI units) and integration statistics."""
+
+    time_s: np.ndarray
+    approach_m: np.ndarray
+    excitation_m: np.ndarray
+    mesh_force_N: np.ndarray
+    contact_state: np.ndarray
+    mesh_phase: np.ndarray  # actual mesh phase xi in [0, 1) (gear 11's rotation)
+    acc_mesh: np.ndarray  # (N, 2) vibratory angular accelerations of the two mesh coordinates
+    y: np.ndarray | None
+    y_end: np.ndarray
+    t_end: float
+    mode_end: int
+    event_time_s: np.ndarray
+    event_mode: np.ndarray
+    n_steps: int
+    n_rejected: int
+    n_rhs: int
+    n_events: int
+    wall_s: float
+    info: dict = field(default_factory=dict)
+
+
+def integrate(
+    P: System,
+    y0: np.ndarray,
+    mode0: int,
+    t0: float,
+    t1: float,
+    rtol: float,
+    atol: np.ndarray | float,
+    sample_start: float,
+    sample_dt: float,
+    n_samples: int | None = None,
+    h_max: float = np.inf,
+    h0: float | None = None,
+    keep_state: bool = False,
+    n_chunks: int = 1,
+    progress: bool = False,
+    label: str = "run",
+    max_events_logged: int = 100000,
+    y_ref: np.ndarray | None = None,
+) -> Solution:
+    """Integrate ``P`` from ``(t0, y0)`` to ``t1`` and resample on ``sample_start + k dt``.
+
+    The local error of each component is controlled to ``atol + rtol |y - y_ref|``:
+    with ``y_ref`` the static equilibrium the tolerance is spent on the vibration,
+    not on the static loop twist (which is hundreds of times larger).
+
+    Raises
+    ------
+    IntegrationError
+        On a numerical failure, naming ``label`` and the time reached.
+    """
+    if not (t1 > t0):
+        raise ValueError(f"{label}: end time {t1} must be after the start time {t0}")
+    if not (rtol > 0):
+        raise ValueError(f"{label}: rtol must be > 0, got {rtol}")
+    ny = 2 * P.n
+    Q = pack(P)
+    y = np.array(y0, float).copy()
+    if y.shape != (ny,):
+        raise ValueError(f"{label}: initial state must have {ny} entries, got {y.shape}")
+    if not np.all(np.isfinite(y)):
+        raise IntegrationError(f"{label}: non-finite initial state at t = {t0} s")
+    atol = np.broadcast_to(np.asarray(atol, float), (ny,)).copy()
+    yref = np.zeros(ny) if y_ref is None else np.asarray(y_ref, float).copy()
+    if n_samples is None:
+        n_samples = int(math.floor((t1 - sample_start) / sample_dt * (1 + 1e-12))) + 1
+    n_samples = max(int(n_samples), 0)
+    out_a = np.zeros(n_samples)
+    out_e = np.zeros(n_samples)
+    out_F = np.zeros(n_samples)
+    out_s = np.zeros(n_samples, np.int8)
+    acc0 = np.zeros(n_samples)
+    acc1 = np.zeros(n_samples)
+    out_y = np.zeros((n_samples if keep_state else 0, ny))
+    out_xi = np.zeros(n_samples)
+    ev_t = np.zeros(max_events_logged)
+    ev_m = np.zeros(max_events_logged, np.int8)
+    stats = np.zeros(N_STATS, np.int64)
+    f = np.empty(ny)
+    rhs(t0, y, mode0, Q, f)
+    if h0 is None:
+        h0 = initial_step(t0, y, f, mode0, Q, rtol, atol, min(h_max, t1 - t0), yref)
+    st = np.array([t0, h0, float(mode0)])
+    kcur = np.zeros(1, np.int64)
+    edges = np.linspace(t0, t1, max(1, n_chunks) + 1)
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(
+            total=t1 - t0,
+            desc=label,
+            leave=False,
+            bar_format="{l_bar}{bar}| {n:.4g}/{total:.4g} s simulated [{elapsed}<{remaining}]",
+        )
+    start = time.perf_counter()
+    try:
+        for t_end in edges[1:]:
+            status = integrate_chunk(
+                st, y, f, float(t_end), Q, float(rtol), atol, float(h_max),
+                float(sample_start), float(sample_dt), kcur,
+                out_a, out_e, out_F, out_s, acc0, acc1, out_y, out_xi, ev_t, ev_m, stats,
+                200_000_000, yref,
+            )  # fmt: skip
+            if status != OK:
+                raise IntegrationError(
+                    f"{label}: integration failed at t = {st[0]:.9g} s "
+                    f"(step {st[1]:.3g} s, contact mode {int(st[2])}): {_STATUS[status]}"
+                )
+            if not np.all(np.isfinite(y)):
+                raise IntegrationError(f"{label}: non-finite state at t = {st[0]:.9g} s")
+            if bar is not None:
+                bar.update(float(t_end) - bar.n)
+    finally:
+        if bar is not None:
+            bar.close()
+    wall = time.perf_counter() - start
+    filled = int(kcur[0])
+    n_logged = int(stats[4])
+    return Solution(
+        time_s=sample_start + np.arange(filled) * sample_dt,
+        approach_m=out_a[:filled],
+        excitation_m=out_e[:filled],
+        mesh_force_N=out_F[:filled],
+        contact_state=out_s[:filled],
+        mesh_phase=out_xi[:filled],
+        acc_mesh=np.column_stack([acc0[:filled], acc1[:filled]]),
+        y=out_y[:filled] if keep_state else None,
+        y_end=y,
+        t_end=float(st[0]),
+        mode_end=int(st[2]),
+        event_time_s=ev_t[:n_logged],
+        event_mode=ev_m[:n_logged],
+        n_steps=int(stats[0]),
+        n_rejected=int(stats[1]),
+        n_rhs=int(stats[2]),
+        n_events=int(stats[3]),
+        wall_s=wall,
+    )

@@ -1,0 +1,517 @@
+"""Test-mesh tables from the FE stage: loading, validation, periodic smooth interpolation.
+
+Two dynamic mesh laws are built here (SPEC section 4), both as a force
+``G(xi, s) >= 0`` of the mesh phase ``xi`` and of the drive-flank compression
+``s = a - e(xi)``, where ``a = r_b11 theta_11 + r_b12 theta_12`` is the approach
+of the teeth relative to the rigid, perfect-involute conjugate position (the FE
+stage's ``lste`` convention) and ``e(xi)`` is the model's excitation:
+
+``linear``
+    ``G = k(xi) s`` with ``k = k_tangent`` at the nominal torque and
+    ``e(xi) = lste(xi) - F0 / k_tangent(xi)``, so that ``a = lste(xi)`` gives
+    exactly ``F = F0 = M / r_b``: the static solution reproduces the FE loaded
+    transmission error. (With ``k_secant`` the same construction would make
+    ``e`` constant; the tangent keeps the small-vibration stiffness right.)
+``nonlinear``
+    ``G`` is the FE force-approach law ``F(xi, a)`` itself with
+    ``e(xi) = e0(xi)`` the approach at zero load, so the load-dependent contact
+    ratio is kept when the dynamic load rises. It is tabulated on a uniform
+    ``s`` grid (monotone PCHIP in the load direction at each phase), with the
+    tangent ``dF/ds`` at the nodes, and evaluated as a cubic Hermite in ``s``;
+    beyond the largest FE load it continues with the last tangent.
+
+Every function of the phase is a periodic interpolating spline (degree 5 by
+default, so C4) on a uniform grid (coefficients per segment,
+:class:`PeriodicSpline`), cheap to evaluate in compiled code. Non-uniform FE phase grids are
+resampled first.
+
+A torque without its own ``ltca_{torque}Nm.csv`` (preload sensitivity) takes
+``lste`` and ``k_tangent`` at that load from the force-approach law
+(:func:`linear_from_force_approach`).
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from scipy.interpolate import CubicSpline, PchipInterpolator, PPoly, make_interp_spline
+
+#: Columns of results/fem/ltca_{torque}Nm.csv that the dynamics stage needs.
+LTCA_COLUMNS = ("mesh_phase", "lste_um", "e0_um", "k_tangent_N_per_m")
+#: Columns of results/fem/force_approach.csv.
+FORCE_APPROACH_COLUMNS = ("mesh_phase", "mesh_force_N", "approach_um")
+#: A phase step larger than this multiple of the median step is a gap in the table.
+GAP_FACTOR = 1.6
+MIN_PHASES = 8
+
+
+class MeshTableError(ValueError):
+    """A mesh table is unusable (names the file, column and row at fault)."""
+
+
+# --------------------------------------------------------------------------- splines
+
+
+#: Degree of the periodic interpolating splines. Odd; 5 gives C4 functions of the
+#: phase, so the 8th-order integrator is not slowed by the knots (with cubic
+#: splines, the jumps of the third derivative at the knots made ~60 % of the
+#: steps fail the error test; see benchmarks/integrator.py).
+SPLINE_DEGREE = 5
+
+
+@dataclass(frozen=True)
+class PeriodicSpline:
+    """Periodic interpolating spline of period 1 on a uniform grid ``x0 + i / n``.
+
+    ``coef[i]`` holds the coefficients of segment ``i`` in ascending powers of
+    the local coordinate ``u = (x - x0) n - i`` in [0, 1); the degree is
+    ``coef.shape[1] - 1`` (:data:`SPLINE_DEGREE` by default, C^(degree-1)).
+    """
+
+    coef: np.ndarray
+    x0: float = 0.0
+
+    @classmethod
+    def fit(
+        cls,
+        phase: np.ndarray,
+        values: np.ndarray,
+        n_uniform: int | None = None,
+        degree: int = SPLINE_DEGREE,
+    ) -> PeriodicSpline:
+        """Interpolate ``values`` at ``phase`` (in [0, 1), increasing) periodically."""
+        phase = np.asarray(phase, float)
+        values = np.asarray(values, float)
+        n = len(phase)
+        step = 1.0 / n
+        uniform = np.allclose(np.diff(phase), step, rtol=1e-6, atol=1e-9)
+        if not uniform or (n_uniform is not None and n_uniform != n):
+            # Resample a periodic spline through the given nodes on a fine uniform grid.
+            m = n_uniform or 4 * n
+            through = _periodic_ppoly(phase, values, degree)
+            x0 = float(phase[0])
+            grid = x0 + np.arange(m) / m
+            return cls.fit(grid, through(grid), None, degree)
+        pp = _periodic_ppoly(phase, values, degree)
+        first = int(np.argmin(np.abs(pp.x - phase[0])))
+        c = pp.c[:, first : first + n]  # (degree + 1, n), descending powers of (x - x_i)
+        coef = np.empty((n, degree + 1))
+        for p in range(degree + 1):
+            coef[:, p] = c[degree - p] * step**p
+        return cls(coef, float(phase[0]))
+
+    def __call__(self, x: np.ndarray | float, derivative: int = 0) -> np.ndarray:
+        """Value (or first derivative w.r.t. the phase) at ``x``, any real ``x``."""
+        x = np.asarray(x, float)
+        n, m = self.coef.shape
+        u = ((x - self.x0) % 1.0) * n
+        i = np.minimum(np.floor(u).astype(np.int64), n - 1)
+        u = u - i
+        c = self.coef[i]
+        if derivative == 0:
+            v = c[..., m - 1]
+            for p in range(m - 2, -1, -1):
+                v = v * u + c[..., p]
+            return v
+        if derivative == 1:
+            v = (m - 1) * c[..., m - 1]
+            for p in range(m - 2, 0, -1):
+                v = v * u + p * c[..., p]
+            return n * v
+        raise ValueError("derivative must be 0 or 1")
+
+    def scaled(self, factor: float, offset: float = 0.0) -> PeriodicSpline:
+        """The spline of ``factor * f + offset``."""
+        coef = self.coef * factor
+        coef[:, 0] += offset
+        return PeriodicSpline(coef, self.x0)
+
+    def mean(self) -> float:
+        """Mean over one period (exact for the piecewise polynomial)."""
+        m = self.coef.shape[1]
+        return float(np.mean(self.coef @ (1.0 / np.arange(1, m + 1))))
+
+
+def _periodic_ppoly(phase: np.ndarray, values: np.ndarray, degree: int) -> PPoly:
+    x = np.append(phase, phase[0] + 1.0)
+    y = np.append(values, values[0])
+    if degree == 3:
+        return CubicSpline(x, y, bc_type="periodic")
+    return PPoly.from_spline(make_interp_spline(x, y, k=degree, bc_type="periodic"))
+
+
+# --------------------------------------------------------------------------- tables
+
+
+@dataclass(frozen=True)
+class LtcaTable:
+    """Loaded-tooth-contact table at one torque (SI: metres, N/m)."""
+
+    phase: np.ndarray
+    lste_m: np.ndarray
+    e0_m: np.ndarray
+    k_tangent_N_per_m: np.ndarray
+    source: str = "ltca"
+
+
+@dataclass(frozen=True)
+class ForceApproachTable:
+    """Force-approach law ``a(xi, F)``: ``approach_m[i, j]`` at ``phase[i]``, ``force_N[i][j]``."""
+
+    phase: np.ndarray
+    force_N: list[np.ndarray]
+    approach_m: list[np.ndarray]
+    source: str = "force_approach"
+
+
+@dataclass(frozen=True)
+class MeshLaw:
+    """A test-mesh law ready for the integrator (SI units).
+
+    Attributes
+    ----------
+    model
+        ``"linear"`` or ``"nonlinear"``.
+    excitation
+        ``e(xi)`` (m): the drive flank touches when the approach exceeds it.
+    stiffness
+        ``k(xi)`` (N/m): the linear law's stiffness; for the nonlinear law the
+        tangent at the static force (used for the damper and for checks).
+    static_force_N
+        ``F0 = M / r_b``.
+    lste
+        Static approach under ``F0``, ``lste(xi)`` (m).
+    s_step_m, force_nodes, slope_nodes
+        Nonlinear law only: the force ``G(xi, j s_step)`` and its ``dG/ds`` at
+        the ``s`` nodes, each a list of periodic splines (coefficient arrays
+        stacked as ``(n_s, n_phase, degree + 1)``).
+    """
+
+    model: str
+    excitation: PeriodicSpline
+    stiffness: PeriodicSpline
+    static_force_N: float
+    lste: PeriodicSpline
+    s_step_m: float = 0.0
+    force_nodes: np.ndarray | None = None
+    slope_nodes: np.ndarray | None = None
+
+    def force(self, xi: np.ndarray | float, s: np.ndarray | float) -> np.ndarray:
+        """``G(xi, s)`` (N), NumPy reference evaluation (extended smoothly to ``s < 0``)."""
+        xi = np.asarray(xi, float)
+        s = np.asarray(s, float)
+        if self.model == "linear":
+            return self.stiffness(xi) * s
+        return _table_force_numpy(self, xi, s)
+
+
+def _table_force_numpy(law: MeshLaw, xi: np.ndarray, s: np.ndarray) -> np.ndarray:
+    xi, s = np.broadcast_arrays(xi, s)
+    ns = law.force_nodes.shape[0]
+    h = law.s_step_m
+    x0 = law.excitation.x0
+    out = np.empty(xi.shape)
+    for idx in np.ndindex(xi.shape):
+        x, sv = float(xi[idx]), float(s[idx])
+        if sv <= 0.0:
+            d0 = PeriodicSpline(law.slope_nodes[0], x0)(x)
+            out[idx] = d0 * sv
+            continue
+        j = int(sv / h)
+        if j >= ns - 1:
+            fN = PeriodicSpline(law.force_nodes[ns - 1], x0)(x)
+            dN = PeriodicSpline(law.slope_nodes[ns - 1], x0)(x)
+            out[idx] = fN + dN * (sv - (ns - 1) * h)
+            continue
+        u = sv / h - j
+        f0 = PeriodicSpline(law.force_nodes[j], x0)(x)
+        f1 = PeriodicSpline(law.force_nodes[j + 1], x0)(x)
+        d0 = PeriodicSpline(law.slope_nodes[j], x0)(x) * h
+        d1 = PeriodicSpline(law.slope_nodes[j + 1], x0)(x) * h
+        out[idx] = _hermite(f0, f1, d0, d1, u)
+    return out
+
+
+def _hermite(f0, f1, d0, d1, u):
+    u2 = u * u
+    u3 = u2 * u
+    return (
+        (2 * u3 - 3 * u2 + 1) * f0
+        + (u3 - 2 * u2 + u) * d0
+        + (-2 * u3 + 3 * u2) * f1
+        + (u3 - u2) * d1
+    )
+
+
+# --------------------------------------------------------------------------- reading
+
+
+def _read_csv(path: Path, columns: tuple[str, ...]) -> dict[str, np.ndarray]:
+    if not path.exists():
+        raise MeshTableError(f"mesh table not found: {path}")
+    with path.open(newline="") as fh:
+        reader = csv.DictReader(fh)
+        missing = [c for c in columns if c not in (reader.fieldnames or [])]
+        if missing:
+            raise MeshTableError(f"{path}: missing column(s) {missing}; found {reader.fieldnames}")
+        rows = list(reader)
+    if not rows:
+        raise MeshTableError(f"{path}: no data rows")
+    out = {}
+    for c in columns:
+        vals = np.empty(len(rows))
+        for i, r in enumerate(rows):
+            try:
+                vals[i] = float(r[c])
+            except (TypeError, ValueError):
+                raise MeshTableError(
+                    f"{path}: column {c!r}, data row {i + 1}: not a number ({r[c]!r})"
+                ) from None
+        bad = np.flatnonzero(~np.isfinite(vals))
+        if bad.size:
+            raise MeshTableError(
+                f"{path}: column {c!r} has a non-finite value (NaN/inf) at data row {bad[0] + 1}"
+            )
+        out[c] = vals
+    return out
+
+
+def check_phase_grid(phase: np.ndarray, where: str) -> None:
+    """Phases must lie in [0, 1), increase strictly, be enough and have no gap."""
+    if len(phase) < MIN_PHASES:
+        raise MeshTableError(f"{where}: needs at least {MIN_PHASES} mesh phases, got {len(phase)}")
+    if phase.min() < 0.0 or phase.max() >= 1.0:
+        raise MeshTableError(
+            f"{where}: mesh_phase must lie in [0, 1), got range [{phase.min()}, {phase.max()}]"
+        )
+    d = np.diff(phase)
+    bad = np.flatnonzero(d <= 0)
+    if bad.size:
+        i = bad[0]
+        raise MeshTableError(
+            f"{where}: mesh_phase must increase strictly; row {i + 2} ({phase[i + 1]}) "
+            f"follows {phase[i]}"
+        )
+    steps = np.append(d, phase[0] + 1.0 - phase[-1])
+    median = float(np.median(steps))
+    gaps = np.flatnonzero(steps > GAP_FACTOR * median)
+    if gaps.size:
+        i = gaps[0]
+        end = phase[i + 1] if i + 1 < len(phase) else phase[0] + 1.0
+        raise MeshTableError(
+            f"{where}: gap in mesh_phase between {phase[i]:.6g} and {end:.6g} "
+            f"(step {steps[i]:.4g} > {GAP_FACTOR} x the median step {median:.4g}); "
+            "the FE table misses positions"
+        )
+
+
+def load_ltca(path: str | Path) -> LtcaTable:
+    """Read and validate ``results/fem/ltca_{torque}Nm.csv``."""
+    path = Path(path)
+    data = _read_csv(path, LTCA_COLUMNS)
+    phase = data["mesh_phase"]
+    check_phase_grid(phase, str(path))
+    k = data["k_tangent_N_per_m"]
+    if np.any(k <= 0):
+        i = int(np.flatnonzero(k <= 0)[0])
+        raise MeshTableError(f"{path}: k_tangent_N_per_m must be > 0, got {k[i]} at row {i + 1}")
+    return LtcaTable(phase, data["lste_um"] * 1e-6, data["e0_um"] * 1e-6, k, str(path))
+
+
+def load_force_approach(path: str | Path) -> ForceApproachTable:
+    """Read and validate ``results/fem/force_approach.csv`` (long format)."""
+    path = Path(path)
+    data = _read_csv(path, FORCE_APPROACH_COLUMNS)
+    phase_all = np.round(data["mesh_phase"], 12)
+    phases = np.unique(phase_all)
+    check_phase_grid(phases, str(path))
+    forces, approaches = [], []
+    for ph in phases:
+        sel = phase_all == ph
+        f = data["mesh_force_N"][sel]
+        a = data["approach_um"][sel] * 1e-6
+        order = np.argsort(f)
+        f, a = f[order], a[order]
+        where = f"{path}: mesh_phase {ph:.6g}"
+        if len(f) < 3:
+            raise MeshTableError(f"{where}: needs at least 3 loads, got {len(f)}")
+        if abs(f[0]) > 1e-9 * max(1.0, f[-1]):
+            raise MeshTableError(f"{where}: the smallest load must be 0 N (gives e0), got {f[0]}")
+        if np.any(np.diff(f) <= 0):
+            raise MeshTableError(f"{where}: duplicate mesh_force_N values")
+        if np.any(np.diff(a) <= 0):
+            j = int(np.flatnonzero(np.diff(a) <= 0)[0])
+            raise MeshTableError(
+                f"{where}: approach_um must increase with the load; {a[j + 1] * 1e6} um at "
+                f"{f[j + 1]} N after {a[j] * 1e6} um at {f[j]} N"
+            )
+        forces.append(f)
+        approaches.append(a)
+    return ForceApproachTable(phases, forces, approaches, str(path))
+
+
+# --------------------------------------------------------------------------- laws
+
+
+def linear_law(ltca: LtcaTable, static_force_N: float, te_scale: float = 1.0) -> MeshLaw:
+    """The paper's linear law at the table's torque (see the module docstring)."""
+    k = PeriodicSpline.fit(ltca.phase, ltca.k_tangent_N_per_m)
+    lste = PeriodicSpline.fit(ltca.phase, ltca.lste_m)
+    e_nodes = ltca.lste_m - static_force_N / ltca.k_tangent_N_per_m
+    e = _scaled_about_mean(PeriodicSpline.fit(ltca.phase, e_nodes), te_scale)
+    if te_scale != 1.0:
+        # The static approach follows the scaled excitation (same compliance).
+        lste = PeriodicSpline.fit(
+            ltca.phase, e(ltca.phase) + static_force_N / ltca.k_tangent_N_per_m
+        )
+    return MeshLaw("linear", e, k, static_force_N, lste)
+
+
+def _scaled_about_mean(spline: PeriodicSpline, scale: float) -> PeriodicSpline:
+    if scale == 1.0:
+        return spline
+    m = spline.mean()
+    return spline.scaled(scale, (1.0 - scale) * m)
+
+
+def linear_from_force_approach(fa: ForceApproachTable, static_force_N: float) -> LtcaTable:
+    """``lste`` and ``k_tangent`` at ``static_force_N`` from the force-approach law."""
+    lste, e0, kt = [], [], []
+    for ph, f, a in zip(fa.phase, fa.force_N, fa.approach_m, strict=True):
+        if static_force_N > f[-1]:
+            raise MeshTableError(
+                f"{fa.source}: mesh_phase {ph:.6g}: static force {static_force_N:.1f} N is above "
+                f"the largest tabulated load {f[-1]:.1f} N"
+            )
+        law = PchipInterpolator(f, a)
+        lste.append(float(law(static_force_N)))
+        kt.append(1.0 / float(law.derivative()(static_force_N)))
+        e0.append(float(a[0]))
+    return LtcaTable(fa.phase, np.array(lste), np.array(e0), np.array(kt), fa.source)
+
+
+def nonlinear_law(
+    fa: ForceApproachTable, static_force_N: float, te_scale: float = 1.0, n_s: int = 64
+) -> MeshLaw:
+    """The FE force-approach law as ``G(xi, s)``, ``s = a - e0(xi)`` (module docstring)."""
+    phase = fa.phase
+    e0 = np.array([a[0] for a in fa.approach_m])
+    s_max = min(float(a[-1] - a[0]) for a in fa.approach_m)
+    h = s_max / (n_s - 1)
+    s_grid = h * np.arange(n_s)
+    F = np.empty((len(phase), n_s))
+    D = np.empty((len(phase), n_s))
+    for i, (f, a) in enumerate(zip(fa.force_N, fa.approach_m, strict=True)):
+        law = PchipInterpolator(a - a[0], f)  # monotone and C1 in s
+        F[i] = law(s_grid)
+        D[i] = law.derivative()(s_grid)
+    # Fit on a common uniform grid so all nodes share the segment layout.
+    n_u = len(phase) if np.allclose(np.diff(phase), 1 / len(phase), rtol=1e-6) else 4 * len(phase)
+    fit = [PeriodicSpline.fit(phase, F[:, j], n_u) for j in range(n_s)]
+    dfit = [PeriodicSpline.fit(phase, D[:, j], n_u) for j in range(n_s)]
+    x0 = fit[0].x0
+    force_nodes = np.stack([s.coef for s in fit])
+    slope_nodes = np.stack([s.coef for s in dfit])
+    e = _scaled_about_mean(PeriodicSpline.fit(phase, e0, n_u), te_scale)
+    fl = linear_from_force_approach(fa, static_force_N)
+    lste = PeriodicSpline.fit(phase, fl.lste_m - e0 + e(phase), n_u)
+    k = PeriodicSpline.fit(phase, fl.k_tangent_N_per_m, n_u)
+    law = MeshLaw("nonlinear", e, k, static_force_N, lste, h, force_nodes, slope_nodes)
+    if abs(x0 - e.x0) > 1e-12:  # pragma: no cover - same grid by construction
+        raise MeshTableError("internal: phase grids of the nonlinear law differ")
+    return law
+
+
+# --------------------------------------------------------------------------- synthetic
+
+
+def synthetic_law_arrays(
+    phase: np.ndarray,
+    force_N: np.ndarray,
+    static_force_N: float,
+    k_min: float = 24e6,
+    k_max: float = 36e6,
+    kappa: float = 0.2,
+    lste_ripple_m: float = 0.5e-6,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A made-up but consistent FE-like contact law for tests (no FE needed).
+
+    ``a(xi, F) = e0(xi) + (F / k(xi)) (1 + kappa) / (1 + kappa F / F0)`` with a
+    smooth square-wave secant stiffness (tangent at ``F0`` between ``k_min``
+    and ``k_max``) and a relief-like ``e0`` that makes ``lste`` nearly flat
+    (ripple ``lste_ripple_m``), as a relief designed for the nominal load does.
+
+    Returns ``(approach_m[i, j], e0_m[i], k_tangent_at_F0[i])``.
+    """
+    sq = np.tanh(3.0 * (np.cos(2 * np.pi * phase) - np.cos(0.6 * np.pi))) / math.tanh(3.0)
+    k_tan0 = 0.5 * (k_min + k_max) + 0.5 * (k_max - k_min) * np.clip(sq, -1, 1)
+    k_sec = k_tan0 / (1.0 + kappa)
+    lste0 = static_force_N / np.mean(k_sec)
+    e0 = lste0 + lste_ripple_m * np.sin(2 * np.pi * phase) - static_force_N / k_sec
+    e0 = e0 - e0.min()
+    F = np.asarray(force_N, float)[None, :]
+    a = e0[:, None] + (F / k_sec[:, None]) * (1 + kappa) / (1 + kappa * F / static_force_N)
+    return a, e0, k_tan0
+
+
+def write_synthetic_tables(
+    directory: str | Path,
+    torque_Nm: float = 150.0,
+    base_radius_m: float = 0.0645,
+    n_phase: int = 64,
+    n_loads: int = 13,
+    **kwargs,
+) -> tuple[Path, Path]:
+    """Write ``ltca_{torque}Nm.csv`` and ``force_approach.csv`` of the synthetic law.
+
+    For tests and benchmarks before (or without) the FE stage. Returns both paths.
+    """
+    directory = Path(directory)
+    directory.mkdir(parents=True, exist_ok=True)
+    F0 = torque_Nm / base_radius_m
+    phase = np.arange(n_phase) / n_phase
+    loads = np.linspace(0.0, 3.0 * F0, n_loads)
+    a, e0, _ = synthetic_law_arrays(phase, loads, F0, **kwargs)
+    # The tangent and lste at F0 straight from the law (F0 is not a node in general).
+    a_f0, _, k_tan = synthetic_law_arrays(phase, np.array([F0]), F0, **kwargs)
+    ltca = directory / f"ltca_{torque_Nm:g}Nm.csv"
+    with ltca.open("w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(
+            [
+                "mesh_phase",
+                "lste_um",
+                "e0_um",
+                "k_secant_N_per_m",
+                "k_tangent_N_per_m",
+                "pairs_in_contact",
+            ]
+        )
+        for i in range(n_phase):
+            lste = a_f0[i, 0]
+            w.writerow(
+                [
+                    _num(float(phase[i])),
+                    _num(lste * 1e6),
+                    _num(e0[i] * 1e6),
+                    _num(F0 / lste),
+                    _num(float(k_tan[i])),
+                    1,
+                ]
+            )
+    fa = directory / "force_approach.csv"
+    with fa.open("w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["mesh_phase", "mesh_force_N", "approach_um"])
+        for i in range(n_phase):
+            for j in range(n_loads):
+                w.writerow([_num(float(phase[i])), _num(float(loads[j])), _num(float(a[i, j] * 1e6))])
+    return ltca, fa
+
+
+def _num(x: float) -> str:
+    return f"{float(x):.17g}"

@@ -1,0 +1,512 @@
+"""The lumped torsional model of the re-circulating rig, built from a data file.
+
+The rig is a list of rotating elements (inertia, and a base radius for gears)
+and a list of connections between them (shafts/joints and external gear
+meshes), as in ``data/rig_table4.yaml``. All angles are positive in the same
+sense (SPEC section 4), so
+
+- a shaft or joint between ``a`` and ``b`` stores ``k (theta_a - theta_b)^2 / 2``
+  (coupling vector ``v = (1, -1)`` at ``(a, b)``);
+- an external mesh between ``a`` and ``b`` stores ``k (r_a theta_a + r_b theta_b)^2 / 2``
+  (coupling vector ``v = (r_a, r_b)``, stiffness along the line of action).
+
+Each connection contributes ``k v v^T`` to K and ``c v v^T`` to C with
+``c = 2 zeta sqrt(k m_eq)``, ``m_eq = 1 / sum(v_i^2 / J_i)``: the damper that
+gives the connection's two-inertia oscillator the damping ratio ``zeta``.
+
+The file is in the units of the paper's table 4 (inertia kg m^2, base radius
+mm, torsional stiffness MN m/rad, mesh stiffness MN/m); :func:`load_rig`
+converts to SI once, and everything else in this package works in SI.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+#: Connection kinds and the factor that converts the file's stiffness to SI.
+STIFFNESS_TO_SI = {"shaft": 1.0e6, "mesh": 1.0e6}  # MN m/rad -> N m/rad, MN/m -> N/m
+TEST_ROLE = "test"
+
+_ELEMENT_KEYS = {"id", "inertia", "kind", "base_radius_mm", "role"}
+_CONNECTION_KEYS = {"between", "kind", "stiffness", "damping_ratio", "role"}
+
+
+class RigError(ValueError):
+    """The rig file is not a valid rig (names the element or connection at fault)."""
+
+
+@dataclass(frozen=True)
+class Element:
+    """One rotating inertia of the rig.
+
+    Attributes
+    ----------
+    id
+        Element number as in the rig file (table 4 numbering, 1 = motor).
+    inertia_kg_m2
+        Polar mass moment of inertia (kg m^2).
+    kind
+        ``motor``, ``joint``, ``gear``, ... (free text; only gears need a radius).
+    base_radius_m
+        Base-circle radius (m) for gears, else ``None``.
+    role
+        ``"test"`` for the gears under test, else ``None``.
+    """
+
+    id: int
+    inertia_kg_m2: float
+    kind: str
+    base_radius_m: float | None = None
+    role: str | None = None
+
+
+@dataclass(frozen=True)
+class Connection:
+    """A spring-damper between two elements.
+
+    Attributes
+    ----------
+    a, b
+        Element ids (order as in the file: ``a`` first in the coupling vector).
+    kind
+        ``"shaft"`` (torsional, stiffness N m/rad) or ``"mesh"`` (external gear
+        mesh, stiffness N/m along the line of action).
+    stiffness
+        SI stiffness (N m/rad for shafts, N/m for meshes).
+    damping_ratio
+        Damping ratio of the connection's own two-inertia oscillator (-).
+    role
+        ``"test"`` for the test mesh, else ``None``.
+    """
+
+    a: int
+    b: int
+    kind: str
+    stiffness: float
+    damping_ratio: float
+    role: str | None = None
+
+    @property
+    def label(self) -> str:
+        """Human name used in messages and tables, e.g. ``mesh 11-12``."""
+        return f"{self.kind} {self.a}-{self.b}"
+
+
+@dataclass(frozen=True)
+class Rig:
+    """The rig: elements (rows of M, K, C in this order) and connections."""
+
+    elements: tuple[Element, ...]
+    connections: tuple[Connection, ...]
+    _rows: dict[int, int] = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "_rows", {e.id: i for i, e in enumerate(self.elements)})
+
+    @property
+    def n_dof(self) -> int:
+        """Number of rotational degrees of freedom."""
+        return len(self.elements)
+
+    @property
+    def ids(self) -> tuple[int, ...]:
+        """Element ids in row order."""
+        return tuple(e.id for e in self.elements)
+
+    def index(self, element_id: int) -> int:
+        """0-based row of element ``element_id`` in M, K, C."""
+        try:
+            return self._rows[element_id]
+        except KeyError:
+            raise RigError(f"unknown element id {element_id}") from None
+
+    def element(self, element_id: int) -> Element:
+        """The element with id ``element_id``."""
+        return self.elements[self.index(element_id)]
+
+    @property
+    def test_mesh_index(self) -> int:
+        """Position of the test mesh in :attr:`connections`."""
+        return next(i for i, c in enumerate(self.connections) if c.role == TEST_ROLE)
+
+    @property
+    def test_mesh(self) -> Connection:
+        """The test mesh (the connection with role ``test``)."""
+        return self.connections[self.test_mesh_index]
+
+    @property
+    def inertias(self) -> np.ndarray:
+        """Element inertias (kg m^2) in row order."""
+        return np.array([e.inertia_kg_m2 for e in self.elements])
+
+
+@dataclass(frozen=True)
+class RigMatrices:
+    """Assembled matrices of a rig with the test mesh at a given stiffness.
+
+    ``K = K_rest + k_test v_test v_test^T`` and ``C = C_rest + c_test v_test v_test^T``,
+    so a time integrator can add its own time-varying, nonlinear test-mesh force
+    to ``K_rest``/``C_rest``.
+    """
+
+    M: np.ndarray
+    K: np.ndarray
+    C: np.ndarray
+    K_rest: np.ndarray
+    C_rest: np.ndarray
+    v_test: np.ndarray
+    k_test: float
+    c_test: float
+    ids: tuple[int, ...]
+
+
+# --------------------------------------------------------------------------- loading
+
+
+def _number(value: Any, what: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise RigError(f"{what} must be a number, got {value!r}")
+    if not math.isfinite(value):
+        raise RigError(f"{what} must be finite, got {value!r}")
+    return float(value)
+
+
+def _element(raw: Any, pos: int) -> Element:
+    if not isinstance(raw, dict):
+        raise RigError(f"elements[{pos}] must be a mapping, got {raw!r}")
+    extra = set(raw) - _ELEMENT_KEYS
+    if extra:
+        raise RigError(
+            f"elements[{pos}]: unknown key(s) {sorted(extra)}; allowed: {sorted(_ELEMENT_KEYS)}"
+        )
+    eid = raw.get("id")
+    if isinstance(eid, bool) or not isinstance(eid, int):
+        raise RigError(f"elements[{pos}]: 'id' must be an integer, got {eid!r}")
+    name = f"element {eid}"
+    if "inertia" not in raw:
+        raise RigError(f"{name}: missing 'inertia' (kg m^2)")
+    inertia = _number(raw["inertia"], f"{name}: inertia (kg m^2)")
+    if inertia <= 0:
+        raise RigError(f"{name}: inertia must be > 0 kg m^2, got {inertia!r}")
+    kind = str(raw.get("kind", "element"))
+    radius = None
+    if raw.get("base_radius_mm") is not None:
+        r_mm = _number(raw["base_radius_mm"], f"{name}: base_radius_mm")
+        if r_mm <= 0:
+            raise RigError(f"{name}: base_radius_mm must be > 0 mm, got {r_mm!r}")
+        radius = r_mm * 1.0e-3
+    role = raw.get("role")
+    return Element(eid, inertia, kind, radius, None if role is None else str(role))
+
+
+def _connection(raw: Any, pos: int, elements: dict[int, Element]) -> Connection:
+    if not isinstance(raw, dict):
+        raise RigError(f"connections[{pos}] must be a mapping, got {raw!r}")
+    extra = set(raw) - _CONNECTION_KEYS
+    if extra:
+        raise RigError(
+            f"connections[{pos}]: unknown key(s) {sorted(extra)}; "
+            f"allowed: {sorted(_CONNECTION_KEYS)}"
+        )
+    between = raw.get("between")
+    if (
+        not isinstance(between, (list, tuple))
+        or len(between) != 2
+        or not all(isinstance(x, int) and not isinstance(x, bool) for x in between)
+    ):
+        raise RigError(
+            f"connections[{pos}]: 'between' must be two element ids [a, b], got {between!r}"
+        )
+    a, b = between
+    kind = raw.get("kind")
+    name = f"connections[{pos}] ({kind} {a}-{b})"
+    if kind not in STIFFNESS_TO_SI:
+        raise RigError(f"{name}: kind must be one of {sorted(STIFFNESS_TO_SI)}, got {kind!r}")
+    for eid in (a, b):
+        if eid not in elements:
+            raise RigError(f"{name}: unknown element id {eid} (known: {sorted(elements)})")
+    if a == b:
+        raise RigError(f"{name}: connects element {a} to itself")
+    if "stiffness" not in raw:
+        unit = "MN m/rad" if kind == "shaft" else "MN/m"
+        raise RigError(f"{name}: missing 'stiffness' ({unit})")
+    k = _number(raw["stiffness"], f"{name}: stiffness")
+    if k <= 0:
+        raise RigError(f"{name}: stiffness must be > 0, got {k!r}")
+    zeta = _number(raw.get("damping_ratio", 0.0), f"{name}: damping_ratio")
+    if zeta < 0:
+        raise RigError(f"{name}: damping_ratio must be >= 0, got {zeta!r}")
+    if kind == "mesh":
+        missing = [eid for eid in (a, b) if elements[eid].base_radius_m is None]
+        if missing:
+            raise RigError(
+                f"{name}: a gear mesh needs base_radius_mm on both elements; "
+                f"missing on element(s) {missing}"
+            )
+    role = raw.get("role")
+    return Connection(
+        a, b, kind, k * STIFFNESS_TO_SI[kind], zeta, None if role is None else str(role)
+    )
+
+
+def rig_from_dict(data: Any, source: str = "rig") -> Rig:
+    """Build and check a :class:`Rig` from the parsed rig file (table-4 units).
+
+    Raises
+    ------
+    RigError
+        Naming the element or connection at fault.
+    """
+    if not isinstance(data, dict):
+        raise RigError(f"{source}: top level must be a mapping with 'elements' and 'connections'")
+    for key in ("elements", "connections"):
+        if not isinstance(data.get(key), list) or not data[key]:
+            raise RigError(f"{source}: '{key}' must be a non-empty list")
+    extra = set(data) - {"elements", "connections"}
+    if extra:
+        raise RigError(f"{source}: unknown top-level key(s) {sorted(extra)}")
+
+    elements: dict[int, Element] = {}
+    for pos, raw in enumerate(data["elements"]):
+        el = _element(raw, pos)
+        if el.id in elements:
+            raise RigError(f"{source}: duplicate element id {el.id}")
+        elements[el.id] = el
+    connections = tuple(
+        _connection(raw, pos, elements) for pos, raw in enumerate(data["connections"])
+    )
+
+    tests = [c for c in connections if c.role == TEST_ROLE]
+    if len(tests) != 1:
+        found = ", ".join(c.label for c in tests) or "none"
+        raise RigError(
+            f"{source}: exactly one connection must have role '{TEST_ROLE}' (the test mesh); "
+            f"found {len(tests)}: {found}"
+        )
+    if tests[0].kind != "mesh":
+        raise RigError(f"{source}: the test connection {tests[0].label} must be a gear mesh")
+    seen = set()
+    for c in connections:
+        pair = frozenset((c.a, c.b))
+        if pair in seen:
+            raise RigError(f"{source}: more than one connection between elements {c.a} and {c.b}")
+        seen.add(pair)
+
+    _check_connected(elements, connections, source)
+    return Rig(tuple(elements.values()), connections)
+
+
+def _check_connected(
+    elements: dict[int, Element], connections: tuple[Connection, ...], source: str
+):
+    # A free element or a separate sub-assembly would add spurious rigid-body modes.
+    neighbours: dict[int, set[int]] = {eid: set() for eid in elements}
+    for c in connections:
+        neighbours[c.a].add(c.b)
+        neighbours[c.b].add(c.a)
+    isolated = sorted(eid for eid, nb in neighbours.items() if not nb)
+    if isolated:
+        raise RigError(f"{source}: element(s) {isolated} are not connected to anything")
+    start = next(iter(elements))
+    reached = {start}
+    queue = deque([start])
+    while queue:
+        for nb in neighbours[queue.popleft()]:
+            if nb not in reached:
+                reached.add(nb)
+                queue.append(nb)
+    apart = sorted(set(elements) - reached)
+    if apart:
+        raise RigError(
+            f"{source}: element(s) {apart} are disconnected from element {start} "
+            "(the rig must be one connected assembly)"
+        )
+
+
+def load_rig(path: str | Path) -> Rig:
+    """Read a rig YAML file (table-4 units) and return the checked :class:`Rig` in SI."""
+    path = Path(path)
+    try:
+        data = yaml.safe_load(path.read_text())
+    except FileNotFoundError:
+        raise RigError(f"rig file not found: {path}") from None
+    except yaml.YAMLError as exc:
+        raise RigError(f"{path}: not valid YAML: {exc}") from None
+    return rig_from_dict(data, source=str(path))
+
+
+# --------------------------------------------------------------------------- assembly
+
+
+def coupling_vector(rig: Rig, conn: Connection) -> np.ndarray:
+    """Deformation of ``conn`` per unit rotation of each element (length ``n_dof``).
+
+    Shaft: ``theta_a - theta_b`` (rad); mesh: ``r_a theta_a + r_b theta_b`` (m).
+    """
+    v = np.zeros(rig.n_dof)
+    ia, ib = rig.index(conn.a), rig.index(conn.b)
+    if conn.kind == "shaft":
+        v[ia], v[ib] = 1.0, -1.0
+    elif conn.kind == "mesh":
+        v[ia] = rig.elements[ia].base_radius_m
+        v[ib] = rig.elements[ib].base_radius_m
+    else:  # pragma: no cover - rejected by the loader
+        raise RigError(f"unknown connection kind {conn.kind!r}")
+    return v
+
+
+def equivalent_mass(rig: Rig, conn: Connection) -> float:
+    """``m_eq = 1 / sum(v_i^2 / J_i)`` of the connection (kg m^2 or kg)."""
+    v = coupling_vector(rig, conn)
+    return 1.0 / float(np.sum(v**2 / rig.inertias))
+
+
+def connection_damping(rig: Rig, conn: Connection, k: float | None = None) -> float:
+    """Viscous coefficient ``c = 2 zeta sqrt(k m_eq)`` of ``conn`` at stiffness ``k``.
+
+    ``k`` defaults to the connection's own stiffness (SI). Units: N m s/rad for
+    shafts, N s/m for meshes.
+    """
+    k = conn.stiffness if k is None else float(k)
+    return 2.0 * conn.damping_ratio * math.sqrt(k * equivalent_mass(rig, conn))
+
+
+def assemble(rig: Rig, k_test_N_per_m: float | None = None) -> RigMatrices:
+    """Mass, stiffness and damping matrices with the test mesh at ``k_test_N_per_m``.
+
+    Parameters
+    ----------
+    rig
+        The rig.
+    k_test_N_per_m
+        Test-mesh stiffness (N/m); default: the value in the rig file. Its damper
+        is recomputed from the test mesh's damping ratio at this stiffness.
+    """
+    n = rig.n_dof
+    M = np.diag(rig.inertias)
+    K_rest = np.zeros((n, n))
+    C_rest = np.zeros((n, n))
+    test = rig.test_mesh
+    for conn in rig.connections:
+        if conn is test:
+            continue
+        v = coupling_vector(rig, conn)
+        vv = np.outer(v, v)
+        K_rest += conn.stiffness * vv
+        C_rest += connection_damping(rig, conn) * vv
+    k_test = test.stiffness if k_test_N_per_m is None else float(k_test_N_per_m)
+    if not (k_test >= 0 and math.isfinite(k_test)):
+        raise RigError(f"test-mesh stiffness must be finite and >= 0 N/m, got {k_test!r}")
+    v_test = coupling_vector(rig, test)
+    c_test = connection_damping(rig, test, k_test)
+    vv = np.outer(v_test, v_test)
+    return RigMatrices(
+        M=M,
+        K=K_rest + k_test * vv,
+        C=C_rest + c_test * vv,
+        K_rest=K_rest,
+        C_rest=C_rest,
+        v_test=v_test,
+        k_test=k_test,
+        c_test=c_test,
+        ids=rig.ids,
+    )
+
+
+def loop_ratios(rig: Rig, reference_id: int | None = None, rtol: float = 1e-9) -> np.ndarray:
+    """Rigid-body mode: rotation of each element per unit rotation of the reference.
+
+    Every connection undeformed: a shaft keeps ``theta_b = theta_a``, an external
+    mesh ``theta_b = -(r_a / r_b) theta_a`` (it reverses the sense of rotation).
+    The reference defaults to the motor (the element of kind ``motor``, else the
+    first element).
+
+    Raises
+    ------
+    RigError
+        When a closed loop is kinematically inconsistent (the gear ratios around
+        the loop do not multiply to one), so the rig could not turn.
+    """
+    if reference_id is None:
+        motors = [e.id for e in rig.elements if e.kind == "motor"]
+        reference_id = motors[0] if motors else rig.elements[0].id
+    theta = np.full(rig.n_dof, np.nan)
+    theta[rig.index(reference_id)] = 1.0
+    # Propagate along connections (breadth first); each connection then is checked.
+    adjacency: dict[int, list[Connection]] = {e.id: [] for e in rig.elements}
+    for c in rig.connections:
+        adjacency[c.a].append(c)
+        adjacency[c.b].append(c)
+    queue = deque([reference_id])
+    while queue:
+        eid = queue.popleft()
+        for c in adjacency[eid]:
+            other = c.b if c.a == eid else c.a
+            io = rig.index(other)
+            if np.isnan(theta[io]):
+                theta[io] = _transfer(rig, c, eid, theta[rig.index(eid)])
+                queue.append(other)
+    for c in rig.connections:
+        v = coupling_vector(rig, c)
+        scale = float(np.sum(np.abs(v) * np.abs(theta)))
+        if abs(float(v @ theta)) > rtol * scale:
+            raise RigError(
+                f"the loop through {c.label} does not close: the gear ratios around it "
+                "are inconsistent, so the rig has no rigid-body rotation"
+            )
+    return theta
+
+
+def _transfer(rig: Rig, c: Connection, from_id: int, theta_from: float) -> float:
+    if c.kind == "shaft":
+        return theta_from
+    to_id = c.b if c.a == from_id else c.a
+    return -rig.element(from_id).base_radius_m / rig.element(to_id).base_radius_m * theta_from
+
+
+def with_damping(
+    rig: Rig,
+    *,
+    test_mesh: float | None = None,
+    meshes: float | None = None,
+    shafts: float | None = None,
+) -> Rig:
+    """A copy of ``rig`` with damping ratios replaced (``None`` keeps the file's).
+
+    Parameters
+    ----------
+    test_mesh
+        Damping ratio of the test mesh.
+    meshes
+        Damping ratio of every other (slave) gear mesh.
+    shafts
+        Damping ratio of every shaft and joint.
+
+    Examples
+    --------
+    The paper's low-damping variant for the resonance search:
+
+    >>> low = with_damping(load_rig("data/rig_table4.yaml"), test_mesh=0.01)  # doctest: +SKIP
+    """
+    for name, value in (("test_mesh", test_mesh), ("meshes", meshes), ("shafts", shafts)):
+        if value is not None and not (value >= 0 and math.isfinite(value)):
+            raise RigError(f"damping ratio {name} must be finite and >= 0, got {value!r}")
+
+    def new_ratio(c: Connection) -> float:
+        if c.role == TEST_ROLE:
+            chosen = test_mesh
+        elif c.kind == "mesh":
+            chosen = meshes
+        else:
+            chosen = shafts
+        return c.damping_ratio if chosen is None else float(chosen)
+
+    conns = tuple(replace(c, damping_ratio=new_ratio(c)) for c in rig.connections)
+    return Rig(rig.elements, conns)

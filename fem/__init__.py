@@ -1,0 +1,1 @@
+"""FE contact stage: elastic gear sectors, frictional contact, mesh stiffness, gauge strains."""

@@ -1,0 +1,51 @@
+"""Cheap cross-key checks of the ``fem`` section (run at config parse time, before meshing)."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from pipeline.config import ConfigError
+
+
+def _fail(key: str, value: Any, what: str) -> None:
+    raise ConfigError(f"config key fem.{key} = {value!r} is not allowed: {what}")
+
+
+def check_config(section: dict[str, Any]) -> None:
+    """Checks that need only the fem section (the schema did the ranges)."""
+    if not section:
+        return
+    for t in section.get("torques_Nm", []):
+        if not (isinstance(t, (int, float)) and t > 0 and math.isfinite(t)):
+            _fail("torques_Nm", t, "every torque must be > 0 N m (the secant stiffness M/(rb^2 dtheta) needs a load)")
+    if len(set(section.get("torques_Nm", []))) != len(section.get("torques_Nm", [])):
+        _fail("torques_Nm", section["torques_Nm"], "torques must be distinct")
+    mesh = section.get("mesh", {})
+    hc, hf = mesh.get("h_contact_mm"), mesh.get("h_coarse_mm")
+    if hc is not None and hf is not None and hc > hf:
+        _fail("mesh.h_contact_mm", hc, f"must be <= mesh.h_coarse_mm = {hf}")
+    n, c = section.get("positions_per_period"), section.get("position_chunks")
+    if n is not None and c is not None and c > n:
+        _fail("position_chunks", c, f"must be <= positions_per_period = {n}")
+
+
+def check_against_geometry(section: dict[str, Any], pair) -> None:
+    """Checks that need the gear pair (before meshing): mesh size, sector coverage."""
+    check_config(section)
+    g = pair.a
+    tooth = g.thickness_at(g.pitch_radius_m) * 1e3
+    hc = section["mesh"]["h_contact_mm"]
+    if hc >= tooth / 4:
+        _fail("mesh.h_contact_mm", hc, f"must be < a quarter of the tooth thickness ({tooth / 4:.3f} mm)")
+    hf = section["mesh"]["h_coarse_mm"]
+    if hf >= tooth:
+        _fail("mesh.h_coarse_mm", hf, f"must be < the tooth thickness at the pitch circle ({tooth:.3f} mm)")
+    n = int(pair.params["sector_teeth"])
+    need = math.ceil(pair.transverse_contact_ratio) + 2
+    if n < need:
+        raise ConfigError(
+            f"config key geometry.sector_teeth = {n} is not allowed: the FE sector must hold every pair "
+            f"that can touch over a mesh cycle (contact ratio {pair.transverse_contact_ratio:.3f}) plus a "
+            f"neighbour on each side: >= {need}"
+        )

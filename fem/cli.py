@@ -1,0 +1,195 @@
+"""Command line of the fem stage: ``python -m fem <subcommand> --params JSON ...``."""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from pipeline.cli import add_params_argument, parse_params
+
+
+def _pair(path: str, v_max_um: float | None = None):
+    from geometry.gear import pair_from_params
+
+    params = copy.deepcopy(json.loads(Path(path).read_text())["params"])
+    if v_max_um is not None:
+        for g in ("gear_a", "gear_b"):
+            params[g]["relief"]["v_max_um"] = float(v_max_um)
+    return pair_from_params(params)
+
+
+def _settings(fem: dict):
+    from fem.gears import FemSettings
+
+    return FemSettings.from_config(fem)
+
+
+def torque_label(t: float) -> str:
+    """File label of a torque: 150 -> '150', 12.5 -> '12.5'."""
+    return f"{t:g}"
+
+
+def _npz_save(path: str, data: dict) -> None:
+    from pipeline.atomic import atomic_path
+
+    with atomic_path(path) as tmp:
+        with open(tmp, "wb") as fh:
+            np.savez(fh, **data)
+
+
+def _load_npz(path: str) -> dict:
+    z = np.load(path, allow_pickle=False)
+    return {k: z[k] for k in z.files}
+
+
+def cmd_condense(a) -> None:
+    from fem.checks import check_against_geometry
+    from fem.gears import build_model
+    from fem.store import save_model
+
+    fem = parse_params(a.params, "fem")
+    pair = _pair(a.pair)
+    check_against_geometry(fem, pair)
+    model = build_model(pair, _settings(fem))
+    save_model(model, a.out)
+    print(json.dumps(model.timings, default=str))
+
+
+def cmd_sweep(a) -> None:
+    from fem.store import load_model
+    from fem.sweep import chunk_phases, run_positions
+
+    fem = parse_params(a.params, "fem")
+    pair = _pair(a.pair)
+    model = load_model(a.model, pair, _settings(fem))
+    xis = chunk_phases(fem["positions_per_period"], a.chunks, a.chunk)
+    t0 = time.perf_counter()
+    res = run_positions(model, a.torque, xis, fem["contact"]["tangent_rel_step"])
+    res["wall_s"] = np.array(time.perf_counter() - t0)
+    _npz_save(a.out, res)
+
+
+def cmd_gather(a) -> None:
+    from fem.sweep import ltca_table, merge
+    from pipeline.atomic import write_text
+
+    pair = _pair(a.pair)
+    res = merge([_load_npz(p) for p in a.chunks])
+    write_text(a.out_csv, ltca_table(res, pair.b.base_radius_m))
+    _npz_save(a.out_npz, res)
+
+
+def cmd_gauges(a) -> None:
+    from fem.sweep import gauge_signal, gauge_table
+    from pipeline.atomic import write_text
+
+    fem = parse_params(a.params, "fem")
+    pair = _pair(a.pair)
+    res = _load_npz(a.ltca)
+    ang, sig = gauge_signal(res, pair.a.teeth, fem["gauges"]["count"])
+    write_text(a.out, gauge_table(ang, sig))
+
+
+def cmd_force_approach(a) -> None:
+    from fem.store import load_model
+    from fem.sweep import force_approach, phases
+    from pipeline.atomic import write_text
+
+    fem = parse_params(a.params, "fem")
+    pair = _pair(a.pair)
+    model = load_model(a.model, pair, _settings(fem))
+    fa = fem["force_approach"]
+    loads = np.linspace(0, fa["max_factor"] * fem["nominal_torque_Nm"], fa["n_loads"])
+    write_text(a.out, force_approach(model, phases(fem["positions_per_period"]), loads))
+
+
+def cmd_summary(a) -> None:
+    from fem.summary import make_summary
+    from pipeline.atomic import write_json
+
+    fem = parse_params(a.params, "fem")
+    pair = _pair(a.pair)
+    write_json(a.out, make_summary(fem, pair, a.ltca, a.gauges, a.model, a.calibration))
+
+
+def cmd_calibrate(a) -> None:
+    from fem.calibration import calibrate
+
+    fem = parse_params(a.params, "fem")
+    calibrate(fem, a.pair, a.model, a.out_csv, a.out_json, a.out_png, _pair, _settings)
+
+
+def cmd_figures(a) -> None:
+    from fem.figures import all_figures
+
+    fem = parse_params(a.params, "fem")
+    pair = _pair(a.pair)
+    all_figures(fem, pair, a.model, a.ltca, a.gauges, a.out_dir)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="python -m fem", description=__doc__)
+    sub = p.add_subparsers(dest="cmd", required=True)
+
+    def add(name, func, help_):
+        s = sub.add_parser(name, help=help_, description=help_)
+        add_params_argument(s, "fem")
+        s.add_argument("--pair", required=True, help="results/geometry/pair.json")
+        s.set_defaults(func=func)
+        return s
+
+    s = add("condense", cmd_condense, "mesh both sectors, factorise once, condense on the contact grids")
+    s.add_argument("--out", required=True, help="compliance .npz")
+    s = add("sweep", cmd_sweep, "LTCA over the roll positions of one chunk at one torque")
+    s.add_argument("--model", required=True, help="compliance .npz from 'condense'")
+    s.add_argument("--torque", type=float, required=True, help="torque on gear b, N m")
+    s.add_argument("--chunk", type=int, default=0, help="chunk index, 0-based")
+    s.add_argument("--chunks", type=int, default=1, help="number of position chunks")
+    s.add_argument("--out", required=True, help="chunk result .npz")
+    s = add("gather", cmd_gather, "merge position chunks of one torque; write ltca_{torque}Nm.csv")
+    s.add_argument("--chunks", nargs="+", required=True, help="chunk .npz files")
+    s.add_argument("--out-csv", required=True)
+    s.add_argument("--out-npz", required=True)
+    s = add("gauges", cmd_gauges, "gauge signals over a full turn by superposition")
+    s.add_argument("--ltca", required=True, help="ltca_{torque}Nm.npz")
+    s.add_argument("--out", required=True, help="gauges_{torque}Nm.csv")
+    s = add("force-approach", cmd_force_approach, "force-approach law F(xi, delta), loads 0..max")
+    s.add_argument("--model", required=True)
+    s.add_argument("--out", required=True, help="force_approach.csv")
+    s = add("summary", cmd_summary, "summary.json: stiffness statistics, LSTE, gauge pp vs measured")
+    s.add_argument("--ltca", nargs="+", required=True, help="ltca_{torque}Nm.npz, one per torque")
+    s.add_argument("--gauges", nargs="+", required=True, help="gauges_{torque}Nm.csv, same order")
+    s.add_argument("--model", required=True)
+    s.add_argument("--calibration", default=None, help="calibration.json (optional)")
+    s.add_argument("--out", required=True)
+    s = add("calibrate", cmd_calibrate, "sweep the tip relief v_max; interpolate the target stiffness")
+    s.add_argument("--model", required=True)
+    s.add_argument("--out-csv", required=True)
+    s.add_argument("--out-json", required=True)
+    s.add_argument("--out-png", required=True)
+    s = add("figures", cmd_figures, "figures: meshes, pressures, stiffness/TE, load sharing, gauges")
+    s.add_argument("--model", required=True)
+    s.add_argument("--ltca", nargs="+", required=True)
+    s.add_argument("--gauges", nargs="+", required=True)
+    s.add_argument("--out-dir", required=True)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        args.func(args)
+    except Exception as exc:  # a clear one-line message for config errors
+        from pipeline.config import ConfigError
+
+        if isinstance(exc, ConfigError):
+            print(f"error: {exc}", file=sys.stderr)
+            return 2
+        raise
+    return 0

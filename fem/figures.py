@@ -1,0 +1,119 @@
+"""Figures of the fem stage (PNG, written atomically)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from pipeline.atomic import savefig  # noqa: E402
+
+
+def _load(p):
+    z = np.load(p, allow_pickle=False)
+    return {k: z[k] for k in z.files}
+
+
+def all_figures(fem, pair, model_path, ltca, gauges, out_dir):
+    out = Path(out_dir)
+    dpi = fem["figures"]["dpi"]
+    z = _load(model_path)
+    res = [_load(p) for p in ltca]
+    rb = pair.b.base_radius_m
+    # meshes
+    fig, axes = plt.subplots(1, 2, figsize=(11, 5))
+    for ax, g in zip(axes, ("a", "b"), strict=True):
+        if f"{g}_p" in z:
+            p, t = z[f"{g}_p"] * 1e3, z[f"{g}_t"]
+            ax.triplot(p[0], p[1], t.T, lw=0.2, color="k")
+            if f"{g}_gauge_facets" in z:
+                ax.set_title(f"gear {g}: {t.shape[1]} P2 triangles (gauge in red)")
+            else:
+                ax.set_title(f"gear {g}: {t.shape[1]} P2 triangles")
+        ax.set_aspect("equal")
+        ax.set_xlabel("x (mm)")
+        ax.set_ylabel("y (mm)")
+    fig.tight_layout()
+    savefig(fig, out / "fem_meshes.png", dpi=dpi)
+    plt.close(fig)
+    # pressure at a few phases (nominal torque or first)
+    nominal = float(fem["nominal_torque_Nm"])
+    r0 = next((r for r in res if float(r["torque_Nm"]) == nominal), res[0])
+    fig, ax = plt.subplots(figsize=(7, 4))
+    off = np.concatenate([[0], np.cumsum(r0["p_count"])])
+    for ph in fem["figures"]["pressure_phases"]:
+        i = int(np.argmin(np.abs(r0["xi"] - ph)))
+        s = r0["p_s"][off[i]:off[i + 1]] * 1e3
+        p = r0["p_val"][off[i]:off[i + 1]] / 1e6
+        pid = r0["p_pair"][off[i]:off[i + 1]]
+        for j in np.unique(pid):
+            sel = pid == j
+            order = np.argsort(s[sel])
+            ax.plot(s[sel][order], p[sel][order], ".-", ms=3,
+                    label=f"xi = {r0['xi'][i]:.3f}, pair {j}")
+    ax.set_xlabel("roll distance on gear a's flank, rb*u (mm)")
+    ax.set_ylabel("contact pressure (MPa)")
+    ax.set_title(f"Contact pressure at {float(r0['torque_Nm']):g} N m")
+    ax.legend(fontsize=7)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    savefig(fig, out / "fem_pressure.png", dpi=dpi)
+    plt.close(fig)
+    # stiffness and TE
+    fig, axes = plt.subplots(2, 1, figsize=(7, 7), sharex=True)
+    for r in res:
+        M = float(r["torque_Nm"])
+        k = M / (rb**2 * r["q"]) / 1e6
+        line = axes[0].plot(r["xi"], k, label=f"k_sec {M:g} N m")[0]
+        axes[0].plot(r["xi"], r["ktan"] / 1e6, ":", color=line.get_color(), label=f"k_tan {M:g} N m")
+        axes[1].plot(r["xi"], rb * r["q"] * 1e6, color=line.get_color(), label=f"lste {M:g} N m")
+    axes[1].plot(res[0]["xi"], res[0]["e0"] * 1e6, "k--", label="e0 (unloaded)")
+    axes[0].axhline(fem["calibration"]["target_k_midrange_MN_per_m"], color="gray", lw=0.8)
+    axes[0].set_ylabel("mesh stiffness (MN/m)")
+    axes[1].set_ylabel("transmission error (um)")
+    axes[1].set_xlabel("mesh phase xi")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, ncol=2)
+    fig.tight_layout()
+    savefig(fig, out / "fem_stiffness_te.png", dpi=dpi)
+    plt.close(fig)
+    # load share
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for r in res:
+        M = float(r["torque_Nm"])
+        for ji, j in enumerate(r["pairs"]):
+            sh = r["share"][:, ji]
+            if np.max(sh) > 1e-3:
+                ax.plot(r["xi"], sh, label=f"pair {j}, {M:g} N m")
+    ax.set_xlabel("mesh phase xi")
+    ax.set_ylabel("load share")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, ncol=2)
+    fig.tight_layout()
+    savefig(fig, out / "fem_load_share.png", dpi=dpi)
+    plt.close(fig)
+    # gauges over a full turn at the nominal torque
+    gi = next((i for i, r in enumerate(res) if float(r["torque_Nm"]) == nominal), 0)
+    g = np.genfromtxt(gauges[gi], delimiter=",", names=True)
+    cols = [c for c in g.dtype.names if c.startswith("gauge_")]
+    fig, ax = plt.subplots(figsize=(8, 4))
+    for c in cols:
+        ax.plot(g["gear_angle_deg"], g[c], lw=1, label=c)
+    pp = float(np.max(g[cols[0]]) - np.min(g[cols[0]]))
+    meas = fem["gauges"]["measured_pp_microstrain"]
+    lo = float(np.min(g[cols[0]]))
+    ax.axhspan(lo, lo + meas, color="orange", alpha=0.15, label=f"measured pp {meas:g}")
+    ax.set_title(f"Gauge hoop strain at {float(res[gi]['torque_Nm']):g} N m: FE pp {pp:.0f} vs "
+                 f"measured {meas:g} microstrain")
+    ax.set_xlabel("gear a angle over one turn (deg)")
+    ax.set_ylabel("hoop strain (microstrain)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    savefig(fig, out / "fem_gauges.png", dpi=dpi)
+    plt.close(fig)

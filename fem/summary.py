@@ -1,0 +1,51 @@
+"""summary.json of the fem stage."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from fem.sweep import stiffness_stats
+
+
+def make_summary(fem: dict, pair, ltca: list[str], gauges: list[str], model_path: str,
+                 calibration: str | None = None) -> dict:
+    rb = pair.b.base_radius_m
+    out = {"torques": {}}
+    for lp, gp in zip(ltca, gauges, strict=True):
+        z = np.load(lp)
+        res = {k: z[k] for k in z.files}
+        label = f"{float(res['torque_Nm']):g}"
+        st = stiffness_stats(res, rb)
+        g = np.genfromtxt(gp, delimiter=",", names=True)
+        cols = [c for c in g.dtype.names if c.startswith("gauge_")]
+        pp = [float(np.max(g[c]) - np.min(g[c])) for c in cols]
+        st["gauge_pp_microstrain"] = float(np.mean(pp))
+        st["gauge_pp_each_microstrain"] = pp
+        st["gauge_max_microstrain"] = float(np.max(g[cols[0]]))
+        st["gauge_min_microstrain"] = float(np.min(g[cols[0]]))
+        st["max_contact_pressure_MPa"] = float(np.max(res["pmax"]) / 1e6)
+        st["sweep_wall_s"] = float(res["wall_s"]) if "wall_s" in res else None
+        out["torques"][label] = st
+    gm = fem["gauges"]
+    nominal = f"{float(fem['nominal_torque_Nm']):g}"
+    meas = {"torque_Nm": fem["nominal_torque_Nm"],
+            "gauge_pp_microstrain": gm["measured_pp_microstrain"],
+            "published_fe_gauge_pp_microstrain": gm["published_fe_pp_microstrain"],
+            "k_midrange_MN_per_m_published": fem["calibration"]["target_k_midrange_MN_per_m"]}
+    if nominal in out["torques"]:
+        t = out["torques"][nominal]
+        meas["gauge_pp_relative_difference"] = t["gauge_pp_microstrain"] / gm["measured_pp_microstrain"] - 1
+        meas["k_midrange_relative_difference"] = (
+            t["k_midrange_MN_per_m"] / fem["calibration"]["target_k_midrange_MN_per_m"] - 1)
+    out["measured"] = meas
+    z = np.load(model_path, allow_pickle=False)
+    meta = json.loads(str(z["meta"]))
+    out["model"] = {"timings": meta["timings"], "quality": meta.get("quality", {}),
+                    "v_max_um": pair.a.relief.v_max_m * 1e6,
+                    "friction_coef": fem["contact"]["friction_coef"], "analysis": fem["analysis"]}
+    if calibration:
+        out["calibration"] = json.loads(Path(calibration).read_text())
+    return out

@@ -1,0 +1,69 @@
+"""Command line of the geometry stage: ``python -m geometry {build,figure} --help``."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from pipeline import cli
+from pipeline.config import ConfigError
+
+
+def _build(args: argparse.Namespace) -> int:
+    from geometry.gear import build_pair, strip_figure
+    from geometry.outputs import write_all
+
+    params = strip_figure(cli.parse_params(args.params, "geometry"))
+    summary = write_all(build_pair(params), args.out_dir)
+    print(
+        f"geometry: base radius {summary['base_radius_mm']:.4f} mm, contact ratio "
+        f"{summary['transverse_contact_ratio']:.4f}, e0 peak-to-peak "
+        f"{summary['unloaded_te']['peak_to_peak_um']:.3f} um -> {args.out_dir}",
+        file=sys.stderr,
+    )
+    return 0
+
+
+def _figure(args: argparse.Namespace) -> int:
+    from geometry.figure import tooth_pair_figure
+    from geometry.gear import pair_from_json
+    from pipeline.atomic import savefig
+
+    fig_params = cli.parse_params(args.params, "geometry")["figure"]
+    fig = tooth_pair_figure(pair_from_json(args.pair), fig_params)
+    for out in args.out:
+        savefig(fig, out, dpi=fig_params["dpi"])
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m geometry", description=__doc__)
+    sub = parser.add_subparsers(dest="command", required=True)
+    p = sub.add_parser("build", help="write pair.json, profiles, unloaded TE and polygons")
+    cli.add_params_argument(p, "geometry")
+    p.add_argument("--out-dir", type=Path, default=Path("results/geometry"), help="output folder")
+    p.set_defaults(func=_build)
+    f = sub.add_parser(
+        "figure",
+        help="tooth pair with the relief magnified; --params takes the geometry section "
+        "(only its 'figure' subsection is used)",
+    )
+    cli.add_params_argument(f, "geometry")
+    f.add_argument(
+        "--pair", type=Path, default=Path("results/geometry/pair.json"), help="pair.json"
+    )
+    f.add_argument(
+        "--out", type=Path, nargs="+", required=True, help="figure file(s): .png/.svg/.pdf"
+    )
+    f.set_defaults(func=_figure)
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except ConfigError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""Shared plumbing of the gear test-rig workflow: config validation, atomic output, CLI."""

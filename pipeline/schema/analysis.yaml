@@ -1,0 +1,253 @@
+type: object
+description: "analysis stage settings (report/): K_V, FRF and stabilization, Poincare maps, waterfall, sensitivity, gauges, ISO 6336 overlay"
+additionalProperties: false
+default: {}
+properties:
+  kv_window_periods:
+    type: integer
+    description: "mesh periods per window when K_V is evaluated on a steady-state run (-)"
+    default: 20
+    minimum: 1
+    maximum: 10000
+  steady_skip_fraction:
+    type: number
+    description: "fraction of a steady-state record discarded as transient before K_V (-)"
+    default: 0.0
+    minimum: 0.0
+    maximum: 0.9
+  contact_loss_merge_Hz:
+    type: number
+    description: "contact-loss intervals closer than this in mesh frequency are drawn as one band (Hz)"
+    default: 20.0
+    minimum: 0.0
+  iso6336:
+    type: object
+    description: "inputs of the ISO 6336-1 Method B K_V overlay (report/iso6336.py); skipped if that module is absent"
+    additionalProperties: false
+    default: {}
+    properties:
+      accuracy_grade:
+        type: integer
+        description: "ISO 1328-1 accuracy grade of the test gears (-)"
+        default: 5
+        minimum: 1
+        maximum: 12
+      running_in_um:
+        type: number
+        description: "running-in allowance y_p = y_f subtracted from the pitch and profile deviations (um); 0 = not run in"
+        default: 0.0
+        minimum: 0.0
+  frf:
+    type: object
+    description: "FRF of the dynamic TE against the TE excitation (H1, Welch) and LSCF pole identification"
+    additionalProperties: false
+    default: {}
+    properties:
+      resolution_Hz:
+        type: number
+        description: "frequency resolution of the Welch segments (Hz); nperseg = fs / resolution"
+        default: 10.0
+        exclusiveMinimum: 0.0
+      f_min_Hz:
+        type: number
+        description: "lower end of the identification band (Hz); below the survey start the excitation has no energy"
+        default: 1400.0
+        minimum: 0.0
+      f_max_Hz:
+        type: number
+        description: "upper end of the identification band and of the FRF figure (Hz)"
+        default: 9800.0
+        exclusiveMinimum: 0.0
+      max_model_order:
+        type: integer
+        description: "highest LSCF polynomial order / 2 (poles are identified for orders 2, 4, ..., 2 x this)"
+        default: 30
+        minimum: 2
+        maximum: 200
+      stability_frequency_tol:
+        type: number
+        description: "relative frequency change to the previous order below which a pole is frequency-stable (-)"
+        default: 0.01
+        exclusiveMinimum: 0.0
+        maximum: 0.5
+      stability_damping_tol:
+        type: number
+        description: "relative damping change to the previous order below which a pole is stable (-)"
+        default: 0.05
+        exclusiveMinimum: 0.0
+        maximum: 1.0
+      min_stable_fraction:
+        type: number
+        description: "a stable-pole cluster is reported as a mode when stable in at least this fraction of the orders (-)"
+        default: 0.3
+        minimum: 0.0
+        maximum: 1.0
+  poincare:
+    type: object
+    description: "Poincare maps of steady-state runs: (TE, TE rate) once per mesh period after the transient"
+    additionalProperties: false
+    default: {}
+    properties:
+      mesh_model:
+        type: string
+        description: "mesh model of the Poincare steady-state runs"
+        enum: [linear, nonlinear]
+        default: linear
+      samples_per_period:
+        type: integer
+        description: "output samples per mesh period of the Poincare runs (the sample rate is this x the mesh frequency, so the once-per-period samples fall on the grid) (-)"
+        default: 32
+        minimum: 4
+        maximum: 1000
+      include_peak:
+        type: boolean
+        description: "also map the mesh frequency of the strongest peak of kv_linear.csv (found automatically)"
+        default: true
+      mesh_frequencies_Hz:
+        type: array
+        description: "further mesh frequencies to map (Hz)"
+        items: {type: number, exclusiveMinimum: 0.0}
+        default: [6533.0]
+      mesh_damping_ratios:
+        type: array
+        description: "test-mesh damping ratios of the maps (-)"
+        items: {type: number, minimum: 0.0, maximum: 1.0}
+        minItems: 1
+        default: [0.01, 0.05]
+      initial_dte_um:
+        type: array
+        description: "initial displacements of the maps: dynamic TE offset at t = 0 from the static solution (um)"
+        items: {type: number}
+        minItems: 1
+        default: [0.0, 20.0]
+      peak_search_min_Hz:
+        type: number
+        description: "the automatic peak is searched above this mesh frequency (Hz)"
+        default: 0.0
+        minimum: 0.0
+      peak_search_max_Hz:
+        type: number
+        description: "the automatic peak is searched below this mesh frequency (Hz)"
+        default: 1.0e+9
+        exclusiveMinimum: 0.0
+      skip_fraction:
+        type: number
+        description: "fraction of each steady record discarded before sampling (on top of the integrator's own transient skip) (-)"
+        default: 0.0
+        minimum: 0.0
+        maximum: 0.9
+      distinct_tol:
+        type: number
+        description: "points closer than this fraction of the cloud's spread count as one (-)"
+        default: 0.001
+        exclusiveMinimum: 0.0
+  waterfall:
+    type: object
+    description: "waterfall (STFT) of the test gears' angular acceleration over the survey"
+    additionalProperties: false
+    default: {}
+    properties:
+      window_s:
+        type: number
+        description: "STFT window length (s); 50 % overlap"
+        default: 0.01
+        exclusiveMinimum: 0.0
+      max_frequency_Hz:
+        type: number
+        description: "upper frequency of the waterfall (Hz)"
+        default: 22000.0
+        exclusiveMinimum: 0.0
+      orders:
+        type: array
+        description: "mesh orders drawn on the waterfall (-)"
+        items: {type: integer, minimum: 1}
+        default: [1, 2]
+  sensitivity:
+    type: object
+    description: "survey sensitivity studies; each value is its own Snakemake job (python -m dynamics survey with one dynamics key overridden)"
+    additionalProperties: false
+    default: {}
+    properties:
+      enabled:
+        type: boolean
+        description: "run the sensitivity studies in the default workflow"
+        default: true
+      mesh_model:
+        type: string
+        description: "mesh model of the sensitivity surveys"
+        enum: [linear, nonlinear]
+        default: linear
+      ramp_duration_s:
+        type: number
+        description: "survey ramp duration of the sensitivity runs (s); shorter than the 15 s of the main survey to keep the workflow within budget (the paper: ramps > 10 s change results negligibly, so 5 s slightly smears the peaks; set 15 for the paper's protocol)"
+        default: 5.0
+        exclusiveMinimum: 0.0
+      mesh_damping_ratio:
+        type: array
+        description: "test-mesh damping ratios (-)"
+        items: {type: number, minimum: 0.0, maximum: 1.0}
+        default: [0.005, 0.01, 0.015, 0.03, 0.05]
+      te_amplitude_scale:
+        type: array
+        description: "scale of the TE excitation amplitude, shape kept (-)"
+        items: {type: number, exclusiveMinimum: 0.0}
+        default: [1.0, 1.5, 2.0, 2.5, 3.0]
+      torque_Nm:
+        type: array
+        description: "preload (loop) torques (N m)"
+        items: {type: number, exclusiveMinimum: 0.0}
+        default: [50.0, 100.0, 150.0]
+  gauges:
+    type: object
+    description: "predicted versus measured root strain-gauge signals"
+    additionalProperties: false
+    default: {}
+    properties:
+      torque_Nm:
+        type: number
+        description: "torque of the FE gauge table compared (N m)"
+        default: 150.0
+        exclusiveMinimum: 0.0
+      gauge_column:
+        type: [string, "null"]
+        description: "FE gauge column to compare (null: the first gauge_* column)"
+        default: null
+      steady_skip_fraction:
+        type: number
+        description: "fraction of the steady record discarded before the dynamic gauge signal is built (-)"
+        default: 0.0
+        minimum: 0.0
+        maximum: 0.9
+      published_pp_microstrain:
+        type: number
+        description: "measured gauge peak-to-peak at 150 N m, 140 Hz, used when no user file is given (microstrain)"
+        default: 1017.0
+        exclusiveMinimum: 0.0
+      published_kv:
+        type: number
+        description: "measured K_V at 6533 Hz, used when no user file is given (-)"
+        default: 1.36
+        exclusiveMinimum: 0.0
+      measured_speed_csv:
+        type: [string, "null"]
+        description: "user gauge record at speed: CSV with time_s and one column per gauge (microstrain), 100 kHz; null = use the published values"
+        default: null
+      measured_reference_csv:
+        type: [string, "null"]
+        description: "user gauge record at the quasi-static reference (140 Hz mesh frequency), same format"
+        default: null
+      measured_mesh_frequency_Hz:
+        type: number
+        description: "mesh frequency of the at-speed user record (Hz)"
+        default: 6533.3
+        exclusiveMinimum: 0.0
+      reference_mesh_frequency_Hz:
+        type: number
+        description: "mesh frequency of the reference user record (Hz)"
+        default: 140.0
+        exclusiveMinimum: 0.0
+      measured_sample_rate_Hz:
+        type: number
+        description: "expected sample rate of user records (Hz); other rates are refused"
+        default: 100000.0
+        exclusiveMinimum: 0.0

@@ -1,0 +1,167 @@
+type: object
+description: "dynamics stage settings"
+additionalProperties: false
+default: {}
+properties:
+  # --- rig model and modal analysis (owned by the rig helper: dynamics/rig.py, modal.py, campbell.py)
+  rig_file:
+    type: string
+    description: "path of the lumped rig YAML (table-4 units: inertia kg m^2, base radius mm, torsional stiffness MN m/rad, mesh stiffness MN/m), relative to the repo root"
+    default: "data/rig_table4.yaml"
+  # --- time integration: surveys and steady runs (owned by dynamics/runs.py, integrator.py)
+  mesh_model:
+    type: string
+    description: "test-mesh law: linear (k_tangent(xi) and e(xi) = lste - F0/k_tangent at torque_Nm, the paper's) or nonlinear (FE force-approach law F(xi, approach) over loads) (-)"
+    enum: [linear, nonlinear]
+    default: linear
+  torque_Nm:
+    type: number
+    description: "torque locked into the loop by the servo, on the test gears (N m); test-mesh static force M / r_b"
+    exclusiveMinimum: 0
+    maximum: 500
+    default: 150
+  mesh_damping_ratio:
+    type: [number, "null"]
+    description: "test-mesh damping ratio, c = 2 zeta sqrt(k_mean m_eq), damper acting only in contact (-); null = the rig file's (0.05)"
+    minimum: 0
+    maximum: 1
+    default: null
+  te_amplitude_scale:
+    type: number
+    description: "factor on the fluctuation of the mesh excitation e(xi) about its mean, shape kept (-)"
+    minimum: 0
+    maximum: 20
+    default: 1.0
+  backlash_mm:
+    type: [number, "null"]
+    description: "total free play along the line of action (mm), half of it each side of the centred position; null = results/geometry/pair.json backlash_mm"
+    minimum: 0
+    maximum: 2
+    default: null
+  max_speed_rpm:
+    type: number
+    description: "highest shaft speed the rig allows (rpm); runs whose schedule exceeds it are refused"
+    exclusiveMinimum: 0
+    default: 18000
+  cases:
+    type: array
+    description: "survey cases, one Snakemake job each: the mesh model of each (-)"
+    items: {type: string, enum: [linear, nonlinear]}
+    minItems: 1
+    uniqueItems: true
+    default: [linear, nonlinear]
+  survey:
+    type: object
+    description: "speed-ramp vibration survey (mesh frequency linear in time)"
+    additionalProperties: false
+    default: {}
+    properties:
+      mesh_frequency_start_Hz:
+        type: number
+        description: "mesh frequency at the start of the ramp (Hz)"
+        exclusiveMinimum: 0
+        default: 1400
+      mesh_frequency_end_Hz:
+        type: number
+        description: "mesh frequency at the end of the ramp (Hz)"
+        exclusiveMinimum: 0
+        default: 9800
+      ramp_duration_s:
+        type: number
+        description: "duration of the ramp (s); the paper finds > 10 s changes little"
+        exclusiveMinimum: 0
+        maximum: 600
+        default: 15
+      rtol:
+        type: number
+        description: "relative tolerance of the adaptive integrator (-)"
+        exclusiveMinimum: 0
+        maximum: 0.01
+        default: 1.0e-6
+      sample_rate_Hz:
+        type: number
+        description: "output sample rate of the time histories (Hz), as the rig's acquisition"
+        minimum: 1000
+        maximum: 10000000
+        default: 100000
+      kv_window_mesh_periods:
+        type: integer
+        description: "K_V window length (mesh periods of the rigid schedule)"
+        minimum: 1
+        maximum: 10000
+        default: 10
+  steady:
+    type: object
+    description: "constant-speed (endurance) runs, one Snakemake job per mesh frequency"
+    additionalProperties: false
+    default: {}
+    properties:
+      mesh_frequencies_Hz:
+        type: array
+        description: "mesh frequencies of the steady runs (Hz)"
+        items: {type: number, exclusiveMinimum: 0}
+        minItems: 1
+        default: [6533]
+      rtol:
+        type: number
+        description: "relative tolerance of the adaptive integrator (-)"
+        exclusiveMinimum: 0
+        maximum: 0.01
+        default: 1.0e-3
+      transient_s:
+        type: number
+        description: "simulated time discarded before recording (s)"
+        minimum: 0
+        maximum: 100
+        default: 1.0
+      record_s:
+        type: number
+        description: "recorded time after the transient (s)"
+        exclusiveMinimum: 0
+        maximum: 100
+        default: 0.2
+      sample_rate_Hz:
+        type: number
+        description: "output sample rate of the recorded time history (Hz)"
+        minimum: 1000
+        maximum: 10000000
+        default: 100000
+  modal:
+    type: object
+    description: "undamped free-free modal analysis of the rig and its Campbell diagram"
+    additionalProperties: false
+    default: {}
+    properties:
+      k_mesh_cases_N_per_m:
+        type: array
+        description: "test-mesh stiffness cases (N/m) always analysed; the FE min/midrange/max per torque are added when use_fe_tables is true"
+        items: {type: number, exclusiveMinimum: 0}
+        minItems: 1
+        default: [30800000.0]
+      use_fe_tables:
+        type: boolean
+        description: "also analyse the min, midrange and max secant mesh stiffness of every results/fem/ltca_{torque}Nm.csv (-)"
+        default: true
+      fe_torques_Nm:
+        type: array
+        description: "torques (N m) whose FE tables results/fem/ltca_{torque}Nm.csv feed the modal cases when use_fe_tables is true"
+        items: {type: number, exclusiveMinimum: 0}
+        default: [150]
+      sensitivity_threshold:
+        type: number
+        description: "a mode is flagged mesh-sensitive when d ln f / d ln k_mesh (= half its test-mesh strain-energy fraction) exceeds this (-)"
+        minimum: 0
+        maximum: 0.5
+        default: 0.001
+      campbell_orders:
+        type: array
+        description: "mesh-frequency orders drawn on the Campbell diagram (multiples of the mesh frequency, -)"
+        items: {type: integer, minimum: 1, maximum: 10}
+        minItems: 1
+        default: [1, 2, 3]
+      teeth:
+        type: integer
+        description: "teeth of gear 11 used to convert mesh frequency to its shaft speed when results/geometry/pair.json is not available (-)"
+        minimum: 5
+        maximum: 500
+        default: 56

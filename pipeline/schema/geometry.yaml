@@ -1,0 +1,177 @@
+type: object
+description: "geometry stage: the spur-gear test pair (involute, rack-generated fillet, tip relief)"
+additionalProperties: false
+default: {}
+properties:
+  module_mm:
+    type: number
+    description: "normal module of both gears, mm (2.54 mm = 10 diametral pitch)"
+    exclusiveMinimum: 0
+    maximum: 50
+    default: 2.54
+  pressure_angle_deg:
+    type: number
+    description: "pressure angle of the generating rack, deg"
+    minimum: 12
+    maximum: 35
+    default: 25.0
+  face_width_mm:
+    type: number
+    description: "face width (FE thickness), mm"
+    exclusiveMinimum: 0
+    maximum: 500
+    default: 3.0
+  center_distance_mm:
+    type: ["number", "null"]
+    description: "working centre distance, mm; null = zero-backlash centre distance of the nominal profile shifts (the standard m (z1 + z2)/2 when x1 + x2 = 0)"
+    exclusiveMinimum: 0
+    default: null
+  backlash_mm:
+    type: number
+    description: "normal backlash along the line of action at the working centre distance, mm; made by thinning both teeth equally (cutter infeed)"
+    minimum: 0
+    maximum: 1.0
+    default: 0.075
+  sector_teeth:
+    type: integer
+    description: "number of teeth in each FE sector (teeth -(n-1)//2 .. n//2, tooth 0 on +y)"
+    minimum: 3
+    maximum: 15
+    default: 5
+  bore_radius_mm:
+    type: number
+    description: "radius of the sector's bore (where the FE fixes gear a / ties gear b to the hub), mm"
+    exclusiveMinimum: 0
+    default: 45.0
+  min_top_land_coef:
+    type: number
+    description: "smallest allowed top land of the relieved tooth, in modules (pointed-tip check)"
+    minimum: 0
+    maximum: 1
+    default: 0.1
+  profile_points:
+    type: object
+    description: "number of sample points per segment of one tooth outline"
+    additionalProperties: false
+    default: {}
+    properties:
+      flank:
+        type: integer
+        description: "points per involute flank (form circle to tip), -"
+        minimum: 10
+        maximum: 5000
+        default: 80
+      fillet:
+        type: integer
+        description: "points per trochoidal fillet, -"
+        minimum: 5
+        maximum: 5000
+        default: 40
+      root:
+        type: integer
+        description: "points per half root arc, -"
+        minimum: 2
+        maximum: 1000
+        default: 5
+      tip:
+        type: integer
+        description: "points on the top land, -"
+        minimum: 2
+        maximum: 1000
+        default: 9
+  te_phases:
+    type: integer
+    description: "mesh-phase samples of the unloaded transmission error over one mesh period, -"
+    minimum: 8
+    maximum: 100000
+    default: 360
+  gear_a: &gear
+    type: object
+    description: "one gear of the pair (gear a = rig element 11, driving; gear b = element 12)"
+    additionalProperties: false
+    default: {}
+    properties:
+      teeth:
+        type: integer
+        description: "number of teeth, -"
+        minimum: 8
+        maximum: 400
+        default: 56
+      profile_shift_coef:
+        type: number
+        description: "profile shift coefficient x (shift / module), -"
+        minimum: -1.5
+        maximum: 1.5
+        default: 0.0
+      addendum_coef:
+        type: number
+        description: "addendum in modules, -"
+        exclusiveMinimum: 0
+        maximum: 2
+        default: 1.0
+      dedendum_coef:
+        type: number
+        description: "dedendum in modules (= addendum of the rack cutter), -"
+        exclusiveMinimum: 0
+        maximum: 2
+        default: 1.25
+      cutter_tip_radius_coef:
+        type: number
+        description: "tip radius of the rack cutter in modules (generates the trochoidal fillet), -"
+        exclusiveMinimum: 0
+        maximum: 0.6
+        default: 0.3
+      relief:
+        type: object
+        description: "tip relief along the profile normal as a function of the roll angle"
+        additionalProperties: false
+        default: {}
+        properties:
+          shape:
+            type: string
+            description: "relief law in the roll angle from its start to the tip"
+            enum: ["parabolic", "linear", "none"]
+            default: "parabolic"
+          v_max_um:
+            type: number
+            description: "relief at the tip circle, um (provisional; the FE calibration sets it)"
+            minimum: 0
+            maximum: 500
+            default: 20.0
+          start_roll_angle_deg:
+            type: ["number", "null"]
+            description: "roll angle where the relief starts, deg; null = the operating pitch point (tan of the working pressure angle)"
+            minimum: 0
+            maximum: 90
+            default: null
+  gear_b: *gear
+  figure:
+    type: object
+    description: "figure-only settings (changing them reruns only the geometry figure)"
+    additionalProperties: false
+    default: {}
+    properties:
+      relief_magnification:
+        type: number
+        description: "factor applied to the relief in the tooth-pair figure, -"
+        minimum: 1
+        maximum: 100000
+        default: 50.0
+      teeth_shown:
+        type: integer
+        description: "teeth of each gear drawn around the mesh, -"
+        minimum: 1
+        maximum: 9
+        default: 3
+      mesh_phase:
+        type: number
+        description: "mesh phase xi at which the pair is drawn, -"
+        minimum: 0
+        exclusiveMaximum: 1
+        default: 0.0
+      dpi:
+        type: integer
+        description: "resolution of the PNG, dots per inch"
+        minimum: 50
+        maximum: 600
+        default: 150

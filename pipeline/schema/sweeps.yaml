@@ -1,0 +1,5 @@
+type: object
+description: "sweeps stage settings"
+additionalProperties: false
+default: {}
+properties: {}

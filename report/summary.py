@@ -1,0 +1,173 @@
+"""results/summary.md: predicted values beside the published / measured ones."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from report.io import read_json, read_kv, read_modal, read_table
+
+#: Single-DOF resonance of the test pair quoted by the paper (ISO 6336 mesh stiffness, rig
+#: inertias), SPEC section 2; not in published_results.yaml.
+PAPER_SDOF_RESONANCE_HZ = 1307.0
+
+
+def _rel(pred, ref) -> str:
+    if pred is None or ref is None or not np.isfinite(pred) or ref == 0:
+        return "n/a"
+    return f"{100.0 * (pred - ref) / ref:+.1f} %"
+
+
+def _num(x, fmt: str = ".4g") -> str:
+    if x is None or (isinstance(x, float) and not np.isfinite(x)):
+        return "n/a"
+    return format(x, fmt)
+
+
+def build_summary(
+    published: str | Path,
+    modal: str | Path | None = None,
+    fem_summary: str | Path | None = None,
+    gauges: str | Path | None = None,
+    steady_kv: str | Path | None = None,
+    frf_modes: dict[str, str] | None = None,
+    kv: dict[str, str] | None = None,
+    iso: str | Path | None = None,
+) -> str:
+    """Markdown text of the summary table; sections whose input is missing say so."""
+    pub = yaml.safe_load(Path(published).read_text())
+    lines = ["# Predicted versus published / measured values", ""]
+    lines += [
+        "Relative difference = (predicted - reference) / reference. References from "
+        f"`{published}` (Abruzzo et al., Mech. Mach. Theory 159 (2021) 104247).",
+        "",
+        "| quantity | predicted | reference | source of reference | rel. difference |",
+        "|---|---|---|---|---|",
+    ]
+    fem = read_json(fem_summary).get("torques", {}) if fem_summary else {}
+    t150 = fem.get("150", fem.get(str(pub["mesh_stiffness_computed"]["torque_Nm"]), {}))
+    k_ref = pub["mesh_stiffness_computed"]["midrange_MN_per_m"]
+    k_pred = t150.get("k_midrange_MN_per_m")
+    lines.append(
+        f"| midrange mesh stiffness at 150 N m, MN/m | {_num(k_pred)} | {k_ref} | "
+        f"computed (paper FE) | {_rel(k_pred, k_ref)} |"
+    )
+    gp = pub["strain_gauges"]["peak_to_peak_over_one_gear_turn"][0]
+    g = read_json(gauges) if gauges else {}
+    pp_pred = g.get("static", {}).get("fe_pp_microstrain", t150.get("gauge_pp_microstrain"))
+    pp_meas = g.get("static", {}).get("measured_pp_microstrain", gp["measured_microstrain"])
+    src = g.get("static", {}).get("measured_source", "measured (rig)")
+    lines.append(
+        f"| gauge peak-to-peak at 150 N m, 140 Hz, microstrain | {_num(pp_pred)} | "
+        f"{_num(pp_meas)} | {src} | {_rel(pp_pred, pp_meas)} |"
+    )
+    lines.append(
+        f"| gauge peak-to-peak at 150 N m (paper's FE), microstrain | {_num(pp_pred)} | "
+        f"{gp['computed_fe_microstrain']} | computed (paper FE) | "
+        f"{_rel(pp_pred, gp['computed_fe_microstrain'])} |"
+    )
+    kv_ref = pub["dynamic_overload_factor_measured"][0]
+    d = g.get("dynamic", {})
+    kv_meas = d.get("kv_measured", kv_ref["K_V"])
+    src = d.get("measured_source", "measured (rig)")
+    lines.append(
+        f"| K_V at {kv_ref['mesh_frequency_Hz']} Hz from the gauge signal | "
+        f"{_num(d.get('kv_gauge_predicted'), '.3f')} | {_num(kv_meas, '.3f')} | {src} | "
+        f"{_rel(d.get('kv_gauge_predicted'), kv_meas)} |"
+    )
+    lines.append(
+        f"| K_V at {kv_ref['mesh_frequency_Hz']} Hz from the mesh force | "
+        f"{_num(d.get('kv_mesh_force'), '.3f')} | {_num(kv_meas, '.3f')} | {src} | "
+        f"{_rel(d.get('kv_mesh_force'), kv_meas)} |"
+    )
+    if steady_kv and Path(steady_kv).exists():
+        s = read_table(steady_kv)
+        for f, k in zip(s.get("mesh_frequency_Hz", []), s.get("kv", []), strict=False):
+            ref = kv_ref["K_V"] if abs(f - kv_ref["mesh_frequency_Hz"]) < 5 else None
+            lines.append(
+                f"| steady-state K_V (mesh force) at {f:.1f} Hz | {k:.3f} | "
+                f"{_num(ref, '.3f')} | {'measured (rig)' if ref else '-'} | "
+                f"{_rel(k, ref)} |"
+            )
+    iso_d = read_json(iso) if iso and Path(iso).exists() else {}
+    if iso_d.get("available"):
+        f_res = iso_d["resonance_mesh_frequency_Hz"]
+        lines.append(
+            f"| ISO 6336-1 single-DOF resonance of the test pair (mesh frequency), Hz | "
+            f"{f_res:.0f} | {PAPER_SDOF_RESONANCE_HZ} | paper (SPEC section 2) | "
+            f"{_rel(f_res, PAPER_SDOF_RESONANCE_HZ)} |"
+        )
+        for f, k in iso_d.get("kv_at_steady", {}).items():
+            ref = kv_ref["K_V"] if abs(float(f) - kv_ref["mesh_frequency_Hz"]) < 5 else None
+            lines.append(
+                f"| ISO 6336-1 Method B K_V at {float(f):.0f} Hz (grade "
+                f"{iso_d['params'].get('accuracy_grade')}) | {k:.3f} | {_num(ref, '.3f')} | "
+                f"{'measured (rig)' if ref else '-'} | {_rel(k, ref)} |"
+            )
+    elif iso:
+        lines.append("| ISO 6336-1 Method B K_V | n/a (report/iso6336.py absent) | | | |")
+    lines.append("")
+    # natural frequencies
+    modes_ref = pub["natural_frequencies_computed_Hz"]["modes"]
+    sens = set(pub["natural_frequencies_computed_Hz"].get("mesh_sensitive_modes", []))
+    lines += ["## Natural frequencies (free-free, test mesh at its midrange stiffness)", ""]
+    if modal and Path(modal).exists():
+        m = read_modal(modal)
+        f_pred = np.asarray(m["frequency_Hz"], float)
+        lines.append(
+            f"Case `{m.get('case_name', '')}` of `{modal}`; published: computed by "
+            "the paper's 17-DOF model at 30.8 MN/m. * = mesh-sensitive (published)."
+        )
+        lines += [
+            "",
+            "| mode | predicted, Hz | published, Hz | rel. difference |",
+            "|---|---|---|---|",
+        ]
+        for j, ref in enumerate(modes_ref):
+            pred = float(f_pred[j]) if j < len(f_pred) else None
+            star = "*" if j + 1 in sens else ""
+            lines.append(
+                f"| {j + 1}{star} | {_num(pred, '.1f')} | {ref} | "
+                f"{_rel(pred, ref) if ref else 'n/a'} |"
+            )
+    else:
+        lines.append("modal.csv not available.")
+    lines.append("")
+    if kv:
+        lines += [
+            "## Survey peaks (K_V)",
+            "",
+            "| mesh model | max K_V | at mesh frequency, Hz | max contact loss, % of window |",
+            "|---|---|---|---|",
+        ]
+        for label, path in kv.items():
+            t = read_kv(path)
+            i = int(np.nanargmax(t["kv"]))
+            lines.append(
+                f"| {label} | {t['kv'][i]:.3f} | {t['mesh_frequency_Hz'][i]:.0f} | "
+                f"{100 * np.nanmax(t['contact_loss']):.1f} |"
+            )
+        lines.append("")
+    for label, path in (frf_modes or {}).items():
+        t = read_table(path)
+        lines += [
+            f"## Modes identified from the FRF ({label} survey) beside the modal analysis",
+            "",
+            "| identified, Hz | damping ratio | nearest modal, Hz | rel. difference |",
+            "|---|---|---|---|",
+        ]
+        for f, z, n, r in zip(
+            t.get("identified_frequency_Hz", []),
+            t.get("identified_damping_ratio", []),
+            t.get("nearest_modal_frequency_Hz", []),
+            t.get("relative_difference", []),
+            strict=False,
+        ):
+            lines.append(
+                f"| {f:.1f} | {z:.4f} | {_num(n, '.1f')} | "
+                f"{'n/a' if not np.isfinite(r) else f'{100 * r:+.1f} %'} |"
+            )
+        lines.append("")
+    return "\n".join(lines) + "\n"

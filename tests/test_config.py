@@ -1,0 +1,109 @@
+"""The config schema: defaults, clear errors naming key, value and range."""
+
+from __future__ import annotations
+
+import copy
+
+import pytest
+import yaml
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from pipeline import config as cfg
+from tests.conftest import ROOT
+
+
+def _walk(schema, path=()):
+    """Every leaf property of the schema, as (dotted path, sub-schema)."""
+    if schema.get("type") == "object" and "properties" in schema:
+        for name, sub in schema["properties"].items():
+            yield from _walk(sub, (*path, name))
+    else:
+        yield ".".join(path), schema
+
+
+def test_default_config_validates_and_fills_defaults():
+    data = cfg.load(ROOT / "config.yaml")
+    assert set(data) == set(cfg.load_schema()["properties"])
+
+
+def test_every_key_has_description_and_default():
+    missing = []
+    for key, sub in _walk(cfg.load_schema()):
+        if not key:
+            continue
+        if "description" not in sub or "default" not in sub:
+            missing.append(key)
+    assert not missing, f"schema keys without description or default: {missing}"
+
+
+def test_unknown_key_is_named():
+    with pytest.raises(cfg.ConfigError, match=r"geometry\.modul_mm"):
+        cfg.validate({"geometry": {"modul_mm": 2.5}})
+
+
+def test_unknown_section_is_named():
+    with pytest.raises(cfg.ConfigError, match="unknown config key fe_model"):
+        cfg.validate({"fe_model": {}})
+
+
+def _numeric_leaves():
+    out = []
+    for key, sub in _walk(cfg.load_schema()):
+        if sub.get("type") in ("number", "integer") and any(
+            k in sub for k in ("minimum", "exclusiveMinimum")
+        ):
+            out.append((key, sub))
+    return out
+
+
+@pytest.mark.parametrize(
+    "key,sub", _numeric_leaves(), ids=lambda x: x if isinstance(x, str) else ""
+)
+def test_below_minimum_names_key_value_and_range(key, sub):
+    low = sub.get("minimum", sub.get("exclusiveMinimum"))
+    bad = low - 1 if "minimum" in sub else low
+    data: dict = {}
+    node = data
+    parts = key.split(".")
+    for p in parts[:-1]:
+        node = node.setdefault(p, {})
+    node[parts[-1]] = bad
+    with pytest.raises(cfg.ConfigError) as err:
+        cfg.validate(data)
+    text = str(err.value)
+    assert key in text and repr(bad) in text and str(low) in text
+
+
+def _set(data, key, value):
+    node = data
+    parts = key.split(".")
+    for p in parts[:-1]:
+        node = node.setdefault(p, {})
+    node[parts[-1]] = value
+
+
+_LEAVES = [k for k, _ in _walk(cfg.load_schema()) if k]
+_hostile = st.one_of(
+    st.none(),
+    st.booleans(),
+    st.integers(min_value=-(10**12), max_value=10**12),
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.text(max_size=8),
+    st.lists(st.floats(allow_nan=True), max_size=3),
+    st.dictionaries(st.text(max_size=4), st.integers(), max_size=2),
+)
+
+
+@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(key=st.sampled_from(_LEAVES), value=_hostile)
+def test_hostile_values_give_valid_config_or_config_error(key, value):
+    """Any value at any key: a filled config or a ConfigError naming the key, never a traceback."""
+    base = yaml.safe_load((ROOT / "config.yaml").read_text())
+    data = copy.deepcopy(base)
+    _set(data, key, value)
+    try:
+        cfg.validate(data)
+    except cfg.ConfigError as exc:
+        parent = key.rsplit(".", 1)[0]
+        assert key in str(exc) or parent in str(exc), str(exc)

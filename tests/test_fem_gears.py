@@ -1,0 +1,139 @@
+"""Gear LTCA: fast condensed method vs direct FE, kinematic limit, linearity, ISO c'.
+
+Coarse meshes (0.25 mm on the flanks) keep these fast; the default 0.125 mm
+mesh is checked against a refined one in test_fem_convergence.py.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from fem.direct import solve_direct
+from fem.gears import FemSettings, build_model, setup_position, solve_position
+from geometry.gear import pair_from_params
+from geometry.kinematics import contact_state, unloaded_te
+
+V_MAX_UM = 90.0
+
+
+def relief(v):
+    return {"gear_a": {"relief": {"v_max_um": v}}, "gear_b": {"relief": {"v_max_um": v}}}
+
+
+@pytest.fixture(scope="module")
+def relieved():
+    pair = pair_from_params(relief(V_MAX_UM))
+    return build_model(pair, FemSettings(h_contact_m=0.25e-3))
+
+
+@pytest.fixture(scope="module")
+def unrelieved():
+    pair = pair_from_params(relief(0.0))
+    return build_model(pair, FemSettings(h_contact_m=0.25e-3))
+
+
+def test_fast_matches_direct_fe_solve(relieved):
+    """Hub rotation of the condensed method within 1 % of the full FE contact solve."""
+    for xi in (0.1, 0.45, 0.8):  # double, double (near the tip), single contact
+        prob = setup_position(relieved, xi)
+        fast = solve_position(relieved, prob, 150.0)
+        direct = solve_direct(relieved, prob, 150.0)
+        assert direct.q == pytest.approx(fast.q, rel=0.01)
+        # the loaded points agree too
+        assert np.array_equal(direct.active, fast.sol.active) or abs(
+            int(direct.active.sum()) - int(fast.sol.active.sum())
+        ) <= 2
+
+
+def test_vanishing_load_gives_kinematic_unloaded_te(relieved):
+    """At M -> 0 the FE transmission error equals the geometry stage's e0 within 1 um."""
+    xi = np.linspace(0, 1, 17)[:-1]
+    e0_geo = unloaded_te(relieved.pair, xi)
+    rb = relieved.rb
+    for x, eg in zip(xi, e0_geo, strict=True):
+        prob = setup_position(relieved, float(x))
+        res = solve_position(relieved, prob, 1e-4)  # 0.1 mN m
+        assert abs(rb * res.q - eg) < 1e-6
+        assert abs(prob.e0_m - eg) < 1e-6
+
+
+def test_zero_torque_gives_zero_rotation_and_strain(unrelieved):
+    m = unrelieved
+    for xi in (0.2, 0.75):
+        prob = setup_position(m, xi)
+        res = solve_position(m, prob, 0.0)
+        assert res.q == pytest.approx(0.0, abs=1e-12)  # perfect involutes touch: no rotation
+        assert np.all(res.p == 0.0)
+        strain = prob.gauge_rows(m) @ res.p
+        assert np.all(strain == 0.0)
+
+
+def _single_pair_phase(pair) -> float:
+    xi = np.linspace(0, 1, 65)[:-1]
+    st = contact_state(pair, xi)
+    single = np.nonzero(st.in_path.sum(axis=0) == 1)[0]
+    return float(xi[single[len(single) // 2]])
+
+
+def test_doubling_torque_doubles_bending_strain(unrelieved):
+    """No relief, one pair in contact: twice the torque gives twice the root strain.
+
+    The only nonlinearity is the growth of the Hertzian contact band, which does
+    not move the load resultant, so the ratio is 2 within 1 %.
+    """
+    m = unrelieved
+    xi = _single_pair_phase(m.pair)
+    prob = setup_position(m, xi)
+    r1 = solve_position(m, prob, 150.0)
+    r2 = solve_position(m, prob, 300.0)
+    assert sum(f > 0 for f in r1.pair_force_N.values()) == 1
+    assert sum(f > 0 for f in r2.pair_force_N.values()) == 1
+    e1 = float((prob.gauge_rows(m) @ r1.p)[0])
+    e2 = float((prob.gauge_rows(m) @ r2.p)[0])
+    assert abs(e1) > 1e-5  # the loaded tooth is the gauge tooth
+    assert e2 / e1 == pytest.approx(2.0, rel=0.01)
+    # the approach is mildly nonlinear (Hertz): more than proportional stiffening is excluded
+    assert 1.9 < r2.q / r1.q < 2.05
+
+
+def iso_c_prime(z1: int, z2: int, alpha_deg: float, hfp_over_m: float) -> float:
+    """ISO 6336-1 single-pair stiffness c' (N/(mm um)) for solid spur gears, x1 = x2 = 0."""
+    q = 0.04723 + 0.15551 / z1 + 0.25791 / z2  # q' (mm um / N), the x terms vanish
+    c_th = 1 / q
+    c_m, c_r = 0.8, 1.0  # measured vs theoretical, solid blanks
+    c_b = (1 + 0.5 * (1.2 - hfp_over_m)) * (1 - 0.02 * (20 - alpha_deg))
+    return c_th * c_m * c_r * c_b
+
+
+def test_single_pair_stiffness_against_iso_6336(unrelieved):
+    """FE single-pair stiffness per unit face width within 30 % of ISO 6336-1 c'.
+
+    With z = 56/56, 25 deg and h_fP = 1.25 m, c' = 15.71 N/(mm um); the 2-D FE
+    gives about 12.5 N/(mm um) at 150 N m (about -20 %): the 2-D model has the
+    45 mm bore clamped instead of a solid shaft and ISO's c' is an empirical fit
+    for solid wheels of typical proportions.
+    """
+    m = unrelieved
+    xi = _single_pair_phase(m.pair)
+    prob = setup_position(m, xi)
+    r = solve_position(m, prob, 150.0)
+    k = 150.0 / (m.rb**2 * r.q)  # secant, no relief: e0 = 0
+    per_width = k / (m.thickness_m * 1e3) / 1e6  # N/(mm um)
+    c_iso = iso_c_prime(56, 56, 25.0, 1.25)
+    assert c_iso == pytest.approx(15.71, rel=1e-3)
+    assert per_width == pytest.approx(c_iso, rel=0.30)
+
+
+def test_friction_reverses_at_the_pitch_point(relieved):
+    m = relieved
+    pair = m.pair
+    prob = setup_position(m, 0.5)
+    u_pitch = math.tan(pair.working_pressure_angle_rad)
+    u = m.comp["a"].grids[0].surface.u_of_s(prob.sa)
+    below, above = prob.ca[u < u_pitch - 0.01], prob.ca[u > u_pitch + 0.01]
+    assert below.size and above.size
+    assert np.all(below == below[0]) and np.all(above == above[0])
+    assert below[0] == -above[0] != 0

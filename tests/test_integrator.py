@@ -1,0 +1,185 @@
+"""The compiled DOP853 integrator against independent references.
+
+SciPy's DOP853 on a plain NumPy right-hand side (with and without contact
+loss), energy conservation, an analytic single-degree-of-freedom forced
+response, and free flight / impact times with backlash.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from dynamics.equations import NumpyRHS, make_system, rig_model
+from dynamics.integrator import IntegrationError, integrate
+from dynamics.meshtable import (
+    MeshLaw,
+    PeriodicSpline,
+    linear_from_force_approach,
+    linear_law,
+    load_force_approach,
+    load_ltca,
+    nonlinear_law,
+    write_synthetic_tables,
+)
+from dynamics.rig import load_rig
+from tests.conftest import ROOT
+
+RIG = ROOT / "data" / "rig_table4.yaml"
+R_B = 0.0645
+
+
+@pytest.fixture(scope="module")
+def tables(tmp_path_factory):
+    d = tmp_path_factory.mktemp("tables")
+    ltca, fa = write_synthetic_tables(d, lste_ripple_m=3e-6)
+    return load_ltca(ltca), load_force_approach(fa)
+
+
+def _atol(model, rtol, f_max=9800.0):
+    n = model.system.n
+    q = 1e-6 / R_B
+    return np.concatenate([np.full(n, rtol * q), np.full(n, rtol * q * 2 * np.pi * f_max)])
+
+
+def _run(m, t1, rtol, **kw):
+    return integrate(m.system, m.y0, m.mode0, 0.0, t1, rtol, _atol(m, rtol), 0.0, 1e-5,
+                     y_ref=m.y0, **kw)  # fmt: skip
+
+
+def _scipy_reference(model, t1, t_eval, rtol):
+    # solve_ivp controls |y| relative errors: integrate the deviation u = y - y0 instead
+    ref = NumpyRHS(model.system, model.law, model.M, model.K, model.C)
+    y0 = model.y0
+    sol = solve_ivp(lambda t, u: ref(t, u + y0), (0.0, t1), np.zeros_like(y0), method="DOP853",
+                    rtol=rtol, atol=_atol(model, rtol), t_eval=t_eval)  # fmt: skip
+    assert sol.success
+    sol.y = sol.y + y0[:, None]
+    out = [ref.force(t, y) for t, y in zip(sol.t, sol.y.T, strict=True)]
+    return np.array([o[0] for o in out]), np.array([o[1] for o in out])
+
+
+@pytest.mark.parametrize("model_name", ["linear", "nonlinear"])
+def test_matches_scipy_dop853_in_contact(tables, model_name):
+    ltca, fa = tables
+    F0 = 150.0 / R_B
+    law = linear_law(ltca, F0) if model_name == "linear" else nonlinear_law(fa, F0)
+    m = rig_model(load_rig(RIG), law, 56, 40e-6, 0.05, 6533.0)
+    t1 = 0.004 if model_name == "linear" else 0.0015
+    sol = _run(m, t1, 1e-10)
+    F_ref, state_ref = _scipy_reference(m, t1, sol.time_s, 1e-10)
+    assert np.all(state_ref == 1) and np.all(sol.contact_state == 1)
+    assert np.ptp(F_ref) > 0.02 * F0  # the window really is dynamic
+    assert np.max(np.abs(sol.mesh_force_N - F_ref)) < 1e-4 * F0
+
+
+def test_matches_scipy_dop853_with_contact_loss(tables):
+    _, fa = tables
+    F0 = 30.0 / R_B  # light preload, amplified excitation, near the mesh resonance
+    law = linear_law(linear_from_force_approach(fa, F0), F0, te_scale=3.0)
+    m = rig_model(load_rig(RIG), law, 56, 40e-6, 0.05, 1250.0)
+    t1 = 0.02
+    sol = _run(m, t1, 1e-10)
+    F_ref, state_ref = _scipy_reference(m, t1, sol.time_s, 1e-10)
+    assert {-1, 0, 1} <= set(np.unique(sol.contact_state))  # separations and back impacts
+    assert sol.n_events > 20
+    same = state_ref == sol.contact_state
+    assert same.mean() > 0.995
+    both = same & (state_ref == 1)
+    assert np.max(np.abs(sol.mesh_force_N - F_ref)[both]) < 1e-4 * F0
+
+
+def _constant_law(k: float, e: np.ndarray | None = None) -> MeshLaw:
+    n = 32 if e is None else len(e)
+    phase = np.arange(n) / n
+    kk = PeriodicSpline.fit(phase, np.full(n, k))
+    ee = PeriodicSpline.fit(phase, np.zeros(n) if e is None else e)
+    return MeshLaw("linear", ee, kk, 0.0, ee)
+
+
+def test_energy_conserved_undamped_constant_stiffness():
+    rig = load_rig(RIG)
+    base = rig_model(rig, _constant_law(30.8e6), 56, 0.0, 0.0, 1000.0)
+    k = 30.8e6
+    n = base.system.n
+    P = make_system(base.M, base.K, np.zeros((n, n)), np.zeros(n), tuple(base.system.mi),
+                    tuple(base.system.mr), _constant_law(k), 0.0, 0.0, contact=0, f0=1000.0)  # fmt: skip
+    rng = np.random.default_rng(1)
+    y0 = np.concatenate([rng.normal(0, 1e-5, n), rng.normal(0, 1e-2, n)])
+    v = np.zeros(n)
+    v[P.mi] = P.mr
+
+    def energy(y):
+        q, w = y[:n], y[n:]
+        return 0.5 * w @ (base.M * w) + 0.5 * q @ base.K @ q + 0.5 * k * (v @ q) ** 2
+
+    sol = integrate(P, y0, 1, 0.0, 0.5, 1e-11, 1e-16, 0.0, 1e-3, keep_state=True)
+    E = np.array([energy(y) for y in sol.y])
+    # 25 periods of the slowest mode, ~2000 of the fastest
+    assert np.max(np.abs(E - E[0])) / E[0] < 1e-6
+
+
+def test_single_dof_forced_response_matches_analytic():
+    J, r, k, zeta, A, f = 0.0063, 0.0645, 30e6, 0.05, 2e-6, 1500.0
+    m = J / r**2
+    c = 2 * zeta * math.sqrt(k * m)
+    phase = np.arange(64) / 64
+    law = _constant_law(k, A * np.sin(2 * np.pi * phase))
+    P = make_system(np.array([J]), np.zeros((1, 1)), np.zeros((1, 1)), np.zeros(1), (0, 0),
+                    (r, 0.0), law, c, 0.0, contact=0, f0=f)  # fmt: skip
+    w = 2 * np.pi * f
+    X = k * A / (k - m * w**2 + 1j * c * w)  # x = Im(X exp(i w t)) for e = A sin(w t)
+    y0 = np.array([X.imag / r, (X * 1j * w).imag / r])
+    sol = integrate(P, y0, 1, 0.0, 20 / f, 1e-10, 1e-16, 0.0, 1e-5)
+    x_exact = (X * np.exp(1j * w * sol.time_s)).imag
+    # the spline of e(xi) is the only approximation (64 nodes: ~1e-6 relative)
+    assert np.max(np.abs(sol.approach_m - x_exact)) < 1e-5 * abs(X)
+    assert abs(np.ptp(sol.approach_m) / (2 * abs(X)) - 1) < 1e-4
+
+
+def test_backlash_free_flight_then_impacts_at_predicted_times():
+    J, r, k, b = 0.0063, 0.0645, 30e6, 20e-6
+    m = J / r**2
+    gap, speed = 10e-6, 0.01  # start 10 um from the drive flank, approaching at 10 mm/s
+    law = _constant_law(k)
+    P = make_system(np.array([J]), np.zeros((1, 1)), np.zeros((1, 1)), np.zeros(1), (0, 0),
+                    (r, 0.0), law, 0.0, b, contact=1, f0=1000.0)  # fmt: skip
+    y0 = np.array([-gap / r, speed / r])
+    t_hit = gap / speed
+    t_sep = t_hit + math.pi * math.sqrt(m / k)  # half period of the undamped contact
+    t_back = t_sep + 2 * b / speed
+    sol = integrate(P, y0, 0, 0.0, t_back * 1.02, 1e-10, 1e-14, 0.0, 1e-6)
+    ev = sol.event_time_s
+    assert list(sol.event_mode[:3]) == [1, 0, -1]
+    assert ev[0] == pytest.approx(t_hit, rel=1e-9)
+    assert ev[1] == pytest.approx(t_sep, rel=1e-8)
+    assert ev[2] == pytest.approx(t_back, rel=1e-8)
+    free = sol.time_s < t_hit
+    assert np.all(sol.mesh_force_N[free] == 0.0) and np.all(sol.contact_state[free] == 0)
+    # elastic impact: the gear leaves with the speed it came with
+    i = np.searchsorted(sol.time_s, 0.5 * (t_sep + t_back))
+    assert np.all(sol.contact_state[np.searchsorted(sol.time_s, t_sep) + 1 : i] == 0)
+
+
+def test_chunked_run_equals_single_run(tables):
+    ltca, _ = tables
+    m = rig_model(load_rig(RIG), linear_law(ltca, 150 / R_B), 56, 40e-6, 0.05, 3000.0, 5000.0)
+    a = _run(m, 0.01, 1e-8)
+    b = _run(m, 0.01, 1e-8, n_chunks=7, progress=True)
+    assert len(a.time_s) == len(b.time_s) == 1001
+    assert np.max(np.abs(a.mesh_force_N - b.mesh_force_N)) < 1e-5 * 150 / R_B
+
+
+def test_numerical_failure_names_run_and_time():
+    law = _constant_law(30e6)
+    P = make_system(np.array([0.0063]), np.zeros((1, 1)), np.zeros((1, 1)), np.array([np.nan]),
+                    (0, 0), (0.0645, 0.0), law, 0.0, 0.0, contact=0, f0=1000.0)  # fmt: skip
+    with pytest.raises(
+        IntegrationError, match=r"case-x: integration failed at t = 0 s.*non-finite"
+    ):
+        integrate(P, np.zeros(2), 1, 0.0, 0.01, 1e-6, 1e-12, 0.0, 1e-4, h0=1e-5, label="case-x")
+    with pytest.raises(ValueError, match="end time"):
+        integrate(P, np.zeros(2), 1, 0.0, 0.0, 1e-6, 1e-12, 0.0, 1e-4)

@@ -1,0 +1,92 @@
+"""rules/report.smk builds its targets (and the HTML report) from a tiny config.
+
+The upstream results are the synthetic contract files of report.synthetic, so this
+checks the report stage's rules alone; the lead's end-to-end tests run the whole
+workflow. Poincare runs and sensitivity surveys (which call the integrator) are
+switched off in the tiny config.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+from report.synthetic import write_tree
+
+ROOT = Path(__file__).resolve().parents[1]
+
+SNAKEFILE = f"""
+import json, sys
+from pathlib import Path
+from pipeline import config as _cfg
+configfile: "config.yaml"
+_cfg.validate(config, run_stage_checks=False)
+PY = sys.executable
+RESULTS = "results"
+ALL_TARGETS = []
+def src(package):
+    helpers = ["pipeline/atomic.py", "pipeline/cli.py"]
+    return sorted(str(p) for p in Path(package).glob("*.py")) + helpers
+def as_json(obj):
+    return json.dumps(obj, sort_keys=True)
+include: "{ROOT}/rules/report.smk"
+rule all:
+    default_target: True
+    input: ALL_TARGETS
+"""
+
+TINY = {
+    "dynamics": {"steady": {"mesh_frequencies_Hz": [6533.3]}},
+    "analysis": {
+        "frf": {"max_model_order": 8, "resolution_Hz": 20.0},
+        "poincare": {"include_peak": False, "mesh_frequencies_Hz": []},
+        "sensitivity": {"enabled": False},
+        "waterfall": {"window_s": 0.01},
+    },
+}
+
+
+@pytest.mark.slow
+def test_report_rules_build_from_a_tiny_config(tmp_path):
+    for name in ("report", "pipeline", "data"):
+        (tmp_path / name).symlink_to(ROOT / name)
+    (tmp_path / "Snakefile").write_text(SNAKEFILE)
+    cfg = dict(TINY)
+    try:  # the dynamics schema may not have a `steady` section (yet): drop it then
+        from pipeline.config import validate
+
+        validate({"dynamics": dict(cfg["dynamics"])}, run_stage_checks=False)
+    except Exception:
+        cfg.pop("dynamics")
+    (tmp_path / "config.yaml").write_text(yaml.safe_dump(cfg))
+    write_tree(tmp_path / "results", survey_duration_s=0.5)
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    snake = [sys.executable, "-m", "snakemake", "--cores", "2", "--quiet"]
+    r = subprocess.run(snake, cwd=tmp_path, env=env, capture_output=True, text=True)
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    res = tmp_path / "results"
+    for f in (
+        "analysis/kv/kv_survey.png",
+        "analysis/frf/stabilization_linear.png",
+        "analysis/waterfall/waterfall_nonlinear.png",
+        "analysis/gauges/gauges.json",
+        "summary.md",
+    ):
+        assert (res / f).stat().st_size > 0, f
+    summary = (res / "summary.md").read_text()
+    assert "K_V at 6533 Hz" in summary and "| 17 |" in summary
+    r = subprocess.run(
+        snake + ["--report", "results/report.html"],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+    )
+    assert r.returncode == 0, r.stderr[-3000:]
+    html = (res / "report.html").read_text(errors="replace")
+    assert "Analysis" in html

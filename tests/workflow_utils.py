@@ -1,0 +1,70 @@
+"""Run the project's Snakemake workflow in a scratch copy of the repository."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import yaml
+
+from tests.conftest import ROOT
+
+SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+
+
+def project_files() -> list[str]:
+    """Files git would commit (tracked plus untracked, not ignored)."""
+    out = subprocess.run(
+        ["git", "ls-files", "--cached", "--others", "--exclude-standard"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout.split()
+    return [f for f in out if (ROOT / f).is_file() and not f.startswith(("tests/", "results/"))]
+
+
+def copy_project(dest: Path, config: dict | None = None) -> Path:
+    """Copy the workflow into ``dest``; optionally replace config.yaml with ``config``."""
+    for rel in project_files():
+        target = dest / rel
+        target.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy2(ROOT / rel, target)
+    if config is not None:
+        (dest / "config.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
+    return dest
+
+
+def snakemake(workdir: Path, *args: str, timeout: float = 1200, check: bool = True):
+    """Run Snakemake in ``workdir``; return the completed process (stdout+stderr merged)."""
+    env = dict(os.environ, PYTHONPATH=str(workdir))
+    proc = subprocess.run(
+        [*SNAKEMAKE, *args],
+        cwd=workdir,
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+        timeout=timeout,
+    )
+    if check and proc.returncode != 0:
+        raise AssertionError(f"snakemake {' '.join(args)} failed:\n{proc.stdout[-6000:]}")
+    return proc
+
+
+def planned_jobs(workdir: Path, *targets: str) -> dict[str, int]:
+    """Rules (and job counts) that a dry run of ``targets`` would execute."""
+    out = snakemake(workdir, "-n", "--cores", "2", *targets).stdout
+    jobs: dict[str, int] = {}
+    if "Job stats:" not in out:
+        return jobs
+    table = out.split("Job stats:", 1)[1].splitlines()
+    for line in table[3:]:
+        parts = line.split()
+        if not parts or parts[0] == "total":
+            break
+        jobs[parts[0]] = int(parts[1])
+    return jobs
