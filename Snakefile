@@ -40,6 +40,7 @@ include: "rules/fem.smk"
 include: "rules/dynamics.smk"
 include: "rules/modal.smk"
 include: "rules/report.smk"
+include: "rules/sweeps.smk"
 
 
 rule all:

@@ -14,16 +14,25 @@ geometry:
     addendum_coef: 1.0
     dedendum_coef: 1.25
     cutter_tip_radius_coef: 0.3
-    relief: {shape: parabolic, v_max_um: 20.0, start_roll_angle_deg: null}  # null = pitch point
+    relief: {shape: parabolic, v_max_um: 91.5, start_roll_angle_deg: null}  # null = pitch point
   gear_b:                            # element 12
     teeth: 56
     profile_shift_coef: 0.0
     addendum_coef: 1.0
     dedendum_coef: 1.25
     cutter_tip_radius_coef: 0.3
-    relief: {shape: parabolic, v_max_um: 20.0, start_roll_angle_deg: null}
+    relief: {shape: parabolic, v_max_um: 91.5, start_roll_angle_deg: null}
   figure: {relief_magnification: 20.0}
-fem: {}
+fem:
+  torques_Nm: [150, 500, 1000]       # one ltca_{torque}Nm.csv each
+  nominal_torque_Nm: 150             # calibration target torque; force-approach up to 3x this
+  positions_per_period: 64
+  position_chunks: 1                 # > 1 splits each torque's positions into independent jobs
+  analysis: plane_strain             # or plane_stress, generalized_plane_strain (thickness = face width)
+  mesh: {h_contact_mm: 0.125, h_coarse_mm: 2.0}
+  contact: {friction_coef: 0.2}
+  gauges: {tangent_angle_deg: 38.0, length_mm: 1.0, count: 3}   # loaded-side fillet; position fitted to 1017 ue (README)
+  calibration: {v_max_um: [40, 60, 80, 100, 120, 140], target_k_midrange_MN_per_m: 30.8}
 dynamics:
   rig_file: data/rig_table4.yaml     # lumped 17-DOF rig (paper's table 4)
   torque_Nm: 150                     # torque locked into the loop by the servo
@@ -53,4 +62,11 @@ analysis:
     measured_reference_csv: null     # the 140 Hz quasi-static reference record
 report:
   published_file: data/published_results.yaml
-sweeps: {}
+sweeps:                              # design of experiments: one job per point (README "Design sweeps")
+  designs: []                        # [] = no sweep; example (relief x torque, coarse FE):
+  # - name: relief_x_torque
+  #   grid:                          # full factorial over dotted config keys ('*' = both gears)
+  #     geometry.gear_*.relief.v_max_um: [10, 20, 30]
+  #     fem.torques_Nm: [[150], [300]]
+  #   base: {fem.positions_per_period: 16, fem.mesh.h_contact_mm: 0.25}
+  #   dynamics: false                # true: + steady runs, K_V_{f}Hz columns

@@ -32,21 +32,102 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 
+def _scipy(ref, m, s, window, repeats, sol):
+    """Median wall time of solve_ivp(DOP853) on ``ref`` and its force deviation from ``sol``."""
+    import numpy as np
+    from scipy.integrate import solve_ivp
+
+    y0 = m.y0
+    t_eval = np.arange(0.0, window + 1e-12, 1e-5)
+
+    def fun(t, u):
+        # the deviation from the static state, so rtol means the same as in dynamics
+        return ref(t, u + y0)
+
+    walls = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        r = solve_ivp(
+            fun,
+            (0.0, window),
+            np.zeros_like(y0),
+            method="DOP853",
+            rtol=s.rtol,
+            atol=s.atol,
+            t_eval=t_eval,
+            max_step=s.h_max,
+        )
+        walls.append(time.perf_counter() - t)
+    out = [ref.force(tt, yy + y0) for tt, yy in zip(r.t, r.y.T, strict=True)]
+    F_ref = np.array([o[0] for o in out])
+    both = (np.array([o[1] for o in out]) == 1) & (sol.contact_state == 1)
+    dF = float(np.max(np.abs(sol.mesh_force_N - F_ref)[both]) / m.static_force_N)
+    return statistics.median(walls), r, dF
+
+
+class PPolyRHS:
+    """A plain NumPy/SciPy right-hand side, as one would write it first.
+
+    The same piecewise polynomials as the compiled code (as ``scipy.interpolate.PPoly``
+    objects), dense ``K @ q`` and ``C @ w``; the linear mesh law only.
+    """
+
+    def __init__(self, system, law, M, K, C):
+        import numpy as np
+        from scipy.interpolate import PPoly
+
+        if law.model != "linear":
+            raise ValueError("PPolyRHS implements the linear mesh law only")
+        self.P, self.minv, self.K, self.C = system, 1.0 / M, K, C
+        self.v = np.zeros(system.n)
+        self.v[system.mi] = system.mr
+        self.ppolys = []
+        for sp in (law.excitation, law.stiffness):
+            n, m = sp.coef.shape
+            c = (sp.coef * float(n) ** np.arange(m)).T[::-1]  # descending powers of (x - x_i)
+            self.ppolys.append(PPoly(c, sp.x0 + np.arange(n + 1) / n))
+
+    def force(self, t, y):
+        P = self.P
+        n = P.n
+        q, w = y[:n], y[n:]
+        xi = P.xi0 + t * (P.f0 + 0.5 * P.alpha * t) + P.pgain * q[P.pidx]
+        x = P.x0 + (xi - P.x0) % 1.0
+        e, k = (float(pp(x)) for pp in self.ppolys)
+        s = self.v @ q - e
+        b = P.half_backlash
+        if s >= 0.0:
+            return k * s + P.c_mesh * (self.v @ w), 1
+        if s <= -2.0 * b:
+            return k * (s + 2.0 * b) + P.c_mesh * (self.v @ w), -1
+        return 0.0, 0
+
+    def __call__(self, t, y):
+        import numpy as np
+
+        n = self.P.n
+        F = self.force(t, y)[0]
+        acc = self.minv * (self.P.load - self.K @ y[:n] - self.C @ y[n:] - self.v * F)
+        return np.concatenate([y[n:], acc])
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--ltca", default=None)
     ap.add_argument("--force-approach", default=None)
     ap.add_argument("--geometry", default=None)
-    ap.add_argument("--fresh-compile", action="store_true",
-                    help="compile into an empty numba cache to time the compilation")  # fmt: skip
+    ap.add_argument(
+        "--fresh-compile",
+        action="store_true",
+        help="compile into an empty numba cache to time the compilation",
+    )
     ap.add_argument("--no-survey", action="store_true")
     args = ap.parse_args(argv)
     if args.fresh_compile:
         os.environ["NUMBA_CACHE_DIR"] = tempfile.mkdtemp(prefix="numba_cache_")
 
     import numpy as np
-    from scipy.integrate import solve_ivp
 
     from dynamics import runs
     from dynamics.equations import NumpyRHS
@@ -78,8 +159,10 @@ def main(argv: list[str] | None = None) -> int:
     s = case(150.0, 1.0, 6533.0, 1e-6)
     m = s.model
     integrate(m.system, m.y0, m.mode0, 0.0, 1e-4, 1e-6, s.atol, 0.0, 1e-5, y_ref=m.y0)
-    print(f"numba first call (compile or cache load): {time.perf_counter() - t0:.2f} s"
-          f"{' [fresh compile]' if args.fresh_compile else ''}")  # fmt: skip
+    print(
+        f"numba first call (compile or cache load): {time.perf_counter() - t0:.2f} s"
+        f"{' [fresh compile]' if args.fresh_compile else ''}"
+    )
 
     window = 0.05
     rows = []
@@ -90,34 +173,43 @@ def main(argv: list[str] | None = None) -> int:
         s = case(torque, scale, f, 1e-6)
         m = s.model
         P = m.system
-        t_eval = np.arange(0.0, window + 1e-12, 1e-5)
-        mine, theirs = [], []
-        for _ in range(args.repeats):
-            sol = integrate(P, m.y0, m.mode0, 0.0, window, s.rtol, s.atol, 0.0, 1e-5,
-                            h_max=s.h_max, y_ref=m.y0)  # fmt: skip
+        mine = []
+        for _ in range(max(args.repeats, 5)):
+            sol = integrate(
+                P, m.y0, m.mode0, 0.0, window, s.rtol, s.atol, 0.0, 1e-5, h_max=s.h_max, y_ref=m.y0
+            )
             mine.append(sol.wall_s)
-        ref = NumpyRHS(P, m.law, m.M, m.K, m.C)
-        y0 = m.y0
-        for _ in range(args.repeats):
-            t = time.perf_counter()
-            r = solve_ivp(lambda t, u: ref(t, u + y0), (0.0, window), np.zeros_like(y0),
-                          method="DOP853", rtol=s.rtol, atol=s.atol, t_eval=t_eval,
-                          max_step=s.h_max)  # fmt: skip
-            theirs.append(time.perf_counter() - t)
-        F_ref = np.array([ref.force(tt, yy + y0)[0] for tt, yy in zip(r.t, r.y.T, strict=True)])
-        st_ref = np.array([ref.force(tt, yy + y0)[1] for tt, yy in zip(r.t, r.y.T, strict=True)])
-        both = (st_ref == 1) & (sol.contact_state == 1)
-        dF = float(np.max(np.abs(sol.mesh_force_N - F_ref)[both]) / m.static_force_N)
-        a, b = statistics.median(mine), statistics.median(theirs)
-        rows.append((name, b, a, b / a, sol.n_steps, r.nfev, sol.n_events, dF,
-                     float(np.mean(sol.contact_state != 1))))  # fmt: skip
+        a = statistics.median(mine)
+        for label, ref in (
+            ("PPoly RHS", PPolyRHS(P, m.law, m.M, m.K, m.C)),
+            ("tuned RHS", NumpyRHS(P, m.law, m.M, m.K, m.C)),
+        ):
+            b, r, dF = _scipy(ref, m, s, window, args.repeats, sol)
+            rows.append(
+                (
+                    name,
+                    label,
+                    b,
+                    a,
+                    b / a,
+                    sol.n_steps,
+                    r.nfev,
+                    sol.n_events,
+                    dF,
+                    float(np.mean(sol.contact_state != 1)),
+                )
+            )
 
-    print(f"\nwindow {window} s, rtol 1e-6, output 100 kHz, median of {args.repeats}")
-    print(f"{'case':40s} {'solve_ivp s':>11s} {'dynamics s':>11s} {'ratio':>8s} "
-          f"{'steps':>7s} {'scipy nfev':>10s} {'events':>7s} {'max|dF|/F0':>10s} {'sep.':>6s}")  # fmt: skip
-    for name, b, a, ratio, steps, nfev, ev, dF, sep in rows:
-        print(f"{name:40s} {b:11.3f} {a:11.4f} {ratio:8.0f} {steps:7d} {nfev:10d} {ev:7d} "
-              f"{dF:10.2e} {sep:6.2f}")  # fmt: skip
+    print(f"\nwindow {window} s, rtol 1e-6, output 100 kHz on both, medians of repeats")
+    print(
+        f"{'case':38s} {'baseline':10s} {'solve_ivp s':>11s} {'dynamics s':>11s} {'ratio':>6s} "
+        f"{'steps':>6s} {'sp nfev':>8s} {'events':>6s} {'max|dF|/F0':>10s} {'sep.':>5s}"
+    )
+    for name, label, b, a, ratio, steps, nfev, ev, dF, sep in rows:
+        print(
+            f"{name:38s} {label:10s} {b:11.3f} {a:11.4f} {ratio:6.0f} {steps:6d} {nfev:8d} "
+            f"{ev:6d} {dF:10.2e} {sep:5.2f}"
+        )
 
     if not args.no_survey:
         p = section_defaults("dynamics")
@@ -129,11 +221,13 @@ def main(argv: list[str] | None = None) -> int:
             total = time.perf_counter() - t
             a = res.attrs
             walls.append(a["wall_s"])
-            print(f"\nfull default survey ({model_name}): 1400 -> 9800 Hz in 15 s, rtol 1e-6: "
-                  f"integration {a['wall_s']:.2f} s (with setup {total:.2f} s), "
-                  f"{a['n_steps']} steps = {a['steps_per_mesh_period']:.1f} per mesh period, "
-                  f"{a['n_rejected']} rejected, {a['n_events']} contact events, "
-                  f"{len(res.solution.time_s)} samples")  # fmt: skip
+            print(
+                f"\nfull default survey ({model_name}): 1400 -> 9800 Hz in 15 s, rtol 1e-6: "
+                f"integration {a['wall_s']:.2f} s (with setup {total:.2f} s), "
+                f"{a['n_steps']} steps = {a['steps_per_mesh_period']:.1f} per mesh period, "
+                f"{a['n_rejected']} rejected, {a['n_events']} contact events, "
+                f"{len(res.solution.time_s)} samples"
+            )
     return 0
 
 

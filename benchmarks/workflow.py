@@ -53,6 +53,15 @@ def rule_stages(workdir: Path) -> dict[str, str]:
     return stages
 
 
+def rig_test_mesh_damping(rig_file: Path) -> float:
+    """Damping ratio of the test mesh in the rig YAML (the value a null config key means)."""
+    data = yaml.safe_load(rig_file.read_text())
+    for c in data["connections"]:
+        if c.get("role") == "test":
+            return float(c["damping_ratio"])
+    raise SystemExit(f"{rig_file}: no connection with role: test")
+
+
 def snakemake(workdir: Path, cores: int, *extra: str) -> tuple[float, str]:
     cmd = [str(Path(sys.executable).parent / "snakemake"), "--cores", str(cores), *extra]
     t0 = time.perf_counter()
@@ -88,17 +97,29 @@ def main(argv: list[str] | None = None) -> int:
         help="new dynamics.mesh_damping_ratio (default: 0.8 x the current one)",
     )
     ap.add_argument("--keep", default=None, help="run in this folder and keep it")
+    ap.add_argument(
+        "--reuse",
+        action="store_true",
+        help="with --keep: reuse a finished clean run there (time only the change)",
+    )
     args = ap.parse_args(argv)
 
     tmp = Path(args.keep) if args.keep else Path(tempfile.mkdtemp(prefix="bench_workflow_"))
     work = tmp / "project"
-    if work.exists():
-        shutil.rmtree(work)
-    shutil.copytree(ROOT, work, ignore=IGNORE)
+    reuse = args.reuse and (work / "results").exists()
+    if not reuse:
+        if work.exists():
+            shutil.rmtree(work)
+        shutil.copytree(ROOT, work, ignore=IGNORE)
     stages = rule_stages(work)
     try:
-        t_clean, _ = snakemake(work, args.cores)
-        print(f"clean run (snakemake --cores {args.cores}): {t_clean:8.1f} s")
+        if reuse:
+            t_clean = float((tmp / "clean_s.txt").read_text())
+            print(f"clean run (reused from {work}):    {t_clean:8.1f} s")
+        else:
+            t_clean, _ = snakemake(work, args.cores)
+            (tmp / "clean_s.txt").write_text(f"{t_clean}\n")
+            print(f"clean run (snakemake --cores {args.cores}): {t_clean:8.1f} s")
 
         cfg_path = work / "config.yaml"
         cfg = yaml.safe_load(cfg_path.read_text()) or {}
@@ -107,8 +128,8 @@ def main(argv: list[str] | None = None) -> int:
         from pipeline.config import section_defaults
 
         old = dyn.get("mesh_damping_ratio", section_defaults("dynamics").get("mesh_damping_ratio"))
-        if old is None:
-            raise SystemExit("dynamics.mesh_damping_ratio is not a config key: cannot benchmark")
+        if old is None:  # null = the rig file's test-mesh damping ratio
+            old = rig_test_mesh_damping(work / section_defaults("dynamics")["rig_file"])
         new = args.damping if args.damping is not None else round(0.8 * float(old), 6)
         dyn["mesh_damping_ratio"] = new
         cfg_path.write_text(yaml.safe_dump(cfg, sort_keys=False))

@@ -8,8 +8,9 @@ crosses a natural frequency inside the survey range:
 ``dynamics.modal.teeth`` default).
 
 The natural frequencies are taken from results/dynamics/modal.csv (every case
-in it); the figure draws the first case as lines and, when FE cases exist, the
-band between the minimum- and maximum-stiffness cases of the first torque.
+in it); the figure draws the first case as lines and, when there are more
+cases (the FE minimum, midrange and maximum of each torque), shades each mode's
+frequency range over all of them.
 """
 
 from __future__ import annotations
@@ -135,14 +136,11 @@ def crossing_rows(
     return rows
 
 
-def _fe_band(cases: Sequence[ModalCase]) -> tuple[ModalCase, ModalCase] | None:
-    lows = [c for c in cases if c.name.startswith("fe_") and c.name.endswith("_min")]
-    for low in lows:
-        high_name = low.name.removesuffix("_min") + "_max"
-        high = next((c for c in cases if c.name == high_name), None)
-        if high is not None:
-            return low, high
-    return None
+def _stiffness_band(cases: Sequence[ModalCase]) -> tuple[np.ndarray, np.ndarray, float, float]:
+    """Per mode, the lowest and highest frequency over all cases, and the k range (N/m)."""
+    f = np.array([c.frequencies_hz for c in cases])
+    k = np.array([c.k_mesh_N_per_m for c in cases])
+    return f.min(axis=0), f.max(axis=0), float(k.min()), float(k.max())
 
 
 def _mode_labels(case: ModalCase, min_gap: float) -> list[tuple[float, str, bool]]:
@@ -180,19 +178,19 @@ def plot_campbell(
     fig, ax = plt.subplots(figsize=(9, 6))
     fmax = float(np.max(main.frequencies_hz))
     y_top = 1.1 * fmax
-    band = _fe_band(cases)
-    if band is not None:
-        low, high = band
-        for fl, fh in zip(low.frequencies_hz, high.frequencies_hz, strict=True):
-            if fh > 0 and abs(fh - fl) > 1e-6 * fh:
-                ax.axhspan(fl, fh, color="tab:orange", alpha=0.25, lw=0)
+    if len(cases) > 1:
+        f_lo, f_hi, k_lo, k_hi = _stiffness_band(cases)
+        for fl, fh in zip(f_lo, f_hi, strict=True):
+            if fh > 0 and fh - fl > 1e-6 * fh:
+                ax.axhspan(fl, fh, color="tab:orange", alpha=0.35, lw=0)
         ax.plot(
             [],
             [],
             color="tab:orange",
-            alpha=0.4,
+            alpha=0.5,
             lw=6,
-            label=f"{low.name.removesuffix('_min')}: min..max mesh stiffness",
+            label=f"range over the {len(cases)} stiffness cases "
+            f"({k_lo / 1e6:.1f}-{k_hi / 1e6:.1f} MN/m)",
         )
     for f, sens in zip(main.frequencies_hz, main.mesh_sensitive, strict=True):
         if f <= 0:

@@ -69,19 +69,30 @@ System = namedtuple(
     [
         "n",  # number of free coordinates (state has 2n entries)
         "minv",  # 1 / J of each free coordinate
-        "kp", "ki", "kd",  # K_ff in CSR form
-        "cp", "ci", "cd",  # C_ff in CSR form
+        "kp",
+        "ki",
+        "kd",  # K_ff in CSR form
+        "cp",
+        "ci",
+        "cd",  # C_ff in CSR form
         "load",  # constant generalized force (preload + ramp inertia)
-        "mi", "mr",  # test-mesh coordinates and base radii (coupling vector)
+        "mi",
+        "mr",  # test-mesh coordinates and base radii (coupling vector)
         "c_mesh",  # mesh damper (N s/m), in contact only
         "half_backlash",  # b (m)
         "contact",  # 0: bilateral, always in contact (tests); 1: unilateral with backlash
         "model",  # 0: linear k(xi) s; 1: force-approach table
         "x0",  # origin of the phase grids
-        "ecoef", "kcoef",  # periodic splines e(xi) (m), k(xi) (N/m)
-        "fnodes", "dnodes", "s_step",  # table law: G and dG/ds at s = j s_step
-        "xi0", "f0", "alpha",  # rigid mesh phase xi0 + f0 t + alpha t^2 / 2 (cycles)
-        "pidx", "pgain",  # phase feedback: cycles per rad of coordinate pidx
+        "ecoef",
+        "kcoef",  # periodic splines e(xi) (m), k(xi) (N/m)
+        "fnodes",
+        "dnodes",
+        "s_step",  # table law: G and dG/ds at s = j s_step
+        "xi0",
+        "f0",
+        "alpha",  # rigid mesh phase xi0 + f0 t + alpha t^2 / 2 (cycles)
+        "pidx",
+        "pgain",  # phase feedback: cycles per rad of coordinate pidx
     ],
 )
 
@@ -123,7 +134,12 @@ def make_system(
     return System(
         int(len(M_diag)),
         1.0 / np.asarray(M_diag, float),
-        kp, ki, kd, cp, ci, cd,
+        kp,
+        ki,
+        kd,
+        cp,
+        ci,
+        cd,
         np.asarray(load, float).copy(),
         np.array(mesh_dofs, np.int64),
         np.array(mesh_radii, float),
@@ -137,34 +153,60 @@ def make_system(
         np.ascontiguousarray(fn),
         np.ascontiguousarray(dn),
         float(hs),
-        float(xi0), float(f0), float(alpha),
-        int(phase_dof), float(phase_gain),
-    )  # fmt: skip
+        float(xi0),
+        float(f0),
+        float(alpha),
+        int(phase_dof),
+        float(phase_gain),
+    )
 
 
 # --------------------------------------------------------------------------- compiled kernels
 #
-# The compiled code gets the system as four arrays ``Q = (fv, iv, sp, tab)``:
+# The compiled code gets the system as five arrays ``Q = (fv, iv, sp, tab, kc)``:
 # passing a namedtuple of ~20 arrays costs a reference-count update per array
 # per call, which dominated the right-hand side. Offsets into ``fv``/``iv``:
 
+#: Reassociation and FMA contraction only (vectorised sums); NaN/inf semantics kept so
+#: that a blow-up is still detected.
+_FAST = {"reassoc", "contract"}
+
+#: Reassociation and FMA contraction only (vectorised sums); NaN/inf semantics kept so
+#: that a blow-up is still detected.
+_FAST = {"reassoc", "contract"}
+
 I_N, I_CONTACT, I_MODEL, I_PIDX, I_MI0, I_MI1 = 0, 1, 2, 3, 4, 5
 I_KP, I_KI, I_CP, I_CI, I_MINV, I_LOAD, I_KD, I_CD = 6, 7, 8, 9, 10, 11, 12, 13
+I_NDIA, I_ODIA = 14, 15
 F_CMESH, F_HB, F_X0, F_SSTEP, F_XI0, F_F0, F_ALPHA, F_PGAIN, F_MR0, F_MR1 = range(10)
 _HEAD = 16
 
 
-def pack(P: System) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """The compiled-code form ``(fv, iv, sp, tab)`` of a :data:`System`."""
+def pack(P: System) -> tuple[np.ndarray, ...]:
+    """The compiled-code form ``(fv, iv, sp, tab, kc)`` of a :data:`System`."""
     n = P.n
     fv = [np.zeros(_HEAD)]
     iv = [np.zeros(_HEAD, np.int64)]
     head_f, head_i = fv[0], iv[0]
     head_f[[F_CMESH, F_HB, F_X0, F_SSTEP, F_XI0, F_F0, F_ALPHA, F_PGAIN, F_MR0, F_MR1]] = [
-        P.c_mesh, P.half_backlash, P.x0, P.s_step, P.xi0, P.f0, P.alpha, P.pgain, P.mr[0], P.mr[1]
+        P.c_mesh,
+        P.half_backlash,
+        P.x0,
+        P.s_step,
+        P.xi0,
+        P.f0,
+        P.alpha,
+        P.pgain,
+        P.mr[0],
+        P.mr[1],
     ]
     head_i[[I_N, I_CONTACT, I_MODEL, I_PIDX, I_MI0, I_MI1]] = [
-        n, P.contact, P.model, P.pidx, P.mi[0], P.mi[1]
+        n,
+        P.contact,
+        P.model,
+        P.pidx,
+        P.mi[0],
+        P.mi[1],
     ]
     fo, io = _HEAD, _HEAD
     for key, arr in ((I_KP, P.kp), (I_KI, P.ki), (I_CP, P.cp), (I_CI, P.ci)):
@@ -179,7 +221,27 @@ def pack(P: System) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         raise ValueError("e(xi) and k(xi) must share one phase grid")
     sp = np.ascontiguousarray(np.stack([P.ecoef, P.kcoef]))
     tab = np.ascontiguousarray(np.stack([P.fnodes, P.dnodes]))
-    return np.concatenate(fv), np.concatenate(iv), sp, tab
+    # K and C by diagonals (DIA): contiguous, vectorisable loops without index
+    # indirection; the rig is a ring, so only a handful of diagonals are non-zero.
+    K = np.zeros((n, n))
+    Cm = np.zeros((n, n))
+    for i in range(n):
+        for jj in range(P.kp[i], P.kp[i + 1]):
+            K[i, P.ki[jj]] += P.kd[jj]
+        for jj in range(P.cp[i], P.cp[i + 1]):
+            Cm[i, P.ci[jj]] += P.cd[jj]
+    rows, cols = np.nonzero((K != 0) | (Cm != 0))
+    offsets = np.unique(cols - rows)
+    kc = np.zeros((len(offsets), 2, n))
+    for d, off in enumerate(offsets):
+        for i in range(max(0, -off), min(n, n - off)):
+            kc[d, 0, i] = K[i, i + off]
+            kc[d, 1, i] = Cm[i, i + off]
+    head_i[I_NDIA] = len(offsets)
+    head_i[I_ODIA] = io
+    iv.append(offsets.astype(np.int64))
+    io += len(offsets)
+    return np.concatenate(fv), np.concatenate(iv), sp, tab, kc
 
 
 @njit(cache=True, inline="always")
@@ -193,11 +255,30 @@ def _seg(n, x0, x):
 
 
 @njit(cache=True, inline="always")
-def _poly(c, u):
-    m = c.shape[0]
-    v = c[m - 1]
+def _poly(c, i, u):
+    # row i of a (n, degree + 1) coefficient array; no slicing (a view costs a refcount)
+    m = c.shape[1]
+    v = c[i, m - 1]
     for p in range(m - 2, -1, -1):
-        v = v * u + c[p]
+        v = v * u + c[i, p]
+    return v
+
+
+@njit(cache=True, inline="always")
+def _poly4(c, k, j, i, u):
+    m = c.shape[3]
+    v = c[k, j, i, m - 1]
+    for p in range(m - 2, -1, -1):
+        v = v * u + c[k, j, i, p]
+    return v
+
+
+@njit(cache=True, inline="always")
+def _poly3(c, j, i, u):
+    m = c.shape[2]
+    v = c[j, i, m - 1]
+    for p in range(m - 2, -1, -1):
+        v = v * u + c[j, i, p]
     return v
 
 
@@ -205,7 +286,7 @@ def _poly(c, u):
 def spline_value(coef, x0, x):
     """Periodic spline value at phase ``x``."""
     i, u = _seg(coef.shape[0], x0, x)
-    return _poly(coef[i], u)
+    return _poly(coef, i, u)
 
 
 @njit(cache=True, inline="always")
@@ -213,62 +294,59 @@ def spline_slope(coef, x0, x):
     """Periodic spline derivative d/dx at phase ``x``."""
     n, m = coef.shape
     i, u = _seg(n, x0, x)
-    c = coef[i]
-    v = (m - 1) * c[m - 1]
+    v = (m - 1) * coef[i, m - 1]
     for p in range(m - 2, 0, -1):
-        v = v * u + p * c[p]
+        v = v * u + p * coef[i, p]
     return n * v
 
 
 @njit(cache=True, inline="always")
-def n_free(Q):
+def n_free(iv):
     """Number of free coordinates (the state has twice as many entries)."""
-    return Q[1][I_N]
+    return iv[I_N]
 
 
 @njit(cache=True, inline="always")
-def half_backlash(Q):
-    return Q[0][F_HB]
+def half_backlash(fv):
+    return fv[F_HB]
 
 
 @njit(cache=True, inline="always")
-def contact_law(Q):
-    return Q[1][I_CONTACT]
+def contact_law(iv):
+    return iv[I_CONTACT]
 
 
 @njit(cache=True, inline="always")
-def mesh_dof(Q, m):
-    return Q[1][I_MI0 + m]
+def mesh_dof(iv, m):
+    return iv[I_MI0 + m]
 
 
 @njit(cache=True, inline="always")
-def phase_dof(Q):
-    return Q[1][I_PIDX]
+def phase_dof(iv):
+    return iv[I_PIDX]
 
 
 @njit(cache=True, inline="always")
-def mesh_g(Q, xi, s):
+def mesh_g(fv, iv, sp, tab, kc, xi, s):
     """Contact force ``G(xi, s)`` of the drive flank, smoothly extended to ``s < 0``."""
-    fv, iv, sp, tab = Q
     x0 = fv[F_X0]
     if iv[I_MODEL] == 0:
-        return spline_value(sp[1], x0, xi) * s
-    fn = tab[0]
-    dn = tab[1]
-    i, u = _seg(fn.shape[1], x0, xi)
+        i, u = _seg(sp.shape[1], x0, xi)
+        return _poly3(sp, 1, i, u) * s
+    i, u = _seg(tab.shape[2], x0, xi)
     h = fv[F_SSTEP]
-    ns = fn.shape[0]
+    ns = tab.shape[1]
     if s <= 0.0:
-        return _poly(dn[0, i], u) * s
+        return _poly4(tab, 1, 0, i, u) * s
     w = s / h
     j = int(w)
     if j >= ns - 1:
-        return _poly(fn[ns - 1, i], u) + _poly(dn[ns - 1, i], u) * (s - (ns - 1) * h)
+        return _poly4(tab, 0, ns - 1, i, u) + _poly4(tab, 1, ns - 1, i, u) * (s - (ns - 1) * h)
     w -= j
-    f0 = _poly(fn[j, i], u)
-    f1 = _poly(fn[j + 1, i], u)
-    d0 = _poly(dn[j, i], u) * h
-    d1 = _poly(dn[j + 1, i], u) * h
+    f0 = _poly4(tab, 0, j, i, u)
+    f1 = _poly4(tab, 0, j + 1, i, u)
+    d0 = _poly4(tab, 1, j, i, u) * h
+    d1 = _poly4(tab, 1, j + 1, i, u) * h
     w2 = w * w
     w3 = w2 * w
     return (
@@ -280,53 +358,61 @@ def mesh_g(Q, xi, s):
 
 
 @njit(cache=True, inline="always")
-def mesh_phase(t, y, Q):
+def mesh_phase(t, y, fv, iv, sp, tab, kc):
     """Mesh phase (cycles, not wrapped) from the rigid schedule and gear 11's vibration."""
-    fv = Q[0]
-    return fv[F_XI0] + t * (fv[F_F0] + 0.5 * fv[F_ALPHA] * t) + fv[F_PGAIN] * y[Q[1][I_PIDX]]
+    return fv[F_XI0] + t * (fv[F_F0] + 0.5 * fv[F_ALPHA] * t) + fv[F_PGAIN] * y[iv[I_PIDX]]
 
 
 @njit(cache=True, inline="always")
-def mesh_eval(t, y, mode, Q):
+def mesh_eval(t, y, mode, fv, iv, sp, tab, kc):
     """``(F, s, e, xi)``: mesh force in ``mode``, compression, excitation, phase."""
-    fv, iv, sp, tab = Q
     n = iv[I_N]
     m0, m1 = iv[I_MI0], iv[I_MI1]
     r0, r1 = fv[F_MR0], fv[F_MR1]
-    xi = mesh_phase(t, y, Q)
-    e = spline_value(sp[0], fv[F_X0], xi)
+    xi = mesh_phase(t, y, fv, iv, sp, tab, kc)
+    ie, ue = _seg(sp.shape[1], fv[F_X0], xi)
+    e = _poly3(sp, 0, ie, ue)
     s = r0 * y[m0] + r1 * y[m1] - e
+    if mode == 0 and iv[I_CONTACT] != 0:
+        return 0.0, s, e, xi
+    damper = fv[F_CMESH] * (r0 * y[n + m0] + r1 * y[n + m1])
     if iv[I_CONTACT] == 0 or mode == 1:
-        F = mesh_g(Q, xi, s) + fv[F_CMESH] * (r0 * y[n + m0] + r1 * y[n + m1])
-    elif mode == -1:
-        F = -mesh_g(Q, xi, -s - 2.0 * fv[F_HB]) + fv[F_CMESH] * (r0 * y[n + m0] + r1 * y[n + m1])
+        sc, sign = s, 1.0
     else:
-        F = 0.0
-    return F, s, e, xi
+        sc, sign = -s - 2.0 * fv[F_HB], -1.0
+    if iv[I_MODEL] == 0:
+        # linear law: k(xi) shares the grid of e(xi), reuse its segment
+        G = _poly3(sp, 1, ie, ue) * sc
+    else:
+        G = mesh_g(fv, iv, sp, tab, kc, xi, sc)
+    return sign * G + damper, s, e, xi
 
 
 @njit(cache=True, inline="always")
-def compression_rate(t, y, dy, Q):
+def compression_rate(t, y, dy, fv, iv, sp, tab, kc):
     """``ds/dt`` from the state and its derivative (for event bracketing)."""
-    fv, iv, sp, tab = Q
     n = iv[I_N]
-    xi = mesh_phase(t, y, Q)
+    xi = mesh_phase(t, y, fv, iv, sp, tab, kc)
     aw = fv[F_MR0] * y[n + iv[I_MI0]] + fv[F_MR1] * y[n + iv[I_MI1]]
     xid = fv[F_F0] + fv[F_ALPHA] * t + fv[F_PGAIN] * dy[iv[I_PIDX]]
-    return aw - spline_slope(sp[0], fv[F_X0], xi) * xid
+    n_sp, m = sp.shape[1], sp.shape[2]
+    i, u = _seg(n_sp, fv[F_X0], xi)
+    v = (m - 1) * sp[0, i, m - 1]
+    for p in range(m - 2, 0, -1):
+        v = v * u + p * sp[0, i, p]
+    return aw - n_sp * v * xid
 
 
-@njit(cache=True)
-def acceleration(y, i, F, Q):
+@njit(cache=True, fastmath=_FAST)
+def acceleration(y, i, F, fv, iv, sp, tab, kc):
     """Vibratory acceleration of free coordinate ``i`` given the mesh force ``F``."""
-    fv, iv, sp, tab = Q
     n = iv[I_N]
-    okp, oki, ocp, oci = iv[I_KP], iv[I_KI], iv[I_CP], iv[I_CI]
     acc = fv[iv[I_LOAD] + i]
-    for jj in range(iv[okp + i], iv[okp + i + 1]):
-        acc -= fv[iv[I_KD] + jj] * y[iv[oki + jj]]
-    for jj in range(iv[ocp + i], iv[ocp + i + 1]):
-        acc -= fv[iv[I_CD] + jj] * y[n + iv[oci + jj]]
+    odia = iv[I_ODIA]
+    for d in range(iv[I_NDIA]):
+        j = i + iv[odia + d]
+        if 0 <= j < n:
+            acc -= kc[d, 0, i] * y[j] + kc[d, 1, i] * y[n + j]
     if i == iv[I_MI0]:
         acc -= fv[F_MR0] * F
     if i == iv[I_MI1]:
@@ -334,25 +420,26 @@ def acceleration(y, i, F, Q):
     return acc * fv[iv[I_MINV] + i]
 
 
-@njit(cache=True)
-def rhs(t, y, mode, Q, dy):
+@njit(cache=True, fastmath=_FAST)
+def rhs(t, y, mode, fv, iv, sp, tab, kc, dy):
     """Write ``dy/dt`` into ``dy``; return the mesh force (N)."""
-    fv, iv, sp, tab = Q
     n = iv[I_N]
-    F = mesh_eval(t, y, mode, Q)[0]
-    okp, oki, ocp, oci = iv[I_KP], iv[I_KI], iv[I_CP], iv[I_CI]
-    ominv, oload, okd, ocd = iv[I_MINV], iv[I_LOAD], iv[I_KD], iv[I_CD]
+    F = mesh_eval(t, y, mode, fv, iv, sp, tab, kc)[0]
+    ominv, oload, odia = iv[I_MINV], iv[I_LOAD], iv[I_ODIA]
     for i in range(n):
-        acc = fv[oload + i]
-        for jj in range(iv[okp + i], iv[okp + i + 1]):
-            acc -= fv[okd + jj] * y[iv[oki + jj]]
-        for jj in range(iv[ocp + i], iv[ocp + i + 1]):
-            acc -= fv[ocd + jj] * y[n + iv[oci + jj]]
         dy[i] = y[n + i]
-        dy[n + i] = acc * fv[ominv + i]
+        dy[n + i] = fv[oload + i]
+    for d in range(iv[I_NDIA]):
+        off = iv[odia + d]
+        lo = max(0, -off)
+        hi = min(n, n - off)
+        for i in range(lo, hi):
+            dy[n + i] -= kc[d, 0, i] * y[i + off] + kc[d, 1, i] * y[n + i + off]
     m0, m1 = iv[I_MI0], iv[I_MI1]
-    dy[n + m0] -= fv[ominv + m0] * fv[F_MR0] * F
-    dy[n + m1] -= fv[ominv + m1] * fv[F_MR1] * F
+    dy[n + m0] -= fv[F_MR0] * F
+    dy[n + m1] -= fv[F_MR1] * F
+    for i in range(n):
+        dy[n + i] *= fv[ominv + i]
     return F
 
 
@@ -362,42 +449,69 @@ def rhs(t, y, mode, Q, dy):
 class NumpyRHS:
     """The same equations in plain NumPy, for ``scipy.integrate.solve_ivp`` references.
 
-    Dense matrices, the :class:`MeshLaw`'s NumPy spline evaluation, and the
-    contact state decided afresh from ``s`` at every call (the spec's law
-    literally, no event handling).
+    Written to be reasonably fast in Python (one dense ``[K | C]`` product,
+    the splines evaluated on Python floats), but independent of the compiled
+    kernels: its own spline evaluation, and the contact state decided afresh
+    from ``s`` at every call (the spec's law literally, no event handling).
     """
 
     def __init__(self, system: System, law: MeshLaw, M: np.ndarray, K: np.ndarray, C: np.ndarray):
         self.P = system
         self.law = law
         self.minv = 1.0 / np.asarray(M, float)
-        self.K = np.asarray(K, float)
-        self.C = np.asarray(C, float)
+        self.KC = np.hstack([np.asarray(K, float), np.asarray(C, float)])
+        self.n = system.n
         self.v = np.zeros(system.n)
         for d, r in zip(system.mi, system.mr, strict=True):
             self.v[d] += r
+        self.mi = [int(d) for d in system.mi]
+        self.mr = [float(r) for r in system.mr]
+        self._e = law.excitation.coef.tolist()
+        self._k = law.stiffness.coef.tolist() if law.model == "linear" else None
+        self.x0 = float(law.excitation.x0)
+        self.load = np.asarray(system.load, float)
         self.nfev = 0
+
+    def _spline(self, rows: list, x: float) -> float:
+        n = len(rows)
+        u = (x - self.x0) % 1.0 * n
+        i = min(int(u), n - 1)
+        u -= i
+        v = 0.0
+        for c in reversed(rows[i]):
+            v = v * u + c
+        return v
+
+    def _g(self, xi: float, s: float) -> float:
+        if self._k is not None:
+            return self._spline(self._k, xi) * s
+        return float(self.law.force(xi, s))
 
     def force(self, t: float, y: np.ndarray) -> tuple[float, int]:
         P = self.P
-        n = P.n
-        q, w = y[:n], y[n:]
-        xi = P.xi0 + t * (P.f0 + 0.5 * P.alpha * t) + P.pgain * q[P.pidx]
-        s = float(self.v @ q - self.law.excitation(xi))
-        aw = float(self.v @ w)
+        n = self.n
+        (d0, d1), (r0, r1) = self.mi, self.mr
+        xi = P.xi0 + t * (P.f0 + 0.5 * P.alpha * t) + P.pgain * float(y[P.pidx])
+        s = r0 * float(y[d0]) + r1 * float(y[d1]) - self._spline(self._e, xi)
+        aw = r0 * float(y[n + d0]) + r1 * float(y[n + d1])
         b = P.half_backlash
         if P.contact == 0 or s >= 0.0:
-            return float(self.law.force(xi, s)) + P.c_mesh * aw, 1
+            return self._g(xi, s) + P.c_mesh * aw, 1
         if s <= -2.0 * b:
-            return -float(self.law.force(xi, -s - 2.0 * b)) + P.c_mesh * aw, -1
+            return -self._g(xi, -s - 2.0 * b) + P.c_mesh * aw, -1
         return 0.0, 0
 
     def __call__(self, t: float, y: np.ndarray) -> np.ndarray:
         self.nfev += 1
-        n = self.P.n
+        n = self.n
         F = self.force(t, y)[0]
-        acc = self.minv * (self.P.load - self.K @ y[:n] - self.C @ y[n:] - self.v * F)
-        return np.concatenate([y[n:], acc])
+        acc = self.load - self.KC @ y
+        acc[self.mi[0]] -= self.mr[0] * F
+        acc[self.mi[1]] -= self.mr[1] * F
+        out = np.empty_like(y)
+        out[:n] = y[n:]
+        out[n:] = acc * self.minv
+        return out
 
 
 # --------------------------------------------------------------------------- the rig
@@ -505,10 +619,22 @@ def rig_model(
     phi_dd = 2.0 * math.pi * alpha_Hz_per_s / (teeth * abs(rho11))
     load = eps * tvec - J * ratios[free] * phi_dd
     system = make_system(
-        J, K, C, load, (d11, d12), (r11, r12), law, c_mesh, half_backlash_m,
-        contact=1, f0=f0_Hz, alpha=alpha_Hz_per_s, xi0=0.0,
-        phase_dof=d11, phase_gain=math.copysign(teeth / (2.0 * math.pi), rho11),
-    )  # fmt: skip
+        J,
+        K,
+        C,
+        load,
+        (d11, d12),
+        (r11, r12),
+        law,
+        c_mesh,
+        half_backlash_m,
+        contact=1,
+        f0=f0_Hz,
+        alpha=alpha_Hz_per_s,
+        xi0=0.0,
+        phase_dof=d11,
+        phase_gain=math.copysign(teeth / (2.0 * math.pi), rho11),
+    )
     y0, mode0 = static_state(system, K, v, law)
     return RigModel(
         system=system,
@@ -548,7 +674,9 @@ def static_state(system: System, K: np.ndarray, v: np.ndarray, law: MeshLaw):
         if s0 <= 0.0:
             F_new = 0.0
         else:
-            F_new = brentq(lambda f, xi=xi, s0=s0: float(law.force(xi, s0 - B * f)) - f, 0.0, s0 / B)
+            F_new = brentq(
+                lambda f, xi=xi, s0=s0: float(law.force(xi, s0 - B * f)) - f, 0.0, s0 / B
+            )
         if abs(F_new - F) <= 1e-12 * max(1.0, abs(F_new)):
             F = F_new
             break

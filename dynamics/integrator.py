@@ -65,7 +65,6 @@ _E5 = np.ascontiguousarray(_dc.E5, dtype=np.float64)
 _D = np.ascontiguousarray(_dc.D, dtype=np.float64)  # (4, 16)
 
 SAFETY, MIN_FACTOR, MAX_FACTOR = 0.9, 0.2, 10.0
-BETA = 0.12
 OK, STEP_UNDERFLOW, NOT_FINITE, CHATTER, TOO_MANY_STEPS = 0, 1, 2, 3, 4
 _STATUS = {
     STEP_UNDERFLOW: "step size underflow (the step controller cannot meet the tolerance)",
@@ -94,7 +93,7 @@ def _norm_scaled(x, y, atol, rtol):
 
 
 @njit(cache=True)
-def initial_step(t, y, f, mode, P, rtol, atol, h_max, yref):
+def initial_step(t, y, f, mode, fv, iv, sp, tab, kc, rtol, atol, h_max, yref):
     """Hairer's starting step estimate for an 8th-order method."""
     ny = y.shape[0]
     u = y - yref
@@ -107,7 +106,7 @@ def initial_step(t, y, f, mode, P, rtol, atol, h_max, yref):
     h0 = min(h0, h_max)
     y1 = y + h0 * f
     f1 = np.empty(ny)
-    rhs(t + h0, y1, mode, P, f1)
+    rhs(t + h0, y1, mode, fv, iv, sp, tab, kc, f1)
     d2 = _norm_scaled(f1 - f, u, atol, rtol) / h0
     if d1 <= 1e-15 and d2 <= 1e-15:
         h1 = max(1e-6, h0 * 1e-3)
@@ -117,7 +116,7 @@ def initial_step(t, y, f, mode, P, rtol, atol, h_max, yref):
 
 
 @njit(cache=True)
-def _dense_coefficients(t, y, ynew, f, fnew, h, mode, P, K, Fd, ytmp):
+def _dense_coefficients(t, y, ynew, f, fnew, h, mode, fv, iv, sp, tab, kc, K, Fd, ytmp):
     """The 7 dense-output coefficient rows (3 extra stages)."""
     ny = y.shape[0]
     for s in range(_NS + 1, _NS + 4):
@@ -128,7 +127,7 @@ def _dense_coefficients(t, y, ynew, f, fnew, h, mode, P, K, Fd, ytmp):
             if a != 0.0:
                 for i in range(ny):
                     ytmp[i] += a * K[j, i]
-        rhs(t + _C[s] * h, ytmp, mode, P, K[s])
+        rhs(t + _C[s] * h, ytmp, mode, fv, iv, sp, tab, kc, K[s])
     for i in range(ny):
         dy = ynew[i] - y[i]
         Fd[0, i] = dy
@@ -170,22 +169,22 @@ def _dense_state(Fd, y, x, out):
 
 
 @njit(cache=True)
-def _switch_value(t, y, P, which):
+def _switch_value(t, y, fv, iv, sp, tab, kc, which):
     """Switching function: ``s`` (drive flank) or ``s + 2 b`` (back flank)."""
-    s = mesh_eval(t, y, 0, P)[1]
+    s = mesh_eval(t, y, 0, fv, iv, sp, tab, kc)[1]
     if which == 0:
         return s
-    return s + 2.0 * half_backlash(P)
+    return s + 2.0 * half_backlash(fv)
 
 
 @njit(cache=True)
-def _g_dense(Fd, y, t0, h, x, P, which, ytmp):
+def _g_dense(Fd, y, t0, h, x, fv, iv, sp, tab, kc, which, ytmp):
     # Only the mesh and phase coordinates are needed for the switching function.
-    n = n_free(P)
-    for d in (mesh_dof(P, 0), mesh_dof(P, 1), phase_dof(P)):
+    n = n_free(iv)
+    for d in (mesh_dof(iv, 0), mesh_dof(iv, 1), phase_dof(iv)):
         ytmp[d] = _dense_component(Fd, y, d, x)
         ytmp[n + d] = 0.0
-    return _switch_value(t0 + x * h, ytmp, P, which)
+    return _switch_value(t0 + x * h, ytmp, fv, iv, sp, tab, kc, which)
 
 
 @njit(cache=True)
@@ -201,12 +200,12 @@ def _hermite(g0, g1, d0, d1, h, x):
 
 
 @njit(cache=True)
-def _find_event(t, y, ynew, f, fnew, h, mode, P, Fd, ytmp, dense_ready, K, ytmp2):
+def _find_event(t, y, ynew, f, fnew, h, mode, fv, iv, sp, tab, kc, Fd, ytmp, dense_ready, K, ytmp2):
     """Earliest switching event in the step: ``(x in (0,1], new mode)`` or ``(2, mode)``.
 
     ``dense_ready[0]`` tells whether ``Fd`` already holds this step's dense output.
     """
-    if contact_law(P) == 0:
+    if contact_law(iv) == 0:
         return 2.0, mode
     best_x = 2.0
     best_mode = mode
@@ -225,15 +224,15 @@ def _find_event(t, y, ynew, f, fnew, h, mode, P, Fd, ytmp, dense_ready, K, ytmp2
             if which == 0:
                 continue
             sign, new = -1.0, 0
-        g0 = sign * _switch_value(t, y, P, which)
-        g1 = sign * _switch_value(t + h, ynew, P, which)
+        g0 = sign * _switch_value(t, y, fv, iv, sp, tab, kc, which)
+        g1 = sign * _switch_value(t + h, ynew, fv, iv, sp, tab, kc, which)
         x_hi = -1.0
         x_lo = 0.0
         if g1 < 0.0:
             x_hi = 1.0
         else:
-            d0 = sign * compression_rate(t, y, f, P)
-            d1 = sign * compression_rate(t + h, ynew, fnew, P)
+            d0 = sign * compression_rate(t, y, f, fv, iv, sp, tab, kc)
+            d1 = sign * compression_rate(t + h, ynew, fnew, fv, iv, sp, tab, kc)
             for k in range(1, 8):
                 xk = k / 8.0
                 if _hermite(g0, g1, d0, d1, h, xk) < 0.0:
@@ -243,17 +242,20 @@ def _find_event(t, y, ynew, f, fnew, h, mode, P, Fd, ytmp, dense_ready, K, ytmp2
         if x_hi < 0.0:
             continue
         if not dense_ready[0]:
-            _dense_coefficients(t, y, ynew, f, fnew, h, mode, P, K, Fd, ytmp2)
+            _dense_coefficients(t, y, ynew, f, fnew, h, mode, fv, iv, sp, tab, kc, K, Fd, ytmp2)
             dense_ready[0] = True
         if x_hi < 1.0:
             # A suspected dip inside the step: confirm it on the dense output.
-            if sign * _g_dense(Fd, y, t, h, x_hi, P, which, ytmp) >= 0.0:
+            if sign * _g_dense(Fd, y, t, h, x_hi, fv, iv, sp, tab, kc, which, ytmp) >= 0.0:
                 continue
-        if x_lo > 0.0 and sign * _g_dense(Fd, y, t, h, x_lo, P, which, ytmp) < 0.0:
+        if (
+            x_lo > 0.0
+            and sign * _g_dense(Fd, y, t, h, x_lo, fv, iv, sp, tab, kc, which, ytmp) < 0.0
+        ):
             x_lo = 0.0
         for _ in range(60):
             xm = 0.5 * (x_lo + x_hi)
-            if sign * _g_dense(Fd, y, t, h, xm, P, which, ytmp) < 0.0:
+            if sign * _g_dense(Fd, y, t, h, xm, fv, iv, sp, tab, kc, which, ytmp) < 0.0:
                 x_hi = xm
             else:
                 x_lo = xm
@@ -266,15 +268,33 @@ def _find_event(t, y, ynew, f, fnew, h, mode, P, Fd, ytmp, dense_ready, K, ytmp2
 
 
 @njit(cache=True)
-def _sample(t, y, mode, P, k, out_a, out_e, out_F, out_state, out_acc0, out_acc1, out_y, out_xi):
-    F, s, e, xi = mesh_eval(t, y, mode, P)
+def _sample(
+    t,
+    y,
+    mode,
+    fv,
+    iv,
+    sp,
+    tab,
+    kc,
+    k,
+    out_a,
+    out_e,
+    out_F,
+    out_state,
+    out_acc0,
+    out_acc1,
+    out_y,
+    out_xi,
+):
+    F, s, e, xi = mesh_eval(t, y, mode, fv, iv, sp, tab, kc)
     out_xi[k] = xi - math.floor(xi)
     out_a[k] = s + e
     out_e[k] = e
     out_F[k] = F
-    out_state[k] = 1 if contact_law(P) == 0 else mode
-    out_acc0[k] = acceleration(y, mesh_dof(P, 0), F, P)
-    out_acc1[k] = acceleration(y, mesh_dof(P, 1), F, P)
+    out_state[k] = 1 if contact_law(iv) == 0 else mode
+    out_acc0[k] = acceleration(y, mesh_dof(iv, 0), F, fv, iv, sp, tab, kc)
+    out_acc1[k] = acceleration(y, mesh_dof(iv, 1), F, fv, iv, sp, tab, kc)
     if out_y.shape[0] > 0:
         for i in range(y.shape[0]):
             out_y[k, i] = y[i]
@@ -282,10 +302,35 @@ def _sample(t, y, mode, P, k, out_a, out_e, out_F, out_state, out_acc0, out_acc1
 
 @njit(cache=True)
 def integrate_chunk(
-    st, y, f, t_end, P, rtol, atol, h_max, ts0, dt, kcur,
-    out_a, out_e, out_F, out_state, out_acc0, out_acc1, out_y, out_xi,
-    ev_t, ev_mode, stats, max_steps, yref,
-):  # fmt: skip
+    st,
+    y,
+    f,
+    t_end,
+    fv,
+    iv,
+    sp,
+    tab,
+    kc,
+    rtol,
+    atol,
+    h_max,
+    ts0,
+    dt,
+    kcur,
+    out_a,
+    out_e,
+    out_F,
+    out_state,
+    out_acc0,
+    out_acc1,
+    out_y,
+    out_xi,
+    ev_t,
+    ev_mode,
+    stats,
+    max_steps,
+    yref,
+):
     """Advance ``(st[0]=t, y, f)`` to ``t_end``; fill output samples; return a status.
 
     ``st = [t, h_suggested, mode]``, ``kcur[0]`` the next output sample index
@@ -301,16 +346,12 @@ def integrate_chunk(
     err5 = np.empty(ny)
     err3 = np.empty(ny)
     yd = np.empty(ny)
-    dyd = np.empty(ny)
     dense_ready = np.zeros(1, np.bool_)
     nout = out_a.shape[0]
     t = st[0]
     h = st[1]
     mode = int(st[2])
     err_exp = -1.0 / 8.0
-    # Lund/Gustafsson PI stabilisation of the accepted-step controller (Hairer's beta)
-    acc_exp = -(1.0 / 8.0 - 0.75 * BETA)
-    err_old = 1e-4
     steps = 0
     stalls = 0
     saw_nan = False
@@ -318,8 +359,25 @@ def integrate_chunk(
     # samples exactly at the start
     while kcur[0] < nout and ts0 + kcur[0] * dt <= t:
         if ts0 + kcur[0] * dt >= t - 1e-12 * dt:
-            _sample(t, y, mode, P, kcur[0], out_a, out_e, out_F, out_state,
-                    out_acc0, out_acc1, out_y, out_xi)  # fmt: skip
+            _sample(
+                t,
+                y,
+                mode,
+                fv,
+                iv,
+                sp,
+                tab,
+                kc,
+                kcur[0],
+                out_a,
+                out_e,
+                out_F,
+                out_state,
+                out_acc0,
+                out_acc1,
+                out_y,
+                out_xi,
+            )
         kcur[0] += 1
     while t < t_end:
         steps += 1
@@ -348,7 +406,7 @@ def integrate_chunk(
                 if a != 0.0:
                     for i in range(ny):
                         ytmp[i] += a * K[j, i]
-            rhs(t + _C[s] * h_try, ytmp, mode, P, K[s])
+            rhs(t + _C[s] * h_try, ytmp, mode, fv, iv, sp, tab, kc, K[s])
         for i in range(ny):
             ynew[i] = y[i]
         for j in range(_NS):
@@ -356,7 +414,7 @@ def integrate_chunk(
             if b != 0.0:
                 for i in range(ny):
                     ynew[i] += b * K[j, i]
-        rhs(t + h_try, ynew, mode, P, K[_NS])
+        rhs(t + h_try, ynew, mode, fv, iv, sp, tab, kc, K[_NS])
         stats[2] += _NS
         # error estimate (5th and 3rd order combination, as in DOP853)
         for i in range(ny):
@@ -400,8 +458,7 @@ def integrate_chunk(
         if err == 0.0:
             factor = MAX_FACTOR
         else:
-            factor = min(MAX_FACTOR, SAFETY * err**acc_exp * err_old**BETA)
-        err_old = max(err, 1e-4)
+            factor = min(MAX_FACTOR, SAFETY * err**err_exp)
         if rejected:
             # no growth right after a rejection (as Hairer's and SciPy's codes do)
             factor = min(1.0, factor)
@@ -410,7 +467,7 @@ def integrate_chunk(
         dense_ready[0] = False
         fnew = K[_NS]
         x_ev, new_mode = _find_event(
-            t, y, ynew, f, fnew, h_try, mode, P, Fd, yd, dense_ready, K, ytmp2
+            t, y, ynew, f, fnew, h_try, mode, fv, iv, sp, tab, kc, Fd, yd, dense_ready, K, ytmp2
         )
         t_valid = t + h_try if x_ev > 1.0 else t + x_ev * h_try
         # output samples inside (t, t_valid]
@@ -418,11 +475,30 @@ def integrate_chunk(
         while kcur[0] < nout and ts0 + kcur[0] * dt <= t_valid + 1e-9 * dt:
             tk = ts0 + kcur[0] * dt
             if not dense_ready[0]:
-                _dense_coefficients(t, y, ynew, f, fnew, h_try, mode, P, K, Fd, ytmp2)
+                _dense_coefficients(
+                    t, y, ynew, f, fnew, h_try, mode, fv, iv, sp, tab, kc, K, Fd, ytmp2
+                )
                 dense_ready[0] = True
             _dense_state(Fd, y, (tk - t) / h_try, yd)
-            _sample(tk, yd, mode, P, kcur[0], out_a, out_e, out_F, out_state,
-                    out_acc0, out_acc1, out_y, out_xi)  # fmt: skip
+            _sample(
+                tk,
+                yd,
+                mode,
+                fv,
+                iv,
+                sp,
+                tab,
+                kc,
+                kcur[0],
+                out_a,
+                out_e,
+                out_F,
+                out_state,
+                out_acc0,
+                out_acc1,
+                out_y,
+                out_xi,
+            )
             kcur[0] += 1
         if x_ev > 1.0:
             t = t + h_try if not last else t_end
@@ -437,7 +513,7 @@ def integrate_chunk(
                 y[i] = yd[i]
             t = t_valid
             mode = new_mode
-            rhs(t, y, mode, P, f)
+            rhs(t, y, mode, fv, iv, sp, tab, kc, f)
             stats[2] += 1
             k = stats[3]
             if k < ev_t.shape[0]:
@@ -544,9 +620,9 @@ def integrate(
     ev_m = np.zeros(max_events_logged, np.int8)
     stats = np.zeros(N_STATS, np.int64)
     f = np.empty(ny)
-    rhs(t0, y, mode0, Q, f)
+    rhs(t0, y, mode0, *Q, f)
     if h0 is None:
-        h0 = initial_step(t0, y, f, mode0, Q, rtol, atol, min(h_max, t1 - t0), yref)
+        h0 = initial_step(t0, y, f, mode0, *Q, rtol, atol, min(h_max, t1 - t0), yref)
     st = np.array([t0, h0, float(mode0)])
     kcur = np.zeros(1, np.int64)
     edges = np.linspace(t0, t1, max(1, n_chunks) + 1)
@@ -564,11 +640,31 @@ def integrate(
     try:
         for t_end in edges[1:]:
             status = integrate_chunk(
-                st, y, f, float(t_end), Q, float(rtol), atol, float(h_max),
-                float(sample_start), float(sample_dt), kcur,
-                out_a, out_e, out_F, out_s, acc0, acc1, out_y, out_xi, ev_t, ev_m, stats,
-                200_000_000, yref,
-            )  # fmt: skip
+                st,
+                y,
+                f,
+                float(t_end),
+                *Q,
+                float(rtol),
+                atol,
+                float(h_max),
+                float(sample_start),
+                float(sample_dt),
+                kcur,
+                out_a,
+                out_e,
+                out_F,
+                out_s,
+                acc0,
+                acc1,
+                out_y,
+                out_xi,
+                ev_t,
+                ev_m,
+                stats,
+                200_000_000,
+                yref,
+            )
             if status != OK:
                 raise IntegrationError(
                     f"{label}: integration failed at t = {st[0]:.9g} s "

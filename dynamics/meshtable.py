@@ -509,7 +509,9 @@ def write_synthetic_tables(
         w.writerow(["mesh_phase", "mesh_force_N", "approach_um"])
         for i in range(n_phase):
             for j in range(n_loads):
-                w.writerow([_num(float(phase[i])), _num(float(loads[j])), _num(float(a[i, j] * 1e6))])
+                w.writerow(
+                    [_num(float(phase[i])), _num(float(loads[j])), _num(float(a[i, j] * 1e6))]
+                )
     return ltca, fa
 
 

@@ -191,7 +191,10 @@ def prepare(
     model = rig_model(rig, law, teeth, 0.5 * backlash, zeta, f0_Hz, alpha_Hz_per_s)
     n = model.system.n
     atol = np.concatenate(
-        [np.full(n, rtol * ATOL_ANGLE_RAD), np.full(n, rtol * ATOL_ANGLE_RAD * 2 * math.pi * f_max_Hz)]
+        [
+            np.full(n, rtol * ATOL_ANGLE_RAD),
+            np.full(n, rtol * ATOL_ANGLE_RAD * 2 * math.pi * f_max_Hz),
+        ]
     )
     return Setup(rig, model, note, teeth, 0.5 * backlash, zeta, rtol, atol, 0.5 / f_max_Hz)
 
@@ -212,8 +215,16 @@ class RunResult:
     attrs: dict[str, Any]
 
 
-def _run(setup: Setup, t1: float, sample_start: float, fs: float, label: str, chunks: int,
-         progress: bool, initial_offset_m: float = 0.0) -> RunResult:  # fmt: skip
+def _run(
+    setup: Setup,
+    t1: float,
+    sample_start: float,
+    fs: float,
+    label: str,
+    chunks: int,
+    progress: bool,
+    initial_offset_m: float = 0.0,
+) -> RunResult:
     m = setup.model
     P = m.system
     y0 = m.y0.copy()
@@ -225,16 +236,30 @@ def _run(setup: Setup, t1: float, sample_start: float, fs: float, label: str, ch
         s0 = float(P.mr @ y0[P.mi] - m.law.excitation(P.pgain * y0[P.pidx]))
         mode0 = 1 if s0 >= 0 else (-1 if s0 <= -2 * P.half_backlash else 0)
     sol = integrate(
-        P, y0, mode0, 0.0, t1, setup.rtol, setup.atol, sample_start, 1.0 / fs,
-        h_max=setup.h_max, n_chunks=chunks, progress=progress, label=label, y_ref=m.y0,
-    )  # fmt: skip
+        P,
+        y0,
+        mode0,
+        0.0,
+        t1,
+        setup.rtol,
+        setup.atol,
+        sample_start,
+        1.0 / fs,
+        h_max=setup.h_max,
+        n_chunks=chunks,
+        progress=progress,
+        label=label,
+        y_ref=m.y0,
+    )
     t = sol.time_s
     f = P.f0 + P.alpha * t
     phase = t * (P.f0 + 0.5 * P.alpha * t)
     a11 = m.mesh_rigid_accel[0] + sol.acc_mesh[:, 0]
     a12 = m.mesh_rigid_accel[1] + sol.acc_mesh[:, 1]
     attrs = {
-        "torque_Nm": float(m.static_force_N * setup.rig.element(setup.rig.test_mesh.a).base_radius_m),
+        "torque_Nm": float(
+            m.static_force_N * setup.rig.element(setup.rig.test_mesh.a).base_radius_m
+        ),
         "static_mesh_force_N": float(m.static_force_N),
         "mesh_model": m.law.model,
         "mesh_damping_ratio": float(setup.damping_ratio),
@@ -256,35 +281,72 @@ def _run(setup: Setup, t1: float, sample_start: float, fs: float, label: str, ch
     return RunResult(setup, sol, f, phase, a11, a12, attrs)
 
 
-def survey(params: dict[str, Any], ltca: str | None, force_approach: str | None,
-           geometry: str, rig_path: str, case: str, progress: bool = True) -> RunResult:  # fmt: skip
+def survey(
+    params: dict[str, Any],
+    ltca: str | None,
+    force_approach: str | None,
+    geometry: str,
+    rig_path: str,
+    case: str,
+    progress: bool = True,
+) -> RunResult:
     """The speed-ramp vibration survey of ``params['survey']``."""
     sv = params["survey"]
     f0, f1, T = sv["mesh_frequency_start_Hz"], sv["mesh_frequency_end_Hz"], sv["ramp_duration_s"]
-    setup = prepare(params, ltca, force_approach, geometry, rig_path, f0, (f1 - f0) / T,
-                    max(f0, f1), sv["rtol"])  # fmt: skip
+    setup = prepare(
+        params, ltca, force_approach, geometry, rig_path, f0, (f1 - f0) / T, max(f0, f1), sv["rtol"]
+    )
     chunks = max(1, int(round(SURVEY_CHUNKS * min(1.0, T / 15.0))))
     res = _run(setup, T, 0.0, sv["sample_rate_Hz"], f"survey {case}", chunks, progress)
-    res.attrs.update(case=case, mesh_frequency_start_Hz=f0, mesh_frequency_end_Hz=f1,
-                     ramp_duration_s=T)  # fmt: skip
+    res.attrs.update(
+        case=case, mesh_frequency_start_Hz=f0, mesh_frequency_end_Hz=f1, ramp_duration_s=T
+    )
     return res
 
 
-def steady(params: dict[str, Any], ltca: str | None, force_approach: str | None,
-           geometry: str, rig_path: str, frequency_Hz: float, progress: bool = True,
-           initial_offset_m: float = 0.0) -> RunResult:  # fmt: skip
+def steady(
+    params: dict[str, Any],
+    ltca: str | None,
+    force_approach: str | None,
+    geometry: str,
+    rig_path: str,
+    frequency_Hz: float,
+    progress: bool = True,
+    initial_offset_m: float = 0.0,
+) -> RunResult:
     """A constant-speed run at ``frequency_Hz``; records after ``steady.transient_s``."""
     sd = params["steady"]
     if not frequency_Hz > 0:
         raise ConfigError(f"steady mesh frequency must be > 0 Hz, got {frequency_Hz}")
-    setup = prepare(params, ltca, force_approach, geometry, rig_path, frequency_Hz, 0.0,
-                    frequency_Hz, sd["rtol"])  # fmt: skip
+    setup = prepare(
+        params,
+        ltca,
+        force_approach,
+        geometry,
+        rig_path,
+        frequency_Hz,
+        0.0,
+        frequency_Hz,
+        sd["rtol"],
+    )
     t_rec = float(sd["transient_s"])
     t1 = t_rec + float(sd["record_s"])
-    res = _run(setup, t1, t_rec, sd["sample_rate_Hz"], f"steady {frequency_Hz:g} Hz", 20,
-               progress, initial_offset_m)  # fmt: skip
-    res.attrs.update(mesh_frequency_Hz=float(frequency_Hz), transient_s=t_rec,
-                     record_s=float(sd["record_s"]), initial_offset_um=initial_offset_m * 1e6)  # fmt: skip
+    res = _run(
+        setup,
+        t1,
+        t_rec,
+        sd["sample_rate_Hz"],
+        f"steady {frequency_Hz:g} Hz",
+        20,
+        progress,
+        initial_offset_m,
+    )
+    res.attrs.update(
+        mesh_frequency_Hz=float(frequency_Hz),
+        transient_s=t_rec,
+        record_s=float(sd["record_s"]),
+        initial_offset_um=initial_offset_m * 1e6,
+    )
     return res
 
 
@@ -339,10 +401,25 @@ def steady_summary(res: RunResult) -> dict[str, Any]:
         "mesh_force_mean_N": float(sol.mesh_force_N.mean()),
         "dte_mean_um": float(dte_um.mean()),
     }
-    keys = ("case", "torque_Nm", "static_mesh_force_N", "mesh_model", "mesh_damping_ratio",
-            "rtol", "transient_s", "record_s", "sample_rate_Hz", "half_backlash_um",
-            "initial_offset_um", "n_steps", "n_events", "steps_per_mesh_period", "wall_s",
-            "mesh_law", "teeth")  # fmt: skip
+    keys = (
+        "case",
+        "torque_Nm",
+        "static_mesh_force_N",
+        "mesh_model",
+        "mesh_damping_ratio",
+        "rtol",
+        "transient_s",
+        "record_s",
+        "sample_rate_Hz",
+        "half_backlash_um",
+        "initial_offset_um",
+        "n_steps",
+        "n_events",
+        "steps_per_mesh_period",
+        "wall_s",
+        "mesh_law",
+        "teeth",
+    )
     out.update({k: res.attrs[k] for k in keys if k in res.attrs})
     out["shaft_speed_rpm"] = 60.0 * out["mesh_frequency_Hz"] / res.setup.teeth
     return out
@@ -373,8 +450,14 @@ def write_h5(path: str | Path, res: RunResult) -> None:
     }
     with atomic_path(path) as tmp, h5py.File(tmp, "w") as h5:
         for name, arr in data.items():
-            h5.create_dataset(name, data=arr, compression="gzip", compression_opts=1,
-                              shuffle=True, chunks=True if len(arr) else None)  # fmt: skip
+            h5.create_dataset(
+                name,
+                data=arr,
+                compression="gzip",
+                compression_opts=1,
+                shuffle=True,
+                chunks=True if len(arr) else None,
+            )
         h5["dte_um"].attrs["description"] = (
             "approach r11 q11 + r12 q12 relative to the rigid rotation (um); "
             "static value = loaded static transmission error"
@@ -405,8 +488,12 @@ def read_kv_csv(path: str | Path) -> dict[str, np.ndarray]:
     return {c: np.array([float(r[c]) for r in rows]) for c in KV_COLUMNS}
 
 
-def kv_figure(kv_paths: list[str], out: str, steady_json: list[str] | None = None,
-              published: str | None = None) -> None:  # fmt: skip
+def kv_figure(
+    kv_paths: list[str],
+    out: str,
+    steady_json: list[str] | None = None,
+    published: str | None = None,
+) -> None:
     """K_V against mesh frequency for every survey case (plus steady runs, measurement)."""
     import matplotlib
 
@@ -422,15 +509,25 @@ def kv_figure(kv_paths: list[str], out: str, steady_json: list[str] | None = Non
         ax.plot(kv["mesh_frequency_Hz"], kv["kv"], lw=0.8, label=f"survey {label}")
     for p in steady_json or []:
         d = json.loads(Path(p).read_text())
-        ax.plot(d["mesh_frequency_Hz"], d["kv"], "ks", ms=6,
-                label=f"steady {d['mesh_frequency_Hz']:g} Hz ({d.get('mesh_model', '')})")  # fmt: skip
+        ax.plot(
+            d["mesh_frequency_Hz"],
+            d["kv"],
+            "ks",
+            ms=6,
+            label=f"steady {d['mesh_frequency_Hz']:g} Hz ({d.get('mesh_model', '')})",
+        )
     if published:
         import yaml
 
         pub = yaml.safe_load(Path(published).read_text())
         for i, row in enumerate(pub.get("dynamic_overload_factor_measured", [])):
-            ax.plot(row["mesh_frequency_Hz"], row["K_V"], "r*", ms=12,
-                    label="measured (gauges)" if i == 0 else None)  # fmt: skip
+            ax.plot(
+                row["mesh_frequency_Hz"],
+                row["K_V"],
+                "r*",
+                ms=12,
+                label="measured (gauges)" if i == 0 else None,
+            )
     ax.axhline(1.0, color="0.6", lw=0.6)
     ax.set_xlabel("mesh frequency (Hz)")
     ax.set_ylabel("K_V = peak mesh force / (M / r_b)")
@@ -448,8 +545,9 @@ def _add_inputs(p: argparse.ArgumentParser) -> None:
     from pipeline.cli import add_params_argument
 
     add_params_argument(p, "dynamics")
-    p.add_argument("--ltca", default=None,
-                   help="results/fem/ltca_{torque}Nm.csv (linear model at that torque)")  # fmt: skip
+    p.add_argument(
+        "--ltca", default=None, help="results/fem/ltca_{torque}Nm.csv (linear model at that torque)"
+    )
     p.add_argument("--force-approach", default=None, help="results/fem/force_approach.csv")
     p.add_argument("--geometry", required=True, help="results/geometry/pair.json (teeth, backlash)")
     p.add_argument("--rig", required=True, help="rig YAML, e.g. data/rig_table4.yaml")
@@ -460,7 +558,7 @@ def _guard(fn):
     def run(args: argparse.Namespace) -> int:
         try:
             return fn(args)
-        except (MeshTableError, GeometryError, ConfigError, RigError) as err:
+        except (MeshTableError, GeometryError, ConfigError, RigError, FileNotFoundError) as err:
             print(f"error: {err}", file=sys.stderr)
             return 2
         except IntegrationError as err:
@@ -479,8 +577,15 @@ def _params(args: argparse.Namespace) -> dict[str, Any]:
 def _cmd_survey(args: argparse.Namespace) -> int:
     params = _params(args)
     t = time.perf_counter()
-    res = survey(params, args.ltca, args.force_approach, args.geometry, args.rig, args.case,
-                 progress=not args.no_progress)  # fmt: skip
+    res = survey(
+        params,
+        args.ltca,
+        args.force_approach,
+        args.geometry,
+        args.rig,
+        args.case,
+        progress=not args.no_progress,
+    )
     kv = kv_windows(res, int(params["survey"]["kv_window_mesh_periods"]))
     write_h5(args.out_h5, res)
     write_kv_csv(args.out_kv, kv)
@@ -499,9 +604,16 @@ def _cmd_steady(args: argparse.Namespace) -> int:
     from pipeline.atomic import write_json
 
     params = _params(args)
-    res = steady(params, args.ltca, args.force_approach, args.geometry, args.rig,
-                 args.frequency_Hz, progress=not args.no_progress,
-                 initial_offset_m=args.initial_offset_um * 1e-6)  # fmt: skip
+    res = steady(
+        params,
+        args.ltca,
+        args.force_approach,
+        args.geometry,
+        args.rig,
+        args.frequency_Hz,
+        progress=not args.no_progress,
+        initial_offset_m=args.initial_offset_um * 1e-6,
+    )
     res.attrs["case"] = args.case or params["mesh_model"]
     summary = steady_summary(res)
     if args.out_h5:
@@ -539,8 +651,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     _add_inputs(q)
     q.add_argument("--frequency-Hz", type=float, required=True, help="mesh frequency (Hz)")
     q.add_argument("--case", default=None, help="label stored in the JSON (default: mesh model)")
-    q.add_argument("--initial-offset-um", type=float, default=0.0,
-                   help="added to the initial approach (um; Poincare studies)")  # fmt: skip
+    q.add_argument(
+        "--initial-offset-um",
+        type=float,
+        default=0.0,
+        help="added to the initial approach (um; Poincare studies)",
+    )
     q.add_argument("--out-json", required=True, help="output summary JSON")
     q.add_argument("--out-h5", default=None, help="output time history HDF5")
     q.set_defaults(func=_guard(_cmd_steady))

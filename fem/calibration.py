@@ -19,8 +19,9 @@ def midrange_for(fem, pair_path, model_path, v_max_um, make_pair, make_settings)
     pair = make_pair(pair_path, v_max_um)
     model = load_model(model_path, pair, make_settings(fem))
     xis = phases(fem["calibration"]["positions_per_period"])
-    res = run_positions(model, fem["nominal_torque_Nm"], xis, fem["contact"]["tangent_rel_step"],
-                        progress=False)
+    res = run_positions(
+        model, fem["nominal_torque_Nm"], xis, fem["contact"]["tangent_rel_step"], progress=False
+    )
     return stiffness_stats(res, pair.b.base_radius_m)
 
 
@@ -45,10 +46,14 @@ def calibrate(fem, pair_path, model_path, out_csv, out_json, out_png, make_pair,
     rows = [midrange_for(fem, pair_path, model_path, x, make_pair, make_settings) for x in v]
     k = np.array([r["k_midrange_MN_per_m"] for r in rows])
     buf = io.StringIO()
-    buf.write("v_max_um,k_midrange_MN_per_m,k_min_MN_per_m,k_max_MN_per_m,k_mean_MN_per_m,lste_pp_um\n")
+    buf.write(
+        "v_max_um,k_midrange_MN_per_m,k_min_MN_per_m,k_max_MN_per_m,k_mean_MN_per_m,lste_pp_um\n"
+    )
     for x, r in zip(v, rows, strict=True):
-        buf.write(f"{x:.6g},{r['k_midrange_MN_per_m']:.6f},{r['k_min_MN_per_m']:.6f},"
-                  f"{r['k_max_MN_per_m']:.6f},{r['k_mean_MN_per_m']:.6f},{r['lste_pp_um']:.6f}\n")
+        buf.write(
+            f"{x:.6g},{r['k_midrange_MN_per_m']:.6f},{r['k_min_MN_per_m']:.6f},"
+            f"{r['k_max_MN_per_m']:.6f},{r['k_mean_MN_per_m']:.6f},{r['lste_pp_um']:.6f}\n"
+        )
     write_text(out_csv, buf.getvalue())
     v_star = interpolate_target(v, k, target)
     check = midrange_for(fem, pair_path, model_path, v_star, make_pair, make_settings)
@@ -71,8 +76,13 @@ def calibrate(fem, pair_path, model_path, out_csv, out_json, out_png, make_pair,
     fig, ax = plt.subplots(figsize=(6, 4))
     ax.plot(v, k, "o-", label="FE secant midrange")
     ax.axhline(target, color="k", ls="--", lw=1, label=f"target {target} MN/m")
-    ax.plot([v_star], [check["k_midrange_MN_per_m"]], "r*", ms=12,
-            label=f"v_max = {v_star:.1f} um ({rel * 100:+.2f} %)")
+    ax.plot(
+        [v_star],
+        [check["k_midrange_MN_per_m"]],
+        "r*",
+        ms=12,
+        label=f"v_max = {v_star:.1f} um ({rel * 100:+.2f} %)",
+    )
     ax.set_xlabel("tip relief v_max (um)")
     ax.set_ylabel("midrange secant stiffness (MN/m)")
     ax.set_title(f"Tip-relief calibration at {fem['nominal_torque_Nm']:g} N m")

@@ -18,7 +18,11 @@ def check_config(section: dict[str, Any]) -> None:
         return
     for t in section.get("torques_Nm", []):
         if not (isinstance(t, (int, float)) and t > 0 and math.isfinite(t)):
-            _fail("torques_Nm", t, "every torque must be > 0 N m (the secant stiffness M/(rb^2 dtheta) needs a load)")
+            _fail(
+                "torques_Nm",
+                t,
+                "every torque must be > 0 N m (the secant stiffness M/(rb^2 dtheta) needs a load)",
+            )
     if len(set(section.get("torques_Nm", []))) != len(section.get("torques_Nm", [])):
         _fail("torques_Nm", section["torques_Nm"], "torques must be distinct")
     mesh = section.get("mesh", {})
@@ -33,19 +37,26 @@ def check_config(section: dict[str, Any]) -> None:
 def check_against_geometry(section: dict[str, Any], pair) -> None:
     """Checks that need the gear pair (before meshing): mesh size, sector coverage."""
     check_config(section)
-    g = pair.a
-    tooth = g.thickness_at(g.pitch_radius_m) * 1e3
     hc = section["mesh"]["h_contact_mm"]
-    if hc >= tooth / 4:
-        _fail("mesh.h_contact_mm", hc, f"must be < a quarter of the tooth thickness ({tooth / 4:.3f} mm)")
+    for g in (pair.a, pair.b):
+        # about four elements across the top land and through the root fillet
+        h_max = min(g.top_land_relieved_m, g.cutter_tip_radius_m) / 2 * 1e3
+        if hc > h_max:
+            _fail(
+                "mesh.h_contact_mm",
+                hc,
+                f"mesh size larger than the tooth allows: must be <= {h_max:.4f} mm "
+                f"(half of min(top land, cutter tip radius) of gear {g.name})",
+            )
+    tooth = pair.a.thickness_at(pair.a.pitch_radius_m) * 1e3
     hf = section["mesh"]["h_coarse_mm"]
     if hf >= tooth:
-        _fail("mesh.h_coarse_mm", hf, f"must be < the tooth thickness at the pitch circle ({tooth:.3f} mm)")
+        _fail("mesh.h_coarse_mm", hf, f"must be < the tooth thickness ({tooth:.3f} mm)")
     n = int(pair.params["sector_teeth"])
     need = math.ceil(pair.transverse_contact_ratio) + 2
     if n < need:
         raise ConfigError(
-            f"config key geometry.sector_teeth = {n} is not allowed: the FE sector must hold every pair "
-            f"that can touch over a mesh cycle (contact ratio {pair.transverse_contact_ratio:.3f}) plus a "
-            f"neighbour on each side: >= {need}"
+            f"config key geometry.sector_teeth = {n} is not allowed: the FE sector must hold "
+            f"every pair that can touch over a mesh cycle (contact ratio "
+            f"{pair.transverse_contact_ratio:.3f}) plus a neighbour on each side: >= {need}"
         )

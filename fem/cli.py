@@ -115,7 +115,9 @@ def cmd_summary(a) -> None:
 
     fem = parse_params(a.params, "fem")
     pair = _pair(a.pair)
-    write_json(a.out, make_summary(fem, pair, a.ltca, a.gauges, a.model, a.calibration))
+    write_json(
+        a.out, make_summary(fem, pair, a.ltca, a.gauges, a.model, a.calibration, a.unloaded_te)
+    )
 
 
 def cmd_calibrate(a) -> None:
@@ -144,7 +146,9 @@ def build_parser() -> argparse.ArgumentParser:
         s.set_defaults(func=func)
         return s
 
-    s = add("condense", cmd_condense, "mesh both sectors, factorise once, condense on the contact grids")
+    s = add(
+        "condense", cmd_condense, "mesh both sectors, factorise once, condense on the contact grids"
+    )
     s.add_argument("--out", required=True, help="compliance .npz")
     s = add("sweep", cmd_sweep, "LTCA over the roll positions of one chunk at one torque")
     s.add_argument("--model", required=True, help="compliance .npz from 'condense'")
@@ -162,18 +166,25 @@ def build_parser() -> argparse.ArgumentParser:
     s = add("force-approach", cmd_force_approach, "force-approach law F(xi, delta), loads 0..max")
     s.add_argument("--model", required=True)
     s.add_argument("--out", required=True, help="force_approach.csv")
-    s = add("summary", cmd_summary, "summary.json: stiffness statistics, LSTE, gauge pp vs measured")
+    s = add(
+        "summary", cmd_summary, "summary.json: stiffness statistics, LSTE, gauge pp vs measured"
+    )
     s.add_argument("--ltca", nargs="+", required=True, help="ltca_{torque}Nm.npz, one per torque")
     s.add_argument("--gauges", nargs="+", required=True, help="gauges_{torque}Nm.csv, same order")
     s.add_argument("--model", required=True)
     s.add_argument("--calibration", default=None, help="calibration.json (optional)")
+    s.add_argument("--unloaded-te", default=None, help="geometry's unloaded_te.csv (optional)")
     s.add_argument("--out", required=True)
-    s = add("calibrate", cmd_calibrate, "sweep the tip relief v_max; interpolate the target stiffness")
+    s = add(
+        "calibrate", cmd_calibrate, "sweep the tip relief v_max; interpolate the target stiffness"
+    )
     s.add_argument("--model", required=True)
     s.add_argument("--out-csv", required=True)
     s.add_argument("--out-json", required=True)
     s.add_argument("--out-png", required=True)
-    s = add("figures", cmd_figures, "figures: meshes, pressures, stiffness/TE, load sharing, gauges")
+    s = add(
+        "figures", cmd_figures, "figures: meshes, pressures, stiffness/TE, load sharing, gauges"
+    )
     s.add_argument("--model", required=True)
     s.add_argument("--ltca", nargs="+", required=True)
     s.add_argument("--gauges", nargs="+", required=True)
@@ -188,7 +199,11 @@ def main(argv: list[str] | None = None) -> int:
     except Exception as exc:  # a clear one-line message for config errors
         from pipeline.config import ConfigError
 
-        if isinstance(exc, ConfigError):
+        try:  # the sector mesher's own input check (raised before meshing)
+            from fem.mesh import MeshInputError
+        except ImportError:  # pragma: no cover
+            MeshInputError = ConfigError  # noqa: N806
+        if isinstance(exc, ConfigError | MeshInputError):
             print(f"error: {exc}", file=sys.stderr)
             return 2
         raise

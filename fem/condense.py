@@ -47,7 +47,11 @@ def _hat_cdf(u: np.ndarray) -> np.ndarray:
 
 
 def make_grid(
-    body: Body, surface: Surface, h: float, name: str = "", facet_tol: float = 5e-6,
+    body: Body,
+    surface: Surface,
+    h: float,
+    name: str = "",
+    facet_tol: float = 5e-6,
     facets: np.ndarray | None = None,
 ) -> ContactGrid:
     """A grid of spacing about ``h`` covering the whole ``surface`` range."""
@@ -145,8 +149,11 @@ def condense(body: Body, grids: list[ContactGrid], gauges: np.ndarray | None = N
     XnT = (Fn_f.T @ X).T  # (N+ng, N)
     XtT = (Ft_f.T @ X).T
     N = P.shape[0]
-    timings = {"assemble_s": t1 - t0, "factorize_s": t2 - t1, "solve_s": t3 - t2,
-               "n_rhs": R.shape[1], "n_dofs": body.n_dofs}
-    return Compliance(
-        grids, XnT[:N], XtT[:N], XnT[N:], XtT[N:], timings
-    )
+    timings = {
+        "assemble_s": t1 - t0,
+        "factorize_s": t2 - t1,
+        "solve_s": t3 - t2,
+        "n_rhs": R.shape[1],
+        "n_dofs": body.n_dofs,
+    }
+    return Compliance(grids, XnT[:N], XtT[:N], XnT[N:], XtT[N:], timings)

@@ -57,8 +57,13 @@ def _cb(model: GearModel, prob: PositionProblem) -> np.ndarray:
     return prob.cb
 
 
-def solve_direct(model: GearModel, prob: PositionProblem, torque_Nm: float,
-                 active0: np.ndarray | None = None, max_iter: int = 30) -> DirectResult:
+def solve_direct(
+    model: GearModel,
+    prob: PositionProblem,
+    torque_Nm: float,
+    active0: np.ndarray | None = None,
+    max_iter: int = 30,
+) -> DirectResult:
     """Active-set Lagrange-multiplier solve of both gears (needs ``model.bodies``)."""
     A, B = model.bodies["a"], model.bodies["b"]
     FA, PA = _operators(model, prob, "a")
@@ -87,16 +92,18 @@ def solve_direct(model: GearModel, prob: PositionProblem, torque_Nm: float,
     for it in range(1, max_iter + 1):
         idx = np.nonzero(S)[0]
         k = idx.size
-        Kbig = sp.bmat([
-            [KA, None, -FAr[:, idx]],
-            [None, KBr, -FBr[:, idx]],
-            [PAr[idx], PBr[idx], None],
-        ]).tocsc()
+        Kbig = sp.bmat(
+            [
+                [KA, None, -FAr[:, idx]],
+                [None, KBr, -FBr[:, idx]],
+                [PAr[idx], PBr[idx], None],
+            ]
+        ).tocsc()
         rhs = np.zeros(nA + nB + k)
         rhs[nA + nB - 1] = Mp
-        rhs[nA + nB:] = -prob.g0[idx]
+        rhs[nA + nB :] = -prob.g0[idx]
         x = spla.spsolve(Kbig, rhs)
-        uA, uB, lam = x[:nA], x[nA:nA + nB], x[nA + nB:]
+        uA, uB, lam = x[:nA], x[nA : nA + nB], x[nA + nB :]
         p = np.zeros(n)
         p[idx] = lam
         gap = prob.g0 + PAr @ uA + PBr @ uB

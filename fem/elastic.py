@@ -10,7 +10,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.sparse as sp
-from skfem import Basis, ElementTriP2, ElementVector, FacetBasis, LinearForm, MeshTri, asm
+from skfem import (
+    Basis,
+    ElementTriP1,
+    ElementTriP2,
+    ElementVector,
+    FacetBasis,
+    LinearForm,
+    MeshTri,
+    asm,
+)
 from skfem.helpers import sym_grad
 from skfem.models.elasticity import linear_elasticity
 
@@ -87,7 +96,7 @@ def make_body(
             return lam * (v.grad[0][0] + v.grad[1][1])
 
         bc = asm(divv, basis)
-        area = float(np.sum(mesh.volume()))
+        area = float(asm(LinearForm(lambda v, w: v), Basis(mesh, ElementTriP1())).sum())
         K = sp.bmat([[K, bc[:, None]], [bc[None, :], np.array([[(lam + 2 * mu) * area]])]])
         n += 1
     K = sp.csr_matrix(K)
@@ -182,9 +191,7 @@ def probe_normal(
     ab = b - a
     L2 = np.sum(ab**2, axis=0)
     # (npts, nfacets) projection parameter and distance
-    t = np.clip(
-        ((x[0][:, None] - a[0]) * ab[0] + (x[1][:, None] - a[1]) * ab[1]) / L2, 0.0, 1.0
-    )
+    t = np.clip(((x[0][:, None] - a[0]) * ab[0] + (x[1][:, None] - a[1]) * ab[1]) / L2, 0.0, 1.0)
     px = a[0] + t * ab[0]
     py = a[1] + t * ab[1]
     d2 = (px - x[0][:, None]) ** 2 + (py - x[1][:, None]) ** 2

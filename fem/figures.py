@@ -24,19 +24,27 @@ def all_figures(fem, pair, model_path, ltca, gauges, out_dir):
     z = _load(model_path)
     res = [_load(p) for p in ltca]
     rb = pair.b.base_radius_m
-    # meshes
-    fig, axes = plt.subplots(1, 2, figsize=(11, 5))
-    for ax, g in zip(axes, ("a", "b"), strict=True):
-        if f"{g}_p" in z:
-            p, t = z[f"{g}_p"] * 1e3, z[f"{g}_t"]
-            ax.triplot(p[0], p[1], t.T, lw=0.2, color="k")
-            if f"{g}_gauge_facets" in z:
-                ax.set_title(f"gear {g}: {t.shape[1]} P2 triangles (gauge in red)")
-            else:
-                ax.set_title(f"gear {g}: {t.shape[1]} P2 triangles")
+    # meshes (and a zoom on gear a's tooth 0 with the gauge grid)
+    fig, axes = plt.subplots(1, 3, figsize=(15, 5))
+    for ax, g in zip(axes, ("a", "b", "a"), strict=True):
+        if f"{g}_p" not in z:
+            continue
+        p, t = z[f"{g}_p"] * 1e3, z[f"{g}_t"]
+        ax.triplot(p[0], p[1], t.T, lw=0.2, color="k")
+        ax.set_title(f"gear {g}: {t.shape[1]} triangles (P2)")
+        if f"{g}_gauge_facets" in z and g == "a":
+            from skfem import MeshTri
+
+            mesh = MeshTri(z["a_p"], z["a_t"])
+            f = mesh.facets[:, z["a_gauge_facets"]]
+            for i in range(f.shape[1]):
+                ax.plot(p[0, f[:, i]], p[1, f[:, i]], "r-", lw=2.5)
         ax.set_aspect("equal")
         ax.set_xlabel("x (mm)")
         ax.set_ylabel("y (mm)")
+    axes[2].set_xlim(-6, 1)
+    axes[2].set_ylim(66.5, 71)
+    axes[2].set_title("gear a, tooth 0 root: gauge grid (red)")
     fig.tight_layout()
     savefig(fig, out / "fem_meshes.png", dpi=dpi)
     plt.close(fig)
@@ -47,14 +55,15 @@ def all_figures(fem, pair, model_path, ltca, gauges, out_dir):
     off = np.concatenate([[0], np.cumsum(r0["p_count"])])
     for ph in fem["figures"]["pressure_phases"]:
         i = int(np.argmin(np.abs(r0["xi"] - ph)))
-        s = r0["p_s"][off[i]:off[i + 1]] * 1e3
-        p = r0["p_val"][off[i]:off[i + 1]] / 1e6
-        pid = r0["p_pair"][off[i]:off[i + 1]]
+        s = r0["p_s"][off[i] : off[i + 1]] * 1e3
+        p = r0["p_val"][off[i] : off[i + 1]] / 1e6
+        pid = r0["p_pair"][off[i] : off[i + 1]]
         for j in np.unique(pid):
             sel = pid == j
             order = np.argsort(s[sel])
-            ax.plot(s[sel][order], p[sel][order], ".-", ms=3,
-                    label=f"xi = {r0['xi'][i]:.3f}, pair {j}")
+            ax.plot(
+                s[sel][order], p[sel][order], ".-", ms=3, label=f"xi = {r0['xi'][i]:.3f}, pair {j}"
+            )
     ax.set_xlabel("roll distance on gear a's flank, rb*u (mm)")
     ax.set_ylabel("contact pressure (MPa)")
     ax.set_title(f"Contact pressure at {float(r0['torque_Nm']):g} N m")
@@ -69,7 +78,9 @@ def all_figures(fem, pair, model_path, ltca, gauges, out_dir):
         M = float(r["torque_Nm"])
         k = M / (rb**2 * r["q"]) / 1e6
         line = axes[0].plot(r["xi"], k, label=f"k_sec {M:g} N m")[0]
-        axes[0].plot(r["xi"], r["ktan"] / 1e6, ":", color=line.get_color(), label=f"k_tan {M:g} N m")
+        axes[0].plot(
+            r["xi"], r["ktan"] / 1e6, ":", color=line.get_color(), label=f"k_tan {M:g} N m"
+        )
         axes[1].plot(r["xi"], rb * r["q"] * 1e6, color=line.get_color(), label=f"lste {M:g} N m")
     axes[1].plot(res[0]["xi"], res[0]["e0"] * 1e6, "k--", label="e0 (unloaded)")
     axes[0].axhline(fem["calibration"]["target_k_midrange_MN_per_m"], color="gray", lw=0.8)
@@ -101,19 +112,27 @@ def all_figures(fem, pair, model_path, ltca, gauges, out_dir):
     gi = next((i for i, r in enumerate(res) if float(r["torque_Nm"]) == nominal), 0)
     g = np.genfromtxt(gauges[gi], delimiter=",", names=True)
     cols = [c for c in g.dtype.names if c.startswith("gauge_")]
-    fig, ax = plt.subplots(figsize=(8, 4))
-    for c in cols:
-        ax.plot(g["gear_angle_deg"], g[c], lw=1, label=c)
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4), gridspec_kw={"width_ratios": [3, 2]})
     pp = float(np.max(g[cols[0]]) - np.min(g[cols[0]]))
     meas = fem["gauges"]["measured_pp_microstrain"]
     lo = float(np.min(g[cols[0]]))
-    ax.axhspan(lo, lo + meas, color="orange", alpha=0.15, label=f"measured pp {meas:g}")
-    ax.set_title(f"Gauge hoop strain at {float(res[gi]['torque_Nm']):g} N m: FE pp {pp:.0f} vs "
-                 f"measured {meas:g} microstrain")
-    ax.set_xlabel("gear a angle over one turn (deg)")
-    ax.set_ylabel("hoop strain (microstrain)")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=7)
+    sig = np.column_stack([g[c] for c in cols])
+    active = np.nonzero(np.any(sig != 0, axis=1))[0]
+    for ax in axes:
+        for c in cols:
+            ax.plot(g["gear_angle_deg"], g[c], lw=1, label=c)
+        ax.axhspan(lo, lo + meas, color="orange", alpha=0.15, label=f"measured pp {meas:g}")
+        ax.set_xlabel("gear a angle over one turn (deg)")
+        ax.set_ylabel("hoop strain (microstrain)")
+        ax.grid(alpha=0.3)
+    if active.size:
+        axes[1].set_xlim(g["gear_angle_deg"][active[0]] - 3, g["gear_angle_deg"][active[-1]] + 3)
+    axes[1].set_title("passage through the mesh")
+    axes[0].set_title(
+        f"Gauges at {float(res[gi]['torque_Nm']):g} N m: FE pp {pp:.0f} vs "
+        f"measured {meas:g} microstrain"
+    )
+    axes[0].legend(fontsize=7)
     fig.tight_layout()
     savefig(fig, out / "fem_gauges.png", dpi=dpi)
     plt.close(fig)

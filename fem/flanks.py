@@ -11,7 +11,13 @@ import numpy as np
 
 from fem.surface import Surface
 from geometry.gear import Gear
-from geometry.profile import flank_normals, flank_points, roll_of_point, tip_corner_roll, tooth_rotation
+from geometry.profile import (
+    flank_normals,
+    flank_points,
+    roll_of_point,
+    tip_corner_roll,
+    tooth_rotation,
+)
 from geometry.rack import rotate
 
 

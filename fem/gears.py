@@ -36,12 +36,12 @@ class FemSettings:
 
     h_contact_m: float = 0.125e-3
     h_coarse_m: float = 2.0e-3
-    grid_ratio: float = 0.5
+    grid_ratio: float = 1.0
     friction: float = 0.2
     analysis: str = "plane_strain"
     E_Pa: float = 206e9
     nu: float = 0.3
-    window_m: float = 400e-6
+    window_m: float = 800e-6
     gauge_angle_deg: float = 30.0
     gauge_length_m: float = 1.0e-3
     solver: str = "auto"
@@ -88,8 +88,14 @@ def mesh_gear(pair: GearPair, name: str, settings: FemSettings):
     bore = pair.params["bore_radius_mm"] * 1e-3
     gauges = None
     if name == "a":
-        gauges = [{"name": "gauge_0", "tooth": 0, "tangent_angle_deg": settings.gauge_angle_deg,
-                   "length_m": settings.gauge_length_m}]
+        gauges = [
+            {
+                "name": "gauge_0",
+                "tooth": 0,
+                "tangent_angle_deg": settings.gauge_angle_deg,
+                "length_m": settings.gauge_length_m,
+            }
+        ]
     if settings.mesher in ("auto", "fem.mesh"):
         try:
             from fem.mesh import mesh_sector  # written by the geometry helper
@@ -97,8 +103,15 @@ def mesh_gear(pair: GearPair, name: str, settings: FemSettings):
             if settings.mesher == "fem.mesh":
                 raise
         else:
-            return mesh_sector(pair, name, n, bore, settings.h_contact_m, settings.h_coarse_m,
-                               gauges=gauges)
+            return mesh_sector(
+                pair,
+                name,
+                n,
+                bore,
+                settings.h_contact_m,
+                settings.h_coarse_m,
+                gauges=gauges,
+            )
     from fem.sector_tmp import mesh_sector_tmp
 
     return mesh_sector_tmp(pair, name, n, bore, settings.h_contact_m, settings.h_coarse_m)
@@ -129,12 +142,23 @@ def build_model(pair: GearPair, settings: FemSettings, meshes: dict | None = Non
         gear = pair.gear(g)
         grids = []
         tol = 5e-6
-        for j in pairs:
-            k = j if g == "a" else -j
+        # drive flanks of the teeth that can touch; their hats also give the gauge
+        # influence of every load (teeth two or more away from the gauge tooth are
+        # left out: at the sector's free cuts their influence is an edge artefact)
+        teeth = [j if g == "a" else -j for j in pairs]
+        for k in teeth:
             surf = InvoluteFlank(gear, k, "left")
             facets = sm.boundaries.get(f"flank_left_{k}")
-            grids.append(make_grid(body, surf, settings.grid_ratio * settings.h_contact_m,
-                                   f"{g}{k}", facet_tol=tol, facets=facets))
+            grids.append(
+                make_grid(
+                    body,
+                    surf,
+                    settings.grid_ratio * settings.h_contact_m,
+                    f"{g}{k}",
+                    facet_tol=tol,
+                    facets=facets,
+                )
+            )
         gauges = None
         if g == "a":
             if getattr(sm, "gauges", None) and "gauge_0" in sm.gauges:
@@ -149,9 +173,13 @@ def build_model(pair: GearPair, settings: FemSettings, meshes: dict | None = Non
         bodies[g] = body
     t2 = time.perf_counter()
     model = GearModel(pair, settings, meshes, bodies, comp, pairs, pair.a.face_width_m)
-    model.timings = {"mesh_s": t1 - t0, "fe_s": t2 - t1,
-                     "dofs_a": bodies["a"].n_dofs, "dofs_b": bodies["b"].n_dofs,
-                     "solver": bodies["a"].factor.backend}
+    model.timings = {
+        "mesh_s": t1 - t0,
+        "fe_s": t2 - t1,
+        "dofs_a": bodies["a"].n_dofs,
+        "dofs_b": bodies["b"].n_dofs,
+        "solver": bodies["a"].factor.backend,
+    }
     return model
 
 
@@ -247,8 +275,26 @@ def setup_position(model: GearModel, xi: float) -> PositionProblem:
     CnB, CtB = model.comp["b"].interp(c["gb"], c["sb"], c["gb"], c["sb"])
     C = CnA + CtA * c["ca"][None, :] + CnB + CtB * c["cb"][None, :]
     e0 = float(np.min(c["g0"] / c["a"])) * rb_
-    return PositionProblem(xi, c["pid"], c["ga"], c["sa"], c["gb"], c["sb"], c["g0"], c["a"],
-                           c["m"], c["w"], c["ca"], C, e0, c["cb"])
+    return PositionProblem(
+        xi,
+        c["pid"],
+        c["ga"],
+        c["sa"],
+        c["gb"],
+        c["sb"],
+        c["g0"],
+        c["a"],
+        c["m"],
+        c["w"],
+        c["ca"],
+        C,
+        e0,
+        c["cb"],
+    )
+
+
+class ContactWindowError(RuntimeError):
+    """The loaded approach reaches the edge of the candidate-point window."""
 
 
 @dataclass
@@ -262,13 +308,25 @@ class PositionResult:
     sol: ContactSolution
 
 
-def solve_position(model: GearModel, prob: PositionProblem, torque_Nm: float,
-                   active0=None) -> PositionResult:
+def solve_position(
+    model: GearModel, prob: PositionProblem, torque_Nm: float, active0=None
+) -> PositionResult:
     """Contact solve at one torque (N m) for a prepared position."""
     b = model.thickness_m
     sol = solve_contact(prob.g0, prob.C, prob.a, prob.m, torque_Nm / b, active0)
+    # points beyond the candidate window (initial gap > window) were not checked for
+    # penetration: the rigid approach must stay well inside it
+    window = model.settings.window_m
+    if sol.q * float(np.max(prob.a)) > 0.8 * window:
+        raise ContactWindowError(
+            f"approach {sol.q * np.max(prob.a) * 1e6:.0f} um at {torque_Nm:g} N m, xi = "
+            f"{prob.xi:.4f} exceeds 80 % of the candidate window: raise fem.contact.window_um "
+            f"(now {window * 1e6:g})"
+        )
     forces = {}
     for j in model.pairs:
         sel = prob.pair_id == j
         forces[j] = float(np.sum(sol.p[sel] * prob.w[sel]) * b)
-    return PositionResult(prob.xi, torque_Nm, sol.q, sol.p, forces, float(sol.p.max(initial=0.0)), sol)
+    return PositionResult(
+        prob.xi, torque_Nm, sol.q, sol.p, forces, float(sol.p.max(initial=0.0)), sol
+    )

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import gmsh
 import numpy as np
+from skfem import MeshTri
 
 from fem.condense import condense, make_grid
 from fem.contact import solve_contact
@@ -18,7 +19,6 @@ from fem.elastic import make_body
 from fem.gmsh_io import model_to_meshtri
 from fem.material import Material
 from fem.surface import Arc, Line
-from skfem import MeshTri
 
 
 @dataclass
@@ -101,8 +101,11 @@ def _size_near_origin(h_c, zone, h_far, curves):
     gmsh.option.setNumber("Mesh.MeshSizeFromCurvature", 0)
 
 
-def nafems_d3613(h_contact: float = 0.25e-3, grid_ratio: float = 0.5, mu: float = 0.0):
+def nafems_d3613(h_contact: float = 0.25e-3, grid_ratio: float = 1.0, mu: float = 0.0):
     """Solve the NAFEMS D3613 case (SI units) and return a :class:`HertzResult`.
+
+    ``mu`` applies a uniform Coulomb shear (block along +x); with the half model's
+    symmetry plane that is only a check of the code path, not a physical case.
 
     Cylinder R = 50 mm, E = 70 GPa on a block E = 210 GPa, nu = 0.3,
     35 kN per mm of thickness, plane strain; half model (x >= 0).
@@ -157,8 +160,15 @@ def nafems_d3613(h_contact: float = 0.25e-3, grid_ratio: float = 0.5, mu: float 
     return HertzResult(a_half, float(p[0]), sol.q, s, p, (cyl.n_dofs, block.n_dofs), ah, p0)
 
 
-def two_cylinders(F_per_m: float, R1: float, R2: float, E: float = 206e9, nu: float = 0.3,
-                  h_contact: float = 0.05e-3, grid_ratio: float = 0.5) -> HertzResult:
+def two_cylinders(
+    F_per_m: float,
+    R1: float,
+    R2: float,
+    E: float = 206e9,
+    nu: float = 0.3,
+    h_contact: float = 0.05e-3,
+    grid_ratio: float = 1.0,
+) -> HertzResult:
     """Two steel cylinders in plane-strain line contact (half models, symmetry x = 0).
 
     Upper cylinder: centre (0, R1), clamped on its diametral plane and moved
@@ -203,8 +213,9 @@ def two_cylinders(F_per_m: float, R1: float, R2: float, E: float = 206e9, nu: fl
     x = -sA[idx]
     order = np.argsort(x)
     x, p = x[order], sol.p[order]
-    return HertzResult(_half_width(x, p), float(p[0]), sol.q, x, p,
-                       (upper.n_dofs, lower.n_dofs), a_ref, p_ref)
+    return HertzResult(
+        _half_width(x, p), float(p[0]), sol.q, x, p, (upper.n_dofs, lower.n_dofs), a_ref, p_ref
+    )
 
 
 def _half_width(s: np.ndarray, p: np.ndarray) -> float:

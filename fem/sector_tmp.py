@@ -28,8 +28,15 @@ class SectorMeshTmp:
     quality: dict = field(default_factory=dict)
 
 
-def mesh_sector_tmp(pair, gear: str, n_teeth: int, bore_radius_m: float, h_contact_m: float,
-                    h_coarse_m: float, gauges=None) -> SectorMeshTmp:
+def mesh_sector_tmp(
+    pair,
+    gear: str,
+    n_teeth: int,
+    bore_radius_m: float,
+    h_contact_m: float,
+    h_coarse_m: float,
+    gauges=None,
+) -> SectorMeshTmp:
     g = pair.gear(gear)
     prof = tooth_profile(g, n_flank=max(80, int(8e-3 / h_contact_m)), n_fillet=40)
     gmsh.initialize()
@@ -40,8 +47,15 @@ def mesh_sector_tmp(pair, gear: str, n_teeth: int, bore_radius_m: float, h_conta
         pts_all, seg_all = [], []
         for k in sector_teeth_indices(n_teeth):
             xy = rotate(prof.xy, tooth_rotation(g, k))
-            for name in ("root_left", "fillet_left", "flank_left", "tip", "flank_right",
-                         "fillet_right", "root_right"):
+            for name in (
+                "root_left",
+                "fillet_left",
+                "flank_left",
+                "tip",
+                "flank_right",
+                "fillet_right",
+                "root_right",
+            ):
                 sel = prof.segment == name
                 p = xy[sel]
                 pts_all.append(p)
@@ -50,7 +64,7 @@ def mesh_sector_tmp(pair, gear: str, n_teeth: int, bore_radius_m: float, h_conta
         tags = []
         lines_by_group: dict[str, list[int]] = {}
         last = None
-        for (name, n), p in zip(seg_all, pts_all, strict=True):
+        for (name, _n), p in zip(seg_all, pts_all, strict=True):
             ptags = []
             for i, q in enumerate(p):
                 if i == 0 and last is not None and np.linalg.norm(q - last[1]) < 1e-10:
@@ -81,8 +95,12 @@ def mesh_sector_tmp(pair, gear: str, n_teeth: int, bore_radius_m: float, h_conta
         gmsh.model.addPhysicalGroup(1, [bore], name="bore")
         gmsh.model.addPhysicalGroup(1, [side_l, side_r], name="sides")
         gmsh.model.addPhysicalGroup(2, [surf], name="sector")
-        fine = [t for n, ls in lines_by_group.items() if n.startswith(("flank_left", "fillet_left"))
-                for t in ls]
+        fine = [
+            t
+            for n, ls in lines_by_group.items()
+            if n.startswith(("flank_left", "fillet_left"))
+            for t in ls
+        ]
         f = gmsh.model.mesh.field
         d = f.add("Distance")
         f.setNumbers(d, "CurvesList", fine)
@@ -104,6 +122,12 @@ def mesh_sector_tmp(pair, gear: str, n_teeth: int, bore_radius_m: float, h_conta
         gmsh.finalize()
     out = {k: v for k, v in bnd.items()}
     for k in sector_teeth_indices(n_teeth):
-        out[f"root_{k}"] = np.concatenate([bnd.get(f"fillet_left_{k}", []), bnd.get(f"fillet_right_{k}", []),
-                                           bnd.get(f"root_left_{k}", []), bnd.get(f"root_right_{k}", [])]).astype(int)
+        out[f"root_{k}"] = np.concatenate(
+            [
+                bnd.get(f"fillet_left_{k}", []),
+                bnd.get(f"fillet_right_{k}", []),
+                bnd.get(f"root_left_{k}", []),
+                bnd.get(f"root_right_{k}", []),
+            ]
+        ).astype(int)
     return SectorMeshTmp(mesh, out, {}, {"n_elements": int(mesh.t.shape[1])})

@@ -1,7 +1,9 @@
 """Sparse direct solvers: one factorisation, many right-hand sides.
 
-PyPardiso (MKL, a PyPI wheel) is used when it imports; SciPy's SuperLU otherwise.
-The choice is measured in ``benchmarks/fem_sweep.py``.
+``auto`` is SciPy's SuperLU: with one BLAS thread per job (as ``python -m fem``
+sets) it factorises and solves the condensation's ~280 right-hand sides of a
+13k-DOF sector in 0.5 s, about 3x faster than MKL Pardiso via ``pypardiso``
+(optional, used only when asked for). Measured in ``benchmarks/fem_sweep.py``.
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ except Exception:  # pragma: no cover - depends on the environment
 
 def available_backends() -> list[str]:
     """Names of the sparse direct solvers that can be used here."""
-    return (["pardiso"] if _pypardiso is not None else []) + ["superlu"]
+    return ["superlu"] + (["pardiso"] if _pypardiso is not None else [])
 
 
 class Factorized:

@@ -49,14 +49,26 @@ def load_model(path: str | Path, pair: GearPair, settings: FemSettings) -> GearM
     for g in ("a", "b"):
         grids = []
         for name, k, s0, h, n in meta["grids"][g]:
-            grids.append(ContactGrid(InvoluteFlank(pair.gear(g), int(k), "left"), np.array([], int),
-                                     float(s0), float(h), int(n), name))
+            grids.append(
+                ContactGrid(
+                    InvoluteFlank(pair.gear(g), int(k), "left"),
+                    np.array([], int),
+                    float(s0),
+                    float(h),
+                    int(n),
+                    name,
+                )
+            )
         comp[g] = Compliance(grids, z[f"{g}_Gn"], z[f"{g}_Gt"], z[f"{g}_En"], z[f"{g}_Et"])
         if f"{g}_p" in z:
-            meshes[g] = {"p": z[f"{g}_p"], "t": z[f"{g}_t"],
-                         "gauge_facets": z[f"{g}_gauge_facets"] if f"{g}_gauge_facets" in z else None}
-    model = GearModel(pair, settings, meshes, {}, comp, [int(j) for j in meta["pairs"]],
-                      pair.a.face_width_m)
+            meshes[g] = {
+                "p": z[f"{g}_p"],
+                "t": z[f"{g}_t"],
+                "gauge_facets": z[f"{g}_gauge_facets"] if f"{g}_gauge_facets" in z else None,
+            }
+    model = GearModel(
+        pair, settings, meshes, {}, comp, [int(j) for j in meta["pairs"]], pair.a.face_width_m
+    )
     model.timings = meta["timings"]
     model.timings["quality"] = meta.get("quality", {})
     return model

@@ -10,8 +10,15 @@ import numpy as np
 from fem.sweep import stiffness_stats
 
 
-def make_summary(fem: dict, pair, ltca: list[str], gauges: list[str], model_path: str,
-                 calibration: str | None = None) -> dict:
+def make_summary(
+    fem: dict,
+    pair,
+    ltca: list[str],
+    gauges: list[str],
+    model_path: str,
+    calibration: str | None = None,
+    unloaded_te: str | None = None,
+) -> dict:
     rb = pair.b.base_radius_m
     out = {"torques": {}}
     for lp, gp in zip(ltca, gauges, strict=True):
@@ -31,21 +38,38 @@ def make_summary(fem: dict, pair, ltca: list[str], gauges: list[str], model_path
         out["torques"][label] = st
     gm = fem["gauges"]
     nominal = f"{float(fem['nominal_torque_Nm']):g}"
-    meas = {"torque_Nm": fem["nominal_torque_Nm"],
-            "gauge_pp_microstrain": gm["measured_pp_microstrain"],
-            "published_fe_gauge_pp_microstrain": gm["published_fe_pp_microstrain"],
-            "k_midrange_MN_per_m_published": fem["calibration"]["target_k_midrange_MN_per_m"]}
+    meas = {
+        "torque_Nm": fem["nominal_torque_Nm"],
+        "gauge_pp_microstrain": gm["measured_pp_microstrain"],
+        "published_fe_gauge_pp_microstrain": gm["published_fe_pp_microstrain"],
+        "k_midrange_MN_per_m_published": fem["calibration"]["target_k_midrange_MN_per_m"],
+    }
     if nominal in out["torques"]:
         t = out["torques"][nominal]
-        meas["gauge_pp_relative_difference"] = t["gauge_pp_microstrain"] / gm["measured_pp_microstrain"] - 1
+        meas["gauge_pp_relative_difference"] = (
+            t["gauge_pp_microstrain"] / gm["measured_pp_microstrain"] - 1
+        )
         meas["k_midrange_relative_difference"] = (
-            t["k_midrange_MN_per_m"] / fem["calibration"]["target_k_midrange_MN_per_m"] - 1)
+            t["k_midrange_MN_per_m"] / fem["calibration"]["target_k_midrange_MN_per_m"] - 1
+        )
     out["measured"] = meas
     z = np.load(model_path, allow_pickle=False)
     meta = json.loads(str(z["meta"]))
-    out["model"] = {"timings": meta["timings"], "quality": meta.get("quality", {}),
-                    "v_max_um": pair.a.relief.v_max_m * 1e6,
-                    "friction_coef": fem["contact"]["friction_coef"], "analysis": fem["analysis"]}
+    out["model"] = {
+        "timings": meta["timings"],
+        "quality": meta.get("quality", {}),
+        "v_max_um": pair.a.relief.v_max_m * 1e6,
+        "friction_coef": fem["contact"]["friction_coef"],
+        "analysis": fem["analysis"],
+    }
+    if unloaded_te:
+        geo = np.genfromtxt(unloaded_te, delimiter=",", names=True)
+        z0 = np.load(ltca[0])
+        e0_geo = np.interp(z0["xi"], geo["mesh_phase"], geo["e0_um"], period=1.0)
+        out["unloaded_te_check"] = {
+            "max_abs_difference_um": float(np.max(np.abs(z0["e0"] * 1e6 - e0_geo))),
+            "note": "FE e0 (M -> 0, contact-grid points) vs the geometry stage's kinematic e0",
+        }
     if calibration:
         out["calibration"] = json.loads(Path(calibration).read_text())
     return out

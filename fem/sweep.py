@@ -23,8 +23,13 @@ def chunk_phases(n: int, chunks: int, index: int) -> np.ndarray:
     return np.array_split(phases(n), chunks)[index]
 
 
-def run_positions(model: GearModel, torque_Nm: float, xis: np.ndarray, rel_step: float = 0.01,
-                  progress: bool = True) -> dict:
+def run_positions(
+    model: GearModel,
+    torque_Nm: float,
+    xis: np.ndarray,
+    rel_step: float = 0.01,
+    progress: bool = True,
+) -> dict:
     """Solve every phase at ``torque_Nm`` (plus +-rel_step for the tangent stiffness).
 
     Returns arrays per phase and, for the full-turn gauge superposition, the
@@ -34,8 +39,26 @@ def run_positions(model: GearModel, torque_Nm: float, xis: np.ndarray, rel_step:
     rb = model.rb
     pairs = model.pairs
     npair = len(pairs)
-    out = {k: [] for k in ("xi", "roll_deg", "q", "e0", "ktan", "npairs", "pmax", "share",
-                           "gauge_jk", "p_s", "p_val", "p_pair", "p_count")}
+    # teeth of gear a carrying contact grids (pairs first, then gauge-only teeth)
+    gauge_teeth = [int(gr.surface.k) for gr in model.comp["a"].grids]
+    out = {
+        k: []
+        for k in (
+            "xi",
+            "roll_deg",
+            "q",
+            "e0",
+            "ktan",
+            "npairs",
+            "pmax",
+            "share",
+            "gauge_jk",
+            "p_s",
+            "p_val",
+            "p_pair",
+            "p_count",
+        )
+    }
     comp = model.comp["a"]
     for xi in tqdm(xis, desc=f"fem {torque_Nm:g} N m", disable=not progress):
         prob = setup_position(model, float(xi))
@@ -46,12 +69,12 @@ def run_positions(model: GearModel, torque_Nm: float, xis: np.ndarray, rel_step:
         ktan = 2 * rel_step * torque_Nm / (rb**2 * dq) if dq > 0 else np.nan
         total = sum(res.pair_force_N.values())
         share = [res.pair_force_N[j] / total for j in pairs]
-        gjk = np.zeros((npair, npair))
+        gjk = np.zeros((npair, len(gauge_teeth)))
         for ji, j in enumerate(pairs):
             sel = prob.pair_id == j
             if not sel.any():
                 continue
-            for ki in range(npair):
+            for ki in range(len(gauge_teeth)):
                 En, Et = comp.gauge_interp(np.full(sel.sum(), ki), prob.sa[sel])
                 gjk[ji, ki] = float(((En + Et * prob.ca[sel][None, :]) @ res.p[sel])[0])
         ta, _ = gear_angles(model.pair, float(xi))
@@ -75,6 +98,7 @@ def run_positions(model: GearModel, torque_Nm: float, xis: np.ndarray, rel_step:
     res["p_count"] = np.asarray(out["p_count"], int)
     res["torque_Nm"] = np.array(torque_Nm)
     res["pairs"] = np.asarray(pairs)
+    res["gauge_teeth"] = np.asarray(gauge_teeth)
     return res
 
 
@@ -91,7 +115,7 @@ def merge(chunks: list[dict]) -> dict:
     for k in chunks[0]:
         if k == "wall_s":
             out[k] = np.array(sum(float(c[k]) for c in chunks))
-        elif k in ("torque_Nm", "pairs") or np.ndim(chunks[0][k]) == 0:
+        elif k in ("torque_Nm", "pairs", "gauge_teeth") or np.ndim(chunks[0][k]) == 0:
             out[k] = chunks[0][k]
         else:
             out[k] = np.concatenate([c[k] for c in chunks])
@@ -104,15 +128,32 @@ def ltca_table(res: dict, rb: float) -> str:
     q = res["q"]
     ksec = M / (rb**2 * q)
     pairs = [int(j) for j in res["pairs"]]
-    cols = ["mesh_phase", "roll_angle_deg", "hub_rotation_rad", "lste_um", "e0_um",
-            "k_secant_N_per_m", "k_tangent_N_per_m", "pairs_in_contact", "max_contact_pressure_MPa"]
+    cols = [
+        "mesh_phase",
+        "roll_angle_deg",
+        "hub_rotation_rad",
+        "lste_um",
+        "e0_um",
+        "k_secant_N_per_m",
+        "k_tangent_N_per_m",
+        "pairs_in_contact",
+        "max_contact_pressure_MPa",
+    ]
     cols += [f"load_share_pair_{j}" for j in pairs]
     buf = io.StringIO()
     buf.write(",".join(cols) + "\n")
     for i in range(q.size):
-        row = [f"{res['xi'][i]:.10g}", f"{res['roll_deg'][i]:.10g}", f"{q[i]:.10e}",
-               f"{rb * q[i] * 1e6:.6f}", f"{res['e0'][i] * 1e6:.6f}", f"{ksec[i]:.6e}",
-               f"{res['ktan'][i]:.6e}", str(int(res["npairs"][i])), f"{res['pmax'][i] / 1e6:.3f}"]
+        row = [
+            f"{res['xi'][i]:.10g}",
+            f"{res['roll_deg'][i]:.10g}",
+            f"{q[i]:.10e}",
+            f"{rb * q[i] * 1e6:.6f}",
+            f"{res['e0'][i] * 1e6:.6f}",
+            f"{ksec[i]:.6e}",
+            f"{res['ktan'][i]:.6e}",
+            str(int(res["npairs"][i])),
+            f"{res['pmax'][i] / 1e6:.3f}",
+        ]
         row += [f"{s:.6f}" for s in res["share"][i]]
         buf.write(",".join(row) + "\n")
     return buf.getvalue()
@@ -143,7 +184,8 @@ def gauge_signal(res: dict, teeth: int, count: int) -> tuple[np.ndarray, np.ndar
     """
     pairs = [int(j) for j in res["pairs"]]
     xi = res["xi"]
-    gjk = res["gauge_jk"]  # (npos, npair, npair[k])
+    gjk = res["gauge_jk"]  # (npos, npair, n_gauge_teeth)
+    gteeth = [int(k) for k in res["gauge_teeth"]] if "gauge_teeth" in res else pairs
     angles, sig = [], []
     for n in range(-(teeth // 2), teeth - teeth // 2):
         for i in range(xi.size):
@@ -153,8 +195,8 @@ def gauge_signal(res: dict, teeth: int, count: int) -> tuple[np.ndarray, np.ndar
                 v = 0.0
                 for ji, j in enumerate(pairs):
                     k = j + n - G
-                    if k in pairs:
-                        v += gjk[i, ji, pairs.index(k)]
+                    if k in gteeth:
+                        v += gjk[i, ji, gteeth.index(k)]
                 row.append(v)
             sig.append(row)
     return np.asarray(angles), np.asarray(sig)
@@ -162,14 +204,17 @@ def gauge_signal(res: dict, teeth: int, count: int) -> tuple[np.ndarray, np.ndar
 
 def gauge_table(angles: np.ndarray, sig: np.ndarray) -> str:
     buf = io.StringIO()
-    buf.write("gear_angle_deg," + ",".join(f"gauge_{i}_microstrain" for i in range(sig.shape[1])) + "\n")
+    buf.write(
+        "gear_angle_deg," + ",".join(f"gauge_{i}_microstrain" for i in range(sig.shape[1])) + "\n"
+    )
     for a, row in zip(angles, sig, strict=True):
         buf.write(f"{a:.8g}," + ",".join(f"{v * 1e6:.4f}" for v in row) + "\n")
     return buf.getvalue()
 
 
-def force_approach(model: GearModel, xis: np.ndarray, torques: np.ndarray,
-                   progress: bool = True) -> str:
+def force_approach(
+    model: GearModel, xis: np.ndarray, torques: np.ndarray, progress: bool = True
+) -> str:
     """CSV text of force_approach.csv: mesh_phase, mesh_force_N, approach_um."""
     rb = model.rb
     buf = io.StringIO()

@@ -1,1 +1,32 @@
-"""Analysis and report stage: K_V, FRF, Poincare maps, waterfall, sensitivity, gauges, summary."""
+"""Analysis and report stage: K_V, FRF and stabilization, Poincare maps, waterfall, sensitivity,
+predicted versus measured gauge strain, and results/summary.md (SPEC section 5, issue 6).
+
+Modules
+-------
+- :mod:`report.io`: readers of the upstream contract files (survey/steady HDF5, kv CSV,
+  modal.csv, FE gauge table) with clear errors when a contract is broken.
+- :mod:`report.kv`: windowed K_V = peak / static mesh force, contact-loss intervals.
+- :mod:`report.frf`: H1 = S_xy / S_xx (Welch) and LSCF poles per model order. The LSCF
+  estimator is sdypy-EMA's (PyPI ``pyema`` / ``sdypy-EMA``, maintained); the stability
+  test and the clustering into identified modes are done here, so the criterion is
+  explicit (frequency within 1 %, damping within 5 % of a pole of the previous order).
+- :mod:`report.poincare`: (TE, TE rate) once per mesh period; the Poincare runs are
+  sampled at an integer number of samples per mesh period so the section needs no
+  interpolation.
+- :mod:`report.waterfall`: STFT of the test gears' angular acceleration.
+- :mod:`report.gauges`: user gauge records (robust CSV reader), the rig's K_V
+  (peak-to-peak at speed / at the 140 Hz reference), and the predicted dynamic gauge
+  signal (FE signal scaled by F_dyn / F_static along the gauge tooth's passage).
+- :mod:`report.iso6336`: ISO 6336-1 Method B K_V (written by the geometry helper).
+- :mod:`report.summary`: results/summary.md.
+- :mod:`report.synthetic`: fake upstream results in the contract formats (tests, dry runs).
+
+Choices
+-------
+- Sensitivity surveys use ``analysis.sensitivity.ramp_duration_s`` (default 5 s instead of
+  the 15 s main survey) to keep the default workflow within its time budget; the paper
+  finds ramps longer than 10 s change the survey results negligibly, so a 5 s ramp can
+  lower and shift the sharpest peaks slightly. Set it to 15 for the paper's protocol.
+- A sensitivity value equal to the dynamics section's own value is the same survey for
+  every parameter and runs once (``kv_baseline_0.csv``).
+"""

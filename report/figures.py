@@ -231,17 +231,31 @@ def gauge_figure(
     measured: list[tuple[np.ndarray, np.ndarray, str]] = (),
     title: str = "",
 ):
-    """FE gauge signal (static), predicted dynamic signal, measured overlays (vs gear angle)."""
-    fig, ax = plt.subplots(figsize=(9, 5))
-    ax.plot(angle_deg, static, lw=1.2, label="FE, static load")
-    if dynamic is not None:
-        ax.plot(angle_deg, dynamic, lw=1.2, label="predicted, dynamic load")
-    for a, g, label in measured:
-        ax.plot(a, g, lw=0.8, alpha=0.8, label=label)
-    ax.set_xlabel("gear angle, deg (one turn)")
-    ax.set_ylabel("hoop strain at the root gauge, microstrain")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    ax.set_title(title or "Root strain gauge")
+    """FE gauge signal (static), predicted dynamic signal, measured overlays (vs gear angle).
+
+    Left: the whole turn; right: zoom on the gauge tooth's passage through the mesh.
+    """
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.8), gridspec_kw={"width_ratios": [1, 1.3]})
+    active = np.flatnonzero(np.abs(static - np.median(static)) > 0.02 * np.ptp(static))
+    if active.size:
+        lo, hi = angle_deg[active[0]], angle_deg[active[-1]]
+        pad = max(0.3 * (hi - lo), 2.0)
+        zoom = (lo - pad, hi + pad)
+    else:
+        zoom = (angle_deg.min(), angle_deg.max())
+    for ax in axes:
+        ax.plot(angle_deg, static, lw=1.2, label="FE, static load")
+        if dynamic is not None:
+            ax.plot(angle_deg, dynamic, lw=1.0, ls="--", label="predicted, dynamic load")
+        for a, g, label in measured:
+            ax.plot(a, g, lw=0.8, alpha=0.8, label=label)
+        ax.set_xlabel("gear angle, deg")
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel("hoop strain at the root gauge, microstrain")
+    axes[0].set_title("one gear turn", fontsize=9)
+    axes[1].set_xlim(*zoom)
+    axes[1].set_title("the gauge tooth's passage through the mesh", fontsize=9)
+    axes[1].legend(fontsize=8)
+    fig.suptitle(title or "Root strain gauge", fontsize=10)
     fig.tight_layout()
     return fig

@@ -26,6 +26,19 @@ def _num(x, fmt: str = ".4g") -> str:
     return format(x, fmt)
 
 
+def _case_at_stiffness(modal: str | Path, k_N_per_m: float):
+    """(case name, frequencies) of the modal.csv case at ``k_N_per_m`` (0.1 %), or None."""
+    t = read_table(modal)
+    if "case" not in t or "k_mesh_N_per_m" not in t:
+        return None
+    for name in dict.fromkeys(str(c) for c in t["case"]):
+        sel = np.array([str(c) == name for c in t["case"]])
+        if abs(float(t["k_mesh_N_per_m"][sel][0]) - k_N_per_m) <= 1e-3 * k_N_per_m:
+            m = read_modal(modal, name)
+            return name, np.asarray(m["frequency_Hz"], float)
+    return None
+
+
 def build_summary(
     published: str | Path,
     modal: str | Path | None = None,
@@ -116,22 +129,36 @@ def build_summary(
     if modal and Path(modal).exists():
         m = read_modal(modal)
         f_pred = np.asarray(m["frequency_Hz"], float)
+        k_pub = pub["natural_frequencies_computed_Hz"].get("mesh_stiffness_MN_per_m", 30.8)
+        rig = _case_at_stiffness(modal, k_pub * 1e6)
+        if rig and rig[0] == m.get("case_name"):
+            rig = None  # the only / chosen case is already the paper's stiffness
         lines.append(
-            f"Case `{m.get('case_name', '')}` of `{modal}`; published: computed by "
-            "the paper's 17-DOF model at 30.8 MN/m. * = mesh-sensitive (published)."
+            f"Predicted: case `{m.get('case_name', '')}` of `{modal}` (the FE midrange mesh "
+            f"stiffness when FE tables are used)"
+            + (
+                f"; also case `{rig[0]}` at the paper's {k_pub} MN/m (checks the rig model alone)"
+                if rig
+                else ""
+            )
+            + f". Published: the paper's 17-DOF model at {k_pub} MN/m. "
+            "* = mesh-sensitive (published)."
         )
-        lines += [
-            "",
-            "| mode | predicted, Hz | published, Hz | rel. difference |",
-            "|---|---|---|---|",
-        ]
+        head = "| mode | predicted, Hz | published, Hz | rel. difference |"
+        rule = "|---|---|---|---|"
+        if rig:
+            head += f" at {k_pub} MN/m, Hz | rel. difference |"
+            rule += "---|---|"
+        lines += ["", head, rule]
         for j, ref in enumerate(modes_ref):
             pred = float(f_pred[j]) if j < len(f_pred) else None
             star = "*" if j + 1 in sens else ""
-            lines.append(
-                f"| {j + 1}{star} | {_num(pred, '.1f')} | {ref} | "
-                f"{_rel(pred, ref) if ref else 'n/a'} |"
-            )
+            rel = _rel(pred, ref) if ref else "n/a"
+            row = f"| {j + 1}{star} | {_num(pred, '.1f')} | {ref} | {rel} |"
+            if rig:
+                fr = float(rig[1][j]) if j < len(rig[1]) else None
+                row += f" {_num(fr, '.1f')} | {_rel(fr, ref) if ref else 'n/a'} |"
+            lines.append(row)
     else:
         lines.append("modal.csv not available.")
     lines.append("")

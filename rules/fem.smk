@@ -7,7 +7,6 @@
 FEM_PAIR = "results/geometry/pair.json"
 FEM_TORQUES = [f"{float(t):g}" for t in config["fem"]["torques_Nm"]]
 FEM_CHUNKS = int(config["fem"]["position_chunks"])
-FEM_P = as_json(config["fem"])
 
 
 wildcard_constraints:
@@ -155,6 +154,7 @@ rule fem_summary:
         gauges=expand("results/fem/gauges_{torque}Nm.csv", torque=FEM_TORQUES),
         calibration="results/fem/calibration.json",
         fa="results/fem/force_approach.csv",
+        te="results/geometry/unloaded_te.csv",
         src=src("fem"),
     output:
         "results/fem/summary.json",
@@ -169,7 +169,7 @@ rule fem_summary:
     shell:
         "{PY} -m fem summary --params {params.p:q} --pair {input.pair} --model {input.model} "
         "--ltca {input.ltca} --gauges {input.gauges} --calibration {input.calibration} "
-        "--out {output} > {log} 2>&1"
+        "--unloaded-te {input.te} --out {output} > {log} 2>&1"
 
 
 FEM_FIGURES = ["fem_meshes", "fem_pressure", "fem_stiffness_te", "fem_load_share", "fem_gauges"]

@@ -214,7 +214,14 @@ rule analysis_poincare_run:
         x0=r"[0-9.eE+-]+",
     params:
         a=lambda wc: as_json(_rp_AN),
-        d=lambda wc: as_json(config["dynamics"]),
+        # the damping and mesh model are set per map: the base values must not trigger reruns
+        d=lambda wc: as_json(
+            dict(
+                config["dynamics"],
+                mesh_damping_ratio=float(wc.zeta),
+                mesh_model=_rp_PC["mesh_model"],
+            )
+        ),
         kv=lambda wc, input: f"--kv {input.kv[0]}" if input.kv else "",
     threads: 1
     resources:

@@ -8,7 +8,6 @@ import pytest
 import yaml
 
 from tests.conftest import ROOT
-
 from tests.workflow_utils import copy_project, snakemake
 
 

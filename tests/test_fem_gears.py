@@ -6,8 +6,6 @@ mesh is checked against a refined one in test_fem_convergence.py.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pytest
 
@@ -43,9 +41,10 @@ def test_fast_matches_direct_fe_solve(relieved):
         direct = solve_direct(relieved, prob, 150.0)
         assert direct.q == pytest.approx(fast.q, rel=0.01)
         # the loaded points agree too
-        assert np.array_equal(direct.active, fast.sol.active) or abs(
-            int(direct.active.sum()) - int(fast.sol.active.sum())
-        ) <= 2
+        assert (
+            np.array_equal(direct.active, fast.sol.active)
+            or abs(int(direct.active.sum()) - int(fast.sol.active.sum())) <= 2
+        )
 
 
 def test_vanishing_load_gives_kinematic_unloaded_te(relieved):
@@ -65,7 +64,9 @@ def test_zero_torque_gives_zero_rotation_and_strain(unrelieved):
     for xi in (0.2, 0.75):
         prob = setup_position(m, xi)
         res = solve_position(m, prob, 0.0)
-        assert res.q == pytest.approx(0.0, abs=1e-12)  # perfect involutes touch: no rotation
+        # perfect involutes touch: no rotation (up to the grid: the contact point lies
+        # between grid points, whose parabolic gap is < 0.1 um)
+        assert 0.0 <= m.rb * res.q < 0.1e-6
         assert np.all(res.p == 0.0)
         strain = prob.gauge_rows(m) @ res.p
         assert np.all(strain == 0.0)
@@ -87,8 +88,9 @@ def test_doubling_torque_doubles_bending_strain(unrelieved):
     m = unrelieved
     xi = _single_pair_phase(m.pair)
     prob = setup_position(m, xi)
-    r1 = solve_position(m, prob, 150.0)
-    r2 = solve_position(m, prob, 300.0)
+    # low torques: without relief a neighbour pair's tip corner engages at high load
+    r1 = solve_position(m, prob, 40.0)
+    r2 = solve_position(m, prob, 80.0)
     assert sum(f > 0 for f in r1.pair_force_N.values()) == 1
     assert sum(f > 0 for f in r2.pair_force_N.values()) == 1
     e1 = float((prob.gauge_rows(m) @ r1.p)[0])
@@ -112,7 +114,7 @@ def test_single_pair_stiffness_against_iso_6336(unrelieved):
     """FE single-pair stiffness per unit face width within 30 % of ISO 6336-1 c'.
 
     With z = 56/56, 25 deg and h_fP = 1.25 m, c' = 15.71 N/(mm um); the 2-D FE
-    gives about 12.5 N/(mm um) at 150 N m (about -20 %): the 2-D model has the
+    gives 11.7 N/(mm um) at 150 N m (-26 %, stable under mesh refinement): the 2-D model has the
     45 mm bore clamped instead of a solid shaft and ISO's c' is an empirical fit
     for solid wheels of typical proportions.
     """
@@ -128,12 +130,42 @@ def test_single_pair_stiffness_against_iso_6336(unrelieved):
 
 
 def test_friction_reverses_at_the_pitch_point(relieved):
+    """The shear sign of a pair's contact follows the sliding, which reverses at the pitch point."""
     m = relieved
     pair = m.pair
-    prob = setup_position(m, 0.5)
-    u_pitch = math.tan(pair.working_pressure_angle_rad)
-    u = m.comp["a"].grids[0].surface.u_of_s(prob.sa)
-    below, above = prob.ca[u < u_pitch - 0.01], prob.ca[u > u_pitch + 0.01]
-    assert below.size and above.size
-    assert np.all(below == below[0]) and np.all(above == above[0])
-    assert below[0] == -above[0] != 0
+    xi_pitch = (pair.line_of_action_length_m / 2 - pair.contact_start_m) / pair.base_pitch_m
+    signs = []
+    for xi in (xi_pitch - 0.1, xi_pitch + 0.1):
+        prob = setup_position(m, xi)
+        sel = np.nonzero(prob.pair_id == 0)[0]
+        k = sel[np.argmin(prob.g0[sel])]  # the rigid contact point of pair 0
+        signs.append(prob.ca[k])
+        # one sign over the whole candidate window: the sliding depends on where the
+        # contact is on the line of action
+        assert np.all(prob.ca[sel] == prob.ca[k])
+    assert abs(signs[0]) == pytest.approx(m.settings.friction)
+    assert signs[0] == -signs[1]
+
+
+def test_analysis_types_order_the_stiffness():
+    """Plane stress is the most compliant; generalized plane strain (free uniform axial
+    strain, zero axial force) lies between plane stress and plane strain, close to the
+    latter for the in-plane stiffness."""
+    from fem.sweep import phases, run_positions, stiffness_stats
+
+    pair = pair_from_params(relief(V_MAX_UM))
+    k = {}
+    for analysis in ("plane_strain", "generalized_plane_strain", "plane_stress"):
+        model = build_model(pair, FemSettings(h_contact_m=0.25e-3, analysis=analysis))
+        res = run_positions(model, 150.0, phases(8), progress=False)
+        k[analysis] = stiffness_stats(res, model.rb)["k_midrange_MN_per_m"]
+    assert k["plane_stress"] < k["generalized_plane_strain"] < k["plane_strain"]
+    assert k["generalized_plane_strain"] == pytest.approx(k["plane_strain"], rel=0.02)
+
+
+def test_approach_beyond_the_candidate_window_is_an_error(relieved):
+    from fem.gears import ContactWindowError
+
+    prob = setup_position(relieved, 0.3)
+    with pytest.raises(ContactWindowError, match="window_um"):
+        solve_position(relieved, prob, 5000.0)

@@ -46,16 +46,24 @@ def _atol(model, rtol, f_max=9800.0):
 
 
 def _run(m, t1, rtol, **kw):
-    return integrate(m.system, m.y0, m.mode0, 0.0, t1, rtol, _atol(m, rtol), 0.0, 1e-5,
-                     y_ref=m.y0, **kw)  # fmt: skip
+    return integrate(
+        m.system, m.y0, m.mode0, 0.0, t1, rtol, _atol(m, rtol), 0.0, 1e-5, y_ref=m.y0, **kw
+    )
 
 
 def _scipy_reference(model, t1, t_eval, rtol):
     # solve_ivp controls |y| relative errors: integrate the deviation u = y - y0 instead
     ref = NumpyRHS(model.system, model.law, model.M, model.K, model.C)
     y0 = model.y0
-    sol = solve_ivp(lambda t, u: ref(t, u + y0), (0.0, t1), np.zeros_like(y0), method="DOP853",
-                    rtol=rtol, atol=_atol(model, rtol), t_eval=t_eval)  # fmt: skip
+    sol = solve_ivp(
+        lambda t, u: ref(t, u + y0),
+        (0.0, t1),
+        np.zeros_like(y0),
+        method="DOP853",
+        rtol=rtol,
+        atol=_atol(model, rtol),
+        t_eval=t_eval,
+    )
     assert sol.success
     sol.y = sol.y + y0[:, None]
     out = [ref.force(t, y) for t, y in zip(sol.t, sol.y.T, strict=True)]
@@ -105,8 +113,19 @@ def test_energy_conserved_undamped_constant_stiffness():
     base = rig_model(rig, _constant_law(30.8e6), 56, 0.0, 0.0, 1000.0)
     k = 30.8e6
     n = base.system.n
-    P = make_system(base.M, base.K, np.zeros((n, n)), np.zeros(n), tuple(base.system.mi),
-                    tuple(base.system.mr), _constant_law(k), 0.0, 0.0, contact=0, f0=1000.0)  # fmt: skip
+    P = make_system(
+        base.M,
+        base.K,
+        np.zeros((n, n)),
+        np.zeros(n),
+        tuple(base.system.mi),
+        tuple(base.system.mr),
+        _constant_law(k),
+        0.0,
+        0.0,
+        contact=0,
+        f0=1000.0,
+    )
     rng = np.random.default_rng(1)
     y0 = np.concatenate([rng.normal(0, 1e-5, n), rng.normal(0, 1e-2, n)])
     v = np.zeros(n)
@@ -128,8 +147,19 @@ def test_single_dof_forced_response_matches_analytic():
     c = 2 * zeta * math.sqrt(k * m)
     phase = np.arange(64) / 64
     law = _constant_law(k, A * np.sin(2 * np.pi * phase))
-    P = make_system(np.array([J]), np.zeros((1, 1)), np.zeros((1, 1)), np.zeros(1), (0, 0),
-                    (r, 0.0), law, c, 0.0, contact=0, f0=f)  # fmt: skip
+    P = make_system(
+        np.array([J]),
+        np.zeros((1, 1)),
+        np.zeros((1, 1)),
+        np.zeros(1),
+        (0, 0),
+        (r, 0.0),
+        law,
+        c,
+        0.0,
+        contact=0,
+        f0=f,
+    )
     w = 2 * np.pi * f
     X = k * A / (k - m * w**2 + 1j * c * w)  # x = Im(X exp(i w t)) for e = A sin(w t)
     y0 = np.array([X.imag / r, (X * 1j * w).imag / r])
@@ -145,8 +175,19 @@ def test_backlash_free_flight_then_impacts_at_predicted_times():
     m = J / r**2
     gap, speed = 10e-6, 0.01  # start 10 um from the drive flank, approaching at 10 mm/s
     law = _constant_law(k)
-    P = make_system(np.array([J]), np.zeros((1, 1)), np.zeros((1, 1)), np.zeros(1), (0, 0),
-                    (r, 0.0), law, 0.0, b, contact=1, f0=1000.0)  # fmt: skip
+    P = make_system(
+        np.array([J]),
+        np.zeros((1, 1)),
+        np.zeros((1, 1)),
+        np.zeros(1),
+        (0, 0),
+        (r, 0.0),
+        law,
+        0.0,
+        b,
+        contact=1,
+        f0=1000.0,
+    )
     y0 = np.array([-gap / r, speed / r])
     t_hit = gap / speed
     t_sep = t_hit + math.pi * math.sqrt(m / k)  # half period of the undamped contact
@@ -175,8 +216,19 @@ def test_chunked_run_equals_single_run(tables):
 
 def test_numerical_failure_names_run_and_time():
     law = _constant_law(30e6)
-    P = make_system(np.array([0.0063]), np.zeros((1, 1)), np.zeros((1, 1)), np.array([np.nan]),
-                    (0, 0), (0.0645, 0.0), law, 0.0, 0.0, contact=0, f0=1000.0)  # fmt: skip
+    P = make_system(
+        np.array([0.0063]),
+        np.zeros((1, 1)),
+        np.zeros((1, 1)),
+        np.array([np.nan]),
+        (0, 0),
+        (0.0645, 0.0),
+        law,
+        0.0,
+        0.0,
+        contact=0,
+        f0=1000.0,
+    )
     with pytest.raises(
         IntegrationError, match=r"case-x: integration failed at t = 0 s.*non-finite"
     ):

@@ -119,6 +119,9 @@ def test_report_overlay(tmp_path):
     from pipeline.config import section_defaults
 
     params = {k: v for k, v in section_defaults("geometry").items() if k != "figure"}
+    # The hand-worked numbers below are for a 20 um tip relief (the relief enters B_k).
+    for gear in ("gear_a", "gear_b"):
+        params[gear]["relief"]["v_max_um"] = 20.0
     write_json(tmp_path / "pair.json", pair_summary(build_pair(params)))
     f, kv, f_res = iso.report_overlay(
         tmp_path / "pair.json", {"accuracy_grade": 5}, [500.0, 1490.0, 6000.0]

@@ -159,6 +159,12 @@ def test_teeth_from_pair(tmp_path):
         teeth_from_pair(p)
 
 
+def _main(*args: str) -> int:
+    from dynamics.__main__ import main
+
+    return main(list(args))
+
+
 def _run(*args: str) -> subprocess.CompletedProcess:
     return subprocess.run(
         [sys.executable, "-m", "dynamics", *args],
@@ -188,11 +194,12 @@ def test_cli_bad_rig_is_a_clear_error(tmp_path):
     assert "Traceback" not in proc.stderr
 
 
-def test_cli_table_and_campbell(tmp_path):
+def test_cli_table_and_campbell(tmp_path, capsys):
+    # In process (the subprocess tests above cover the entry point itself).
     ltca = tmp_path / "ltca_150Nm.csv"
     _write_ltca(ltca, [22e6, 39.6e6])
     out = tmp_path / "modal.csv"
-    proc = _run(
+    rc = _main(
         "modal-table",
         "--rig",
         str(RIG_FILE),
@@ -207,7 +214,7 @@ def test_cli_table_and_campbell(tmp_path):
         "--sweep-figure",
         str(tmp_path / "sweep.png"),
     )
-    assert proc.returncode == 0, proc.stderr
+    assert rc == 0
     with out.open() as fh:
         rows = list(csv.DictReader(fh))
     assert list(rows[0]) == [
@@ -225,7 +232,7 @@ def test_cli_table_and_campbell(tmp_path):
 
     cr_path = tmp_path / "crossings.csv"
     params = json.dumps({"modal": {"campbell_orders": [1, 2], "teeth": 56}})
-    proc = _run(
+    rc = _main(
         "campbell",
         "--params",
         params,
@@ -240,7 +247,7 @@ def test_cli_table_and_campbell(tmp_path):
         "--figure",
         str(tmp_path / "campbell.png"),
     )
-    assert proc.returncode == 0, proc.stderr
+    assert rc == 0
     assert (tmp_path / "campbell.png").stat().st_size > 10_000
     with cr_path.open() as fh:
         cr = list(csv.DictReader(fh))
@@ -255,7 +262,7 @@ def test_cli_table_and_campbell(tmp_path):
     # the in-process reader and row builder agree with the CLI
     again = crossing_rows(read_modal_csv(out), [1, 2], 1400, 9800, 56)
     assert len(again) == len(cr)
-    bad = _run(
+    rc_bad = _main(
         "campbell",
         "--modal",
         str(out),
@@ -266,4 +273,4 @@ def test_cli_table_and_campbell(tmp_path):
         "--out",
         str(cr_path),
     )
-    assert bad.returncode == 2 and "survey range" in bad.stderr
+    assert rc_bad == 2 and "survey range" in capsys.readouterr().err

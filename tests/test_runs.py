@@ -88,16 +88,48 @@ def test_preload_runs_through_every_loop_element_scaled_by_ratios(inputs):
 def test_short_survey_cli_writes_the_data_contract(inputs, tmp_path):
     h5p, kvp = tmp_path / "survey_linear.h5", tmp_path / "kv_linear.csv"
     params = json.dumps({"survey": {"ramp_duration_s": 0.3}})
-    rc = main(["survey", "--params", params, "--ltca", inputs["ltca"], "--force-approach",
-               inputs["fa"], "--geometry", inputs["pair"], "--rig", RIG, "--case", "linear",
-               "--out-h5", str(h5p), "--out-kv", str(kvp), "--no-progress"])  # fmt: skip
+    rc = main(
+        [
+            "survey",
+            "--params",
+            params,
+            "--ltca",
+            inputs["ltca"],
+            "--force-approach",
+            inputs["fa"],
+            "--geometry",
+            inputs["pair"],
+            "--rig",
+            RIG,
+            "--case",
+            "linear",
+            "--out-h5",
+            str(h5p),
+            "--out-kv",
+            str(kvp),
+            "--no-progress",
+        ]
+    )
     assert rc == 0
     with h5py.File(h5p) as h5:
-        for name in ("time_s", "mesh_frequency_Hz", "dte_um", "excitation_um", "mesh_force_N",
-                     "contact_state", "accel_11_rad_per_s2", "accel_12_rad_per_s2"):  # fmt: skip
+        for name in (
+            "time_s",
+            "mesh_frequency_Hz",
+            "dte_um",
+            "excitation_um",
+            "mesh_force_N",
+            "contact_state",
+            "accel_11_rad_per_s2",
+            "accel_12_rad_per_s2",
+        ):
             assert h5[name].shape == (30001,)
-        for key in ("torque_Nm", "static_mesh_force_N", "mesh_model", "mesh_damping_ratio",
-                    "sample_rate_Hz"):  # fmt: skip
+        for key in (
+            "torque_Nm",
+            "static_mesh_force_N",
+            "mesh_model",
+            "mesh_damping_ratio",
+            "sample_rate_Hz",
+        ):
             assert key in h5.attrs
         assert h5.attrs["mesh_model"] == "linear"
         f = h5["mesh_frequency_Hz"][:]
@@ -110,17 +142,38 @@ def test_short_survey_cli_writes_the_data_contract(inputs, tmp_path):
     kv = np.array([float(r["kv"]) for r in rows])
     assert len(rows) > 100 and np.all(kv > 0.9)
     # a window of 10 mesh periods: its peak over the samples of that window
-    assert float(rows[0]["mesh_frequency_Hz"]) == pytest.approx(1400 + 8400 / 0.3 * 10 / 2 / 1400,
-                                                                rel=0.05)  # fmt: skip
+    assert float(rows[0]["mesh_frequency_Hz"]) == pytest.approx(
+        1400 + 8400 / 0.3 * 10 / 2 / 1400, rel=0.05
+    )
 
 
 def test_steady_cli_json(inputs, tmp_path):
     out = tmp_path / "steady_6533Hz.json"
-    params = json.dumps({"mesh_model": "nonlinear",
-                         "steady": {"transient_s": 0.02, "record_s": 0.01}})  # fmt: skip
-    rc = main(["steady", "--params", params, "--ltca", inputs["ltca"], "--force-approach",
-               inputs["fa"], "--geometry", inputs["pair"], "--rig", RIG, "--frequency-Hz", "6533",
-               "--out-json", str(out), "--out-h5", str(tmp_path / "s.h5"), "--no-progress"])  # fmt: skip
+    params = json.dumps(
+        {"mesh_model": "nonlinear", "steady": {"transient_s": 0.02, "record_s": 0.01}}
+    )
+    rc = main(
+        [
+            "steady",
+            "--params",
+            params,
+            "--ltca",
+            inputs["ltca"],
+            "--force-approach",
+            inputs["fa"],
+            "--geometry",
+            inputs["pair"],
+            "--rig",
+            RIG,
+            "--frequency-Hz",
+            "6533",
+            "--out-json",
+            str(out),
+            "--out-h5",
+            str(tmp_path / "s.h5"),
+            "--no-progress",
+        ]
+    )
     assert rc == 0
     d = json.loads(out.read_text())
     for key in ("kv", "te_pp_um", "contact_loss_fraction", "back_side_impacts"):
@@ -137,8 +190,9 @@ def test_kv_windows_peak_per_whole_window():
     state = np.ones(len(t), np.int8)
     state[620:640] = 0
     state[700:705] = -1
-    res = runs.RunResult(None, _Sol(F, state), np.full(len(t), f0), phase, None, None,
-                         {"static_mesh_force_N": 100.0})  # fmt: skip
+    res = runs.RunResult(
+        None, _Sol(F, state), np.full(len(t), f0), phase, None, None, {"static_mesh_force_N": 100.0}
+    )
     kv = runs.kv_windows(res, 2)
     assert len(kv["kv"]) == 4  # the 5th window is cut by the end of the run
     assert kv["kv"][2] == pytest.approx(3.0)
@@ -157,10 +211,29 @@ class _Sol:
 
 
 def _cli(inputs, tmp_path, params, ltca=None, extra=()):
-    return main(["survey", "--params", json.dumps(params), "--ltca", ltca or inputs["ltca"],
-                 "--force-approach", inputs["fa"], "--geometry", inputs["pair"], "--rig", RIG,
-                 "--case", "x", "--out-h5", str(tmp_path / "x.h5"),
-                 "--out-kv", str(tmp_path / "x.csv"), "--no-progress", *extra])  # fmt: skip
+    return main(
+        [
+            "survey",
+            "--params",
+            json.dumps(params),
+            "--ltca",
+            ltca or inputs["ltca"],
+            "--force-approach",
+            inputs["fa"],
+            "--geometry",
+            inputs["pair"],
+            "--rig",
+            RIG,
+            "--case",
+            "x",
+            "--out-h5",
+            str(tmp_path / "x.h5"),
+            "--out-kv",
+            str(tmp_path / "x.csv"),
+            "--no-progress",
+            *extra,
+        ]
+    )
 
 
 def test_ramp_beyond_max_shaft_speed_is_refused(inputs, tmp_path, capsys):
@@ -173,8 +246,15 @@ def test_ramp_beyond_max_shaft_speed_is_refused(inputs, tmp_path, capsys):
     # the run-time check uses the geometry's tooth count and every rig shaft
     p = _params(survey={"mesh_frequency_end_Hz": 16000}, modal={"teeth": 56})
     with pytest.raises(ConfigError, match="max_speed_rpm"):
-        runs.survey(_params(survey={"mesh_frequency_end_Hz": 16000}, max_speed_rpm=15000),
-                    inputs["ltca"], None, inputs["pair"], RIG, "x", progress=False)  # fmt: skip
+        runs.survey(
+            _params(survey={"mesh_frequency_end_Hz": 16000}, max_speed_rpm=15000),
+            inputs["ltca"],
+            None,
+            inputs["pair"],
+            RIG,
+            "x",
+            progress=False,
+        )
     assert p  # the default limit allows 16 000 Hz
 
 
@@ -203,8 +283,12 @@ def _bad_table(inputs, tmp_path, edit):
     ids=["gap", "nan", "order", "column"],
 )
 def test_bad_mesh_table_is_refused_before_integrating(inputs, tmp_path, capsys, edit, message):
-    rc = _cli(inputs, tmp_path, {"survey": {"ramp_duration_s": 0.1}},
-              ltca=_bad_table(inputs, tmp_path, edit))  # fmt: skip
+    rc = _cli(
+        inputs,
+        tmp_path,
+        {"survey": {"ramp_duration_s": 0.1}},
+        ltca=_bad_table(inputs, tmp_path, edit),
+    )
     assert rc == 2
     err = capsys.readouterr().err
     assert message in err and "ltca_150Nm.csv" in err

@@ -33,7 +33,7 @@ properties:
     default: "plane_strain"
   solver:
     type: string
-    description: "sparse direct solver (auto = pardiso if installed, else SuperLU)"
+    description: "sparse direct solver: auto = SciPy SuperLU (fastest measured here); pardiso needs the optional pypardiso wheel"
     enum: ["auto", "pardiso", "superlu"]
     default: "auto"
   material:
@@ -64,8 +64,8 @@ properties:
     default: {}
     properties:
       friction_coef: {type: number, description: "Coulomb friction coefficient, -", minimum: 0, maximum: 1, default: 0.2}
-      grid_ratio: {type: number, description: "contact-grid spacing / h_contact, -", minimum: 0.1, maximum: 4, default: 0.5}
-      window_um: {type: number, description: "candidate contact points: initial gap below this, um (must exceed the largest approach)", exclusiveMinimum: 0, maximum: 5000, default: 400.0}
+      grid_ratio: {type: number, description: "contact-grid (pressure hat) spacing / h_contact, - (1 = one hat per P2 facet; finer hats oscillate)", minimum: 0.1, maximum: 4, default: 1.0}
+      window_um: {type: number, description: "candidate contact points: initial gap below this, um (the solve stops if the approach exceeds 80 % of it)", exclusiveMinimum: 0, maximum: 5000, default: 800.0}
       tangent_rel_step: {type: number, description: "relative torque step of the tangent stiffness (central difference), -", exclusiveMinimum: 0, maximum: 0.2, default: 0.01}
   force_approach:
     type: object
@@ -81,7 +81,7 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      tangent_angle_deg: {type: number, description: "gauge centre: fillet point whose tangent makes this angle with the tooth centre line, deg (30 = ISO 6336-3 critical section)", minimum: 5, maximum: 85, default: 30.0}
+      tangent_angle_deg: {type: number, description: "gauge centre: fillet point whose tangent makes this angle with the tooth centre line, deg (30 = ISO 6336-3 critical section; default 38 fitted to the measured 1017 microstrain at 150 N m since the rig gauge position is not published)", minimum: 5, maximum: 85, default: 38.0}
       length_mm: {type: number, description: "gauge grid length along the root surface, mm", exclusiveMinimum: 0, maximum: 5, default: 1.0}
       count: {type: integer, description: "gauges on adjacent teeth, -", minimum: 1, maximum: 9, default: 3}
       measured_pp_microstrain: {type: number, description: "measured peak-to-peak at the nominal torque, 140 Hz (paper), microstrain", exclusiveMinimum: 0, default: 1017.0}

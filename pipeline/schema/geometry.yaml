@@ -134,10 +134,10 @@ properties:
             default: "parabolic"
           v_max_um:
             type: number
-            description: "relief at the tip circle, um (provisional; the FE calibration sets it)"
+            description: "relief at the tip circle, um (default calibrated by the FE stage: secant midrange mesh stiffness 30.8 MN/m at 150 N m, see results/fem/calibration.json)"
             minimum: 0
             maximum: 500
-            default: 20.0
+            default: 91.5
           start_roll_angle_deg:
             type: ["number", "null"]
             description: "roll angle where the relief starts, deg; null = the operating pitch point (tan of the working pressure angle)"

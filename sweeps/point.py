@@ -1,0 +1,146 @@
+"""One sweep point: the real stages run through their command lines into the point's folder.
+
+The point folder ``results/sweeps/{design}/{point}/`` receives ``geometry/``
+(``python -m geometry build``), ``fem/`` (``condense``, one ``sweep`` chunk per
+torque, ``gather``, ``gauges``, ``summary``) and, when the design asks for it,
+``dynamics/`` (``python -m dynamics steady`` at each steady mesh frequency).
+``point.json`` is written last, atomically: it is the job's only declared output,
+so a killed job leaves nothing that Snakemake takes as complete.
+
+Summary metrics are those of the point's first FE torque ``fem.torques_Nm[0]``
+(the ``torque_Nm`` column); the full fem summary is kept in ``point.json``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+#: Metrics of the FE summary copied to the summary table (fem summary.json keys).
+FE_METRICS = (
+    "k_midrange_MN_per_m",
+    "k_min_MN_per_m",
+    "k_max_MN_per_m",
+    "lste_pp_um",
+    "gauge_pp_microstrain",
+    "max_contact_pressure_MPa",
+)
+
+
+class StageError(RuntimeError):
+    """A stage command of a sweep point failed (names the point and the command)."""
+
+
+def torque_label(t: float) -> str:
+    """File label of a torque as the fem stage writes it (150 -> '150')."""
+    return f"{float(t):g}"
+
+
+def kv_column(f_Hz: float) -> str:
+    """Summary column of the steady-run K_V at mesh frequency ``f_Hz``."""
+    return f"K_V_{float(f_Hz):g}Hz"
+
+
+def _run(cmd: list[str], where: str) -> None:
+    text = " ".join(cmd[:4]) + " ..."
+    print(f"[{where}] {' '.join(cmd)}", file=sys.stderr, flush=True)
+    t0 = time.perf_counter()
+    proc = subprocess.run(cmd, stdout=sys.stderr, stderr=sys.stderr)
+    if proc.returncode != 0:
+        raise StageError(f"{where}: `{text}` failed with exit code {proc.returncode} (see the log)")
+    print(f"[{where}] done in {time.perf_counter() - t0:.1f} s", file=sys.stderr, flush=True)
+
+
+def run_point(
+    config: dict[str, Any],
+    out_dir: str | Path,
+    with_dynamics: bool = False,
+    label: str = "point",
+    python: str = sys.executable,
+) -> dict[str, Any]:
+    """Run the stages of one point (merged, validated ``config``) into ``out_dir``.
+
+    Returns the point's results: ``torque_Nm``, the :data:`FE_METRICS`, the
+    ``K_V_{f}Hz`` of the steady runs (with ``with_dynamics``), and the full fem
+    summary and steady summaries.
+    """
+    out = Path(out_dir)
+    g, f = out / "geometry", out / "fem"
+    geometry = {k: v for k, v in config["geometry"].items() if k != "figure"}
+    fem = config["fem"]
+    pair = str(g / "pair.json")
+    model = str(f / "compliance.npz")
+
+    def fem_cmd(sub: str, *args: str) -> list[str]:
+        fem_p = json.dumps(fem, sort_keys=True)
+        return [python, "-m", "fem", sub, "--params", fem_p, "--pair", pair, *args]
+
+    geo_p = json.dumps(geometry, sort_keys=True)
+    _run([python, "-m", "geometry", "build", "--params", geo_p, "--out-dir", str(g)], label)
+    _run(fem_cmd("condense", "--out", model), label)
+    torques = [torque_label(t) for t in fem["torques_Nm"]]
+    ltca_npz, gauges = [], []
+    for t in torques:
+        chunk = str(f / "chunks" / f"ltca_{t}Nm_0of1.npz")
+        npz = str(f / f"ltca_{t}Nm.npz")
+        gcsv = str(f / f"gauges_{t}Nm.csv")
+        one = ["--chunk", "0", "--chunks", "1"]
+        _run(fem_cmd("sweep", "--model", model, "--torque", t, *one, "--out", chunk), label)
+        csv_out = ["--out-csv", str(f / f"ltca_{t}Nm.csv"), "--out-npz", npz]
+        _run(fem_cmd("gather", "--chunks", chunk, *csv_out), label)
+        _run(fem_cmd("gauges", "--ltca", npz, "--out", gcsv), label)
+        ltca_npz.append(npz)
+        gauges.append(gcsv)
+    summary_path = f / "summary.json"
+    tables = ["--ltca", *ltca_npz, "--gauges", *gauges]
+    _run(fem_cmd("summary", "--model", model, *tables, "--out", str(summary_path)), label)
+    fe = json.loads(summary_path.read_text())
+    first = fe["torques"][torques[0]]
+    result: dict[str, Any] = {"torque_Nm": float(fem["torques_Nm"][0])}
+    for key in FE_METRICS:
+        result[key] = first.get(key)
+    steady: dict[str, Any] = {}
+    if with_dynamics:
+        steady = _run_dynamics(config, out, pair, model, torques, label, [python, "-m"])
+        for f_label, s in steady.items():
+            result[kv_column(float(f_label))] = s["kv"]
+    _check_finite(result, label)
+    return {"metrics": result, "fem_summary": fe, "steady": steady}
+
+
+def _run_dynamics(config, out: Path, pair: str, model: str, torques: list[str], label: str,
+                  py: list[str]) -> dict[str, Any]:  # fmt: skip
+    """Steady runs at every ``dynamics.steady.mesh_frequencies_Hz``; their summaries."""
+    fem, dyn = config["fem"], config["dynamics"]
+    f_dir, d_dir = out / "fem", out / "dynamics"
+    tables: list[str] = []
+    t_dyn = torque_label(dyn["torque_Nm"])
+    if dyn["mesh_model"] == "linear" and t_dyn in torques:
+        tables += ["--ltca", str(f_dir / f"ltca_{t_dyn}Nm.csv")]
+    else:  # nonlinear law, or a dynamics torque without its own LTCA table
+        fa = str(f_dir / "force_approach.csv")
+        _run(py + ["fem", "force-approach", "--params", json.dumps(fem, sort_keys=True),
+                   "--pair", pair, "--model", model, "--out", fa], label)  # fmt: skip
+        tables += ["--force-approach", fa]
+    dyn_p = json.dumps(dyn, sort_keys=True)
+    out_steady = {}
+    for freq in dyn["steady"]["mesh_frequencies_Hz"]:
+        fl = f"{float(freq):g}"
+        js = d_dir / f"steady_{fl}Hz.json"
+        _run(py + ["dynamics", "steady", "--params", dyn_p, *tables, "--geometry", pair,
+                   "--rig", dyn["rig_file"], "--frequency-Hz", fl, "--no-progress",
+                   "--out-json", str(js)], label)  # fmt: skip
+        out_steady[fl] = json.loads(js.read_text())
+    return out_steady
+
+
+def _check_finite(result: dict[str, Any], label: str) -> None:
+    # A NaN in the summary table would look like a result: stop the job instead.
+    for key, value in result.items():
+        if value is None or (isinstance(value, float) and not math.isfinite(value)):
+            raise StageError(f"{label}: result {key} = {value!r} is missing or not finite")

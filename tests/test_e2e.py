@@ -1,0 +1,143 @@
+"""End to end: the whole workflow on a tiny config, what reruns after a change, kill and recover.
+
+These run Snakemake on a scratch copy of the project (slow; they run in CI).
+"""
+
+from __future__ import annotations
+
+import copy
+import os
+import signal
+import subprocess
+import time
+from pathlib import Path
+
+import pytest
+import yaml
+
+from tests.conftest import ROOT
+from tests.workflow_utils import SNAKEMAKE, copy_project, planned_jobs, snakemake
+
+
+def _merge(base: dict, over: dict) -> dict:
+    out = copy.deepcopy(base)
+    for k, v in over.items():
+        out[k] = _merge(out.get(k, {}), v) if isinstance(v, dict) else v
+    return out
+
+
+def tiny_config() -> dict:
+    base = yaml.safe_load((ROOT / "config.yaml").read_text())
+    over = yaml.safe_load((ROOT / "tests" / "data" / "tiny_overrides.yaml").read_text())
+    return _merge(base, over)
+
+
+@pytest.fixture(scope="module")
+def built(tmp_path_factory) -> Path:
+    """A scratch project on which the whole tiny workflow has run once."""
+    work = copy_project(tmp_path_factory.mktemp("e2e"), tiny_config())
+    snakemake(work, "--cores", "2", timeout=1500)
+    return work
+
+
+def _with(work: Path, key: str, value) -> None:
+    config = yaml.safe_load((work / "config.yaml").read_text())
+    node = config
+    *parents, leaf = key.split(".")
+    for p in parents:
+        node = node.setdefault(p, {})
+    node[leaf] = value
+    (work / "config.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
+
+
+@pytest.mark.slow
+def test_tiny_workflow_writes_every_stage(built):
+    for rel in (
+        "results/geometry/pair.json",
+        "results/fem/summary.json",
+        "results/dynamics/modal.csv",
+        "results/dynamics/kv_linear.csv",
+        "results/summary.md",
+    ):
+        assert (built / rel).stat().st_size > 0, rel
+    assert planned_jobs(built) == {}, "a second run must have nothing to do"
+
+
+@pytest.mark.slow
+def test_geometry_change_reruns_geometry_and_everything_downstream(built):
+    work = copy_project(built.parent / "geom", tiny_config())
+    _sync_results(built, work)
+    _with(work, "geometry.gear_a.relief.v_max_um", 25.0)
+    jobs = planned_jobs(work)
+    for rule in (
+        "geometry_build",
+        "fem_condense",
+        "fem_gather",
+        "dynamics_survey",
+        "report_summary",
+    ):
+        assert rule in jobs, (rule, jobs)
+
+
+@pytest.mark.slow
+def test_figure_only_change_reruns_only_the_figure(built):
+    work = copy_project(built.parent / "fig", tiny_config())
+    _sync_results(built, work)
+    _with(work, "geometry.figure.relief_magnification", 7.0)
+    assert set(planned_jobs(work)) == {"geometry_figure", "all"}
+
+
+@pytest.mark.slow
+def test_mesh_damping_change_reruns_only_dynamics_and_report(built):
+    work = copy_project(built.parent / "damp", tiny_config())
+    _sync_results(built, work)
+    _with(work, "dynamics.mesh_damping_ratio", 0.04)
+    jobs = planned_jobs(work)
+    assert jobs, "a damping change must rerun the dynamics"
+    stages = {rule.split("_")[0] for rule in jobs} - {"all"}
+    assert stages <= {"dynamics", "analysis", "report"}, jobs
+    assert "dynamics_survey" in jobs
+
+
+@pytest.mark.slow
+def test_html_report(built):
+    snakemake(built, "--cores", "1", "--report", "results/report.html", timeout=600)
+    html = (built / "results" / "report.html").read_text(errors="replace")
+    assert "FE contact" in html and "Rig dynamics" in html
+
+
+@pytest.mark.slow
+def test_killed_job_leaves_no_result_and_rerun_recovers_the_same(built):
+    work = copy_project(built.parent / "kill", tiny_config())
+    _sync_results(built, work)
+    target = work / "results" / "dynamics" / "kv_linear.csv"
+    reference = target.read_text()
+    for name in ("kv_linear.csv", "survey_linear.h5"):
+        (work / "results" / "dynamics" / name).unlink()
+    log = work / "results" / "logs" / "dynamics" / "survey_linear.log"
+    log.unlink(missing_ok=True)
+    proc = subprocess.Popen(
+        [*SNAKEMAKE, "--cores", "1", "results/dynamics/kv_linear.csv"],
+        cwd=work,
+        env=dict(os.environ, PYTHONPATH=str(work)),
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+    )
+    deadline = time.monotonic() + 300
+    while time.monotonic() < deadline and not (log.exists() and log.stat().st_size > 0):
+        time.sleep(0.2)
+    time.sleep(1.0)
+    assert proc.poll() is None, "the job finished before it could be killed"
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert not target.exists()
+    assert not (work / "results" / "dynamics" / "survey_linear.h5").exists()
+    snakemake(work, "--cores", "1", "results/dynamics/kv_linear.csv", timeout=600)
+    assert target.read_text() == reference
+
+
+def _sync_results(src: Path, dest: Path) -> None:
+    """Copy the results and Snakemake's metadata, keeping modification times."""
+    for name in ("results", ".snakemake"):
+        subprocess.run(["cp", "-a", str(src / name), str(dest)], check=True)

@@ -1,0 +1,189 @@
+"""The fem command line end to end on a coarse model: files, columns, chunking."""
+
+from __future__ import annotations
+
+import csv
+import json
+
+import numpy as np
+import pytest
+
+from fem import cli
+from geometry.gear import pair_from_params
+from geometry.outputs import write_all
+
+PARAMS = {
+    "torques_Nm": [150, 300],
+    "positions_per_period": 16,
+    "position_chunks": 2,
+    "mesh": {"h_contact_mm": 0.25},
+    "force_approach": {"n_loads": 4},
+    "calibration": {"v_max_um": [60, 120], "positions_per_period": 16},
+}
+
+
+def header(path):
+    with open(path) as fh:
+        return next(csv.reader(fh))
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    d = tmp_path_factory.mktemp("fem")
+    relief = {"relief": {"v_max_um": 90.0}}
+    write_all(pair_from_params({"gear_a": relief, "gear_b": relief}), d / "geometry")
+    pair = str(d / "geometry" / "pair.json")
+    p = json.dumps(PARAMS)
+    model = str(d / "compliance.npz")
+
+    def call(*args):
+        assert cli.main([args[0], "--params", p, "--pair", pair, *args[1:]]) == 0
+
+    call("condense", "--out", model)
+    for t in ("150", "300"):
+        chunks = []
+        for c in range(2):
+            out = str(d / f"chunk_{t}_{c}.npz")
+            call(
+                "sweep",
+                "--model",
+                model,
+                "--torque",
+                t,
+                "--chunk",
+                str(c),
+                "--chunks",
+                "2",
+                "--out",
+                out,
+            )
+            chunks.append(out)
+        call(
+            "gather",
+            "--chunks",
+            *chunks,
+            "--out-csv",
+            str(d / f"ltca_{t}Nm.csv"),
+            "--out-npz",
+            str(d / f"ltca_{t}Nm.npz"),
+        )
+        call("gauges", "--ltca", str(d / f"ltca_{t}Nm.npz"), "--out", str(d / f"gauges_{t}Nm.csv"))
+    # one chunk for comparison
+    call(
+        "sweep",
+        "--model",
+        model,
+        "--torque",
+        "150",
+        "--chunk",
+        "0",
+        "--chunks",
+        "1",
+        "--out",
+        str(d / "whole.npz"),
+    )
+    call("force-approach", "--model", model, "--out", str(d / "force_approach.csv"))
+    call(
+        "calibrate",
+        "--model",
+        model,
+        "--out-csv",
+        str(d / "calibration.csv"),
+        "--out-json",
+        str(d / "calibration.json"),
+        "--out-png",
+        str(d / "calibration.png"),
+    )
+    ltca = [str(d / f"ltca_{t}Nm.npz") for t in ("150", "300")]
+    gauges = [str(d / f"gauges_{t}Nm.csv") for t in ("150", "300")]
+    call(
+        "summary",
+        "--model",
+        model,
+        "--ltca",
+        *ltca,
+        "--gauges",
+        *gauges,
+        "--calibration",
+        str(d / "calibration.json"),
+        "--out",
+        str(d / "summary.json"),
+    )
+    call(
+        "figures",
+        "--model",
+        model,
+        "--ltca",
+        *ltca,
+        "--gauges",
+        *gauges,
+        "--out-dir",
+        str(d / "figures"),
+    )
+    return d
+
+
+def test_ltca_columns_and_values(run):
+    cols = header(run / "ltca_150Nm.csv")
+    assert cols[:9] == [
+        "mesh_phase",
+        "roll_angle_deg",
+        "hub_rotation_rad",
+        "lste_um",
+        "e0_um",
+        "k_secant_N_per_m",
+        "k_tangent_N_per_m",
+        "pairs_in_contact",
+        "max_contact_pressure_MPa",
+    ]
+    assert all(c.startswith("load_share_pair_") for c in cols[9:]) and len(cols) > 10
+    data = np.genfromtxt(run / "ltca_150Nm.csv", delimiter=",", names=True)
+    assert data["mesh_phase"].tolist() == pytest.approx(np.arange(16) / 16)
+    shares = np.loadtxt(run / "ltca_150Nm.csv", delimiter=",", skiprows=1)[:, 9:]
+    assert shares.sum(axis=1) == pytest.approx(1.0)
+    assert np.all(data["lste_um"] > data["e0_um"])
+    assert data["k_secant_N_per_m"] == pytest.approx(
+        150 / (0.06445661**2 * data["hub_rotation_rad"]), rel=1e-5
+    )
+
+
+def test_chunks_equal_one_job(run):
+    whole = np.load(run / "whole.npz")
+    merged = np.load(run / "ltca_150Nm.npz")
+    assert merged["q"] == pytest.approx(whole["q"], rel=1e-12)
+    assert merged["gauge_jk"] == pytest.approx(whole["gauge_jk"], rel=1e-10, abs=1e-18)
+
+
+def test_gauges_force_approach_summary(run):
+    assert header(run / "gauges_150Nm.csv") == ["gear_angle_deg"] + [
+        f"gauge_{i}_microstrain" for i in range(3)
+    ]
+    g = np.genfromtxt(run / "gauges_150Nm.csv", delimiter=",", names=True)
+    assert g.size == 56 * 16
+    assert g["gear_angle_deg"].min() >= 0 and g["gear_angle_deg"].max() < 360
+    assert header(run / "force_approach.csv") == ["mesh_phase", "mesh_force_N", "approach_um"]
+    fa = np.genfromtxt(run / "force_approach.csv", delimiter=",", names=True)
+    assert fa["mesh_force_N"].max() == pytest.approx(3 * 150 / 0.06445661, rel=1e-6)
+    zero = fa[fa["mesh_force_N"] == 0]
+    te = np.genfromtxt(run / "ltca_150Nm.csv", delimiter=",", names=True)
+    assert zero["approach_um"] == pytest.approx(te["e0_um"], abs=1e-6)
+    s = json.loads((run / "summary.json").read_text())
+    for t in ("150", "300"):
+        for k in (
+            "k_midrange_MN_per_m",
+            "k_min_MN_per_m",
+            "k_max_MN_per_m",
+            "k_mean_MN_per_m",
+            "lste_pp_um",
+            "gauge_pp_microstrain",
+        ):
+            assert np.isfinite(s["torques"][t][k])
+    assert s["measured"]["gauge_pp_microstrain"] == 1017
+    assert "gauge_pp_relative_difference" in s["measured"]
+    # load doubles: the gauge peak-to-peak roughly doubles too
+    r = s["torques"]["300"]["gauge_pp_microstrain"] / s["torques"]["150"]["gauge_pp_microstrain"]
+    assert 1.7 < r < 2.2
+    for name in ("fem_meshes", "fem_pressure", "fem_stiffness_te", "fem_load_share", "fem_gauges"):
+        assert (run / "figures" / f"{name}.png").stat().st_size > 1000
+    cal = json.loads((run / "calibration.json").read_text())
+    assert 60 <= cal["v_max_um"] <= 120 and cal["within_5_percent"]
