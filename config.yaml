@@ -40,7 +40,7 @@ dynamics:
   cases: [linear, nonlinear]         # one vibration survey per test-mesh law
   mesh_damping_ratio: null           # null = the rig file's 0.05
   survey: {mesh_frequency_start_Hz: 1400, mesh_frequency_end_Hz: 9800, ramp_duration_s: 15, rtol: 1.0e-6}
-  steady: {mesh_frequencies_Hz: [6533], rtol: 1.0e-3, transient_s: 1.0, record_s: 0.2}
+  steady: {mesh_frequencies_Hz: [6533], rtol: 1.0e-6, transient_s: 1.0, record_s: 0.2}  # 1e-3 (paper): TE p-p off by ~0.7 um
   modal:
     k_mesh_cases_N_per_m: [30800000.0]   # plus FE min/midrange/max per torque
     use_fe_tables: true
@@ -66,7 +66,7 @@ sweeps:                              # design of experiments: one job per point 
   designs: []                        # [] = no sweep; example (relief x torque, coarse FE):
   # - name: relief_x_torque
   #   grid:                          # full factorial over dotted config keys ('*' = both gears)
-  #     geometry.gear_*.relief.v_max_um: [10, 20, 30]
+  #     geometry.gear_*.relief.v_max_um: [70, 90, 110]
   #     fem.torques_Nm: [[150], [300]]
   #   base: {fem.positions_per_period: 16, fem.mesh.h_contact_mm: 0.25}
   #   dynamics: false                # true: + steady runs, K_V_{f}Hz columns

@@ -2,12 +2,19 @@
 
 Same equations (the rig with the test-mesh law), same tolerances (error
 controlled on the deviation from the static state in both), same window and
-the same 100 kHz output grid; solve_ivp runs on the plain NumPy right-hand side
-:class:`dynamics.equations.NumpyRHS` (contact state decided at every call, no
-events). Medians of several repeats, measured in this process after a warm-up
-call (numba compilation or cache load is reported separately). Then the full
-default survey (1400 -> 9800 Hz in 15 s, rtol 1e-6) with the steps per mesh
-period.
+the same 100 kHz output grid, measured in this process after a warm-up call
+(numba compilation or cache load is reported separately; ``--fresh-compile``
+times a compilation into an empty cache). Two NumPy right-hand sides for
+solve_ivp:
+
+- ``PPoly RHS``: what one writes first: ``scipy.interpolate.PPoly`` objects of
+  the same piecewise polynomials, dense ``K @ q`` and ``C @ w``;
+- ``tuned RHS``: :class:`dynamics.equations.NumpyRHS`, splines evaluated on
+  Python floats and one ``[K | C] @ y`` (about 2x faster).
+
+Neither uses events (contact state decided at each call). Medians of repeats,
+wall-clock and process (CPU) time. Then the full default survey (1400 -> 9800
+Hz in 15 s, rtol 1e-6) of both mesh models, with the steps per mesh period.
 
 Usage::
 
@@ -44,9 +51,10 @@ def _scipy(ref, m, s, window, repeats, sol):
         # the deviation from the static state, so rtol means the same as in dynamics
         return ref(t, u + y0)
 
-    walls = []
+    walls, cpus = [], []
     for _ in range(repeats):
         t = time.perf_counter()
+        c = time.process_time()
         r = solve_ivp(
             fun,
             (0.0, window),
@@ -58,11 +66,12 @@ def _scipy(ref, m, s, window, repeats, sol):
             max_step=s.h_max,
         )
         walls.append(time.perf_counter() - t)
+        cpus.append(time.process_time() - c)
     out = [ref.force(tt, yy + y0) for tt, yy in zip(r.t, r.y.T, strict=True)]
     F_ref = np.array([o[0] for o in out])
     both = (np.array([o[1] for o in out]) == 1) & (sol.contact_state == 1)
     dF = float(np.max(np.abs(sol.mesh_force_N - F_ref)[both]) / m.static_force_N)
-    return statistics.median(walls), r, dF
+    return (statistics.median(walls), statistics.median(cpus)), r, dF
 
 
 class PPolyRHS:
@@ -173,18 +182,20 @@ def main(argv: list[str] | None = None) -> int:
         s = case(torque, scale, f, 1e-6)
         m = s.model
         P = m.system
-        mine = []
+        mine, mine_cpu = [], []
         for _ in range(max(args.repeats, 5)):
+            c = time.process_time()
             sol = integrate(
                 P, m.y0, m.mode0, 0.0, window, s.rtol, s.atol, 0.0, 1e-5, h_max=s.h_max, y_ref=m.y0
             )
+            mine_cpu.append(time.process_time() - c)
             mine.append(sol.wall_s)
-        a = statistics.median(mine)
+        a, a_cpu = statistics.median(mine), statistics.median(mine_cpu)
         for label, ref in (
             ("PPoly RHS", PPolyRHS(P, m.law, m.M, m.K, m.C)),
             ("tuned RHS", NumpyRHS(P, m.law, m.M, m.K, m.C)),
         ):
-            b, r, dF = _scipy(ref, m, s, window, args.repeats, sol)
+            (b, b_cpu), r, dF = _scipy(ref, m, s, window, args.repeats, sol)
             rows.append(
                 (
                     name,
@@ -192,6 +203,7 @@ def main(argv: list[str] | None = None) -> int:
                     b,
                     a,
                     b / a,
+                    b_cpu / a_cpu,
                     sol.n_steps,
                     r.nfev,
                     sol.n_events,
@@ -203,13 +215,17 @@ def main(argv: list[str] | None = None) -> int:
     print(f"\nwindow {window} s, rtol 1e-6, output 100 kHz on both, medians of repeats")
     print(
         f"{'case':38s} {'baseline':10s} {'solve_ivp s':>11s} {'dynamics s':>11s} {'ratio':>6s} "
-        f"{'steps':>6s} {'sp nfev':>8s} {'events':>6s} {'max|dF|/F0':>10s} {'sep.':>5s}"
+        f"{'cpu ratio':>9s} {'steps':>6s} {'sp nfev':>8s} {'events':>6s} {'max|dF|/F0':>10s} "
+        f"{'sep.':>5s}"
     )
-    for name, label, b, a, ratio, steps, nfev, ev, dF, sep in rows:
+    for name, label, b, a, ratio, cratio, steps, nfev, ev, dF, sep in rows:
         print(
-            f"{name:38s} {label:10s} {b:11.3f} {a:11.4f} {ratio:6.0f} {steps:6d} {nfev:8d} "
-            f"{ev:6d} {dF:10.2e} {sep:5.2f}"
+            f"{name:38s} {label:10s} {b:11.3f} {a:11.4f} {ratio:6.0f} {cratio:9.0f} {steps:6d} "
+            f"{nfev:8d} {ev:6d} {dF:10.2e} {sep:5.2f}"
         )
+    print(
+        "(wall-clock ratio as asked; cpu ratio = process time, less sensitive to a shared machine)"
+    )
 
     if not args.no_survey:
         p = section_defaults("dynamics")
@@ -217,13 +233,16 @@ def main(argv: list[str] | None = None) -> int:
         for model_name in ("linear", "nonlinear"):
             p["mesh_model"] = model_name
             t = time.perf_counter()
+            c = time.process_time()
             res = runs.survey(p, ltca, fa, geometry, rig, model_name, progress=False)
             total = time.perf_counter() - t
+            cpu = time.process_time() - c
             a = res.attrs
             walls.append(a["wall_s"])
             print(
                 f"\nfull default survey ({model_name}): 1400 -> 9800 Hz in 15 s, rtol 1e-6: "
-                f"integration {a['wall_s']:.2f} s (with setup {total:.2f} s), "
+                f"integration {a['wall_s']:.2f} s wall "
+                f"(with setup {total:.2f} s wall, {cpu:.2f} s cpu), "
                 f"{a['n_steps']} steps = {a['steps_per_mesh_period']:.1f} per mesh period, "
                 f"{a['n_rejected']} rejected, {a['n_events']} contact events, "
                 f"{len(res.solution.time_s)} samples"

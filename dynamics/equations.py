@@ -60,7 +60,7 @@ import numpy as np
 from numba import njit
 from scipy.optimize import brentq
 
-from dynamics.meshtable import MeshLaw, PeriodicSpline
+from dynamics.meshtable import MeshLaw
 from dynamics.rig import Rig, assemble, equivalent_mass, loop_ratios
 
 #: Everything the compiled right-hand side needs (arrays and scalars, SI units).
@@ -426,20 +426,22 @@ def rhs(t, y, mode, fv, iv, sp, tab, kc, dy):
     n = iv[I_N]
     F = mesh_eval(t, y, mode, fv, iv, sp, tab, kc)[0]
     ominv, oload, odia = iv[I_MINV], iv[I_LOAD], iv[I_ODIA]
+    m0, m1 = iv[I_MI0], iv[I_MI1]
+    nd = iv[I_NDIA]
+    for i in range(n):
+        acc = fv[oload + i]
+        # a row's diagonals, gathered into one scalar sum (no stores inside)
+        for d in range(nd):
+            j = i + iv[odia + d]
+            if 0 <= j < n:
+                acc -= kc[d, 0, i] * y[j] + kc[d, 1, i] * y[n + j]
+        if i == m0:
+            acc -= fv[F_MR0] * F
+        if i == m1:
+            acc -= fv[F_MR1] * F
+        dy[n + i] = acc * fv[ominv + i]
     for i in range(n):
         dy[i] = y[n + i]
-        dy[n + i] = fv[oload + i]
-    for d in range(iv[I_NDIA]):
-        off = iv[odia + d]
-        lo = max(0, -off)
-        hi = min(n, n - off)
-        for i in range(lo, hi):
-            dy[n + i] -= kc[d, 0, i] * y[i + off] + kc[d, 1, i] * y[n + i + off]
-    m0, m1 = iv[I_MI0], iv[I_MI1]
-    dy[n + m0] -= fv[F_MR0] * F
-    dy[n + m1] -= fv[F_MR1] * F
-    for i in range(n):
-        dy[n + i] *= fv[ominv + i]
     return F
 
 
@@ -534,8 +536,9 @@ class RigModel:
     preload_shaft: tuple[int, int]
     motor_accel_rad_per_s2: float
     mesh_rigid_accel: tuple[float, float]  # rigid angular acceleration of gears 11, 12
+    inertia_load: np.ndarray  # -J rho phi'' of the free coordinates (part of system.load)
     teeth: int
-    y0: np.ndarray  # static equilibrium at t = 0
+    y0: np.ndarray  # initial state at t = 0 (see rig_model's ``initial``)
     mode0: int
 
     @property
@@ -560,6 +563,7 @@ def rig_model(
     damping_ratio: float,
     f0_Hz: float,
     alpha_Hz_per_s: float = 0.0,
+    initial: str = "mean",
 ) -> RigModel:
     """Assemble the free-coordinate model, size the preload and find the static state.
 
@@ -576,6 +580,10 @@ def rig_model(
         stiffness of the law.
     f0_Hz, alpha_Hz_per_s
         Mesh-frequency schedule ``f(t) = f0 + alpha t``.
+    initial
+        ``"mean"`` (default): start at rest in the mean static state (mesh force
+        F0 at the mean loaded approach); ``"static"``: the exact static
+        equilibrium at phase 0.
     """
     k_mean = law.stiffness.mean()
     mats = assemble(rig, k_test_N_per_m=k_mean)
@@ -612,12 +620,15 @@ def rig_model(
     A[:n, n] = -tvec
     A[n, :n] = v
     rhs_vec = np.concatenate([-v * F0, [a0]])
-    eps = float(np.linalg.solve(A, rhs_vec)[n])
+    sized = np.linalg.solve(A, rhs_vec)
+    eps = float(sized[n])
+    q_mean = sized[:n]
 
     # Speed schedule: mesh frequency f = z |rho_11| phi' / (2 pi).
     rho11 = ratios[i11]
     phi_dd = 2.0 * math.pi * alpha_Hz_per_s / (teeth * abs(rho11))
-    load = eps * tvec - J * ratios[free] * phi_dd
+    inertia_load = -J * ratios[free] * phi_dd
+    load = eps * tvec + inertia_load
     system = make_system(
         J,
         K,
@@ -635,7 +646,17 @@ def rig_model(
         phase_dof=d11,
         phase_gain=math.copysign(teeth / (2.0 * math.pi), rho11),
     )
-    y0, mode0 = static_state(system, K, v, law)
+    if initial == "static":
+        y0, mode0 = static_state(system, K, v, law)
+    else:
+        # The loop at its mean static state (force F0 at the mean approach) plus the
+        # ramp's inertia load: the lightly damped low modes (51 Hz, zeta ~0.001) then
+        # start near their mean and do not ring for seconds as after a start from the
+        # equilibrium at one particular phase.
+        q0 = q_mean + np.linalg.solve(K, -J * ratios[free] * phi_dd)
+        y0 = np.concatenate([q0, np.zeros(n)])
+        s0 = float(v @ q0 - law.excitation(system.pgain * q0[d11]))
+        mode0 = 1 if s0 >= 0 else (-1 if s0 <= -2 * half_backlash_m else 0)
     return RigModel(
         system=system,
         law=law,
@@ -650,6 +671,7 @@ def rig_model(
         preload_shaft=(pa, pb),
         motor_accel_rad_per_s2=phi_dd,
         mesh_rigid_accel=(ratios[i11] * phi_dd, ratios[i12] * phi_dd),
+        inertia_load=inertia_load,
         teeth=teeth,
         y0=y0,
         mode0=mode0,
@@ -684,8 +706,3 @@ def static_state(system: System, K: np.ndarray, v: np.ndarray, law: MeshLaw):
     q = Kinv_T - Kinv_v * F
     y0 = np.concatenate([q, np.zeros_like(q)])
     return y0, (1 if F > 0.0 else 0)
-
-
-def spline_of(law: MeshLaw, which: str) -> PeriodicSpline:
-    """Convenience accessor used by checks and plots."""
-    return {"excitation": law.excitation, "stiffness": law.stiffness, "lste": law.lste}[which]

@@ -253,12 +253,17 @@ def _hermite(f0, f1, d0, d1, u):
 def _read_csv(path: Path, columns: tuple[str, ...]) -> dict[str, np.ndarray]:
     if not path.exists():
         raise MeshTableError(f"mesh table not found: {path}")
-    with path.open(newline="") as fh:
-        reader = csv.DictReader(fh)
-        missing = [c for c in columns if c not in (reader.fieldnames or [])]
-        if missing:
-            raise MeshTableError(f"{path}: missing column(s) {missing}; found {reader.fieldnames}")
-        rows = list(reader)
+    try:
+        with path.open(newline="", encoding="utf-8") as fh:
+            reader = csv.DictReader(fh)
+            missing = [c for c in columns if c not in (reader.fieldnames or [])]
+            if missing:
+                raise MeshTableError(
+                    f"{path}: missing column(s) {missing}; found {reader.fieldnames}"
+                )
+            rows = list(reader)
+    except (UnicodeDecodeError, csv.Error) as exc:
+        raise MeshTableError(f"{path}: not a readable CSV table ({exc})") from None
     if not rows:
         raise MeshTableError(f"{path}: no data rows")
     out = {}

@@ -361,6 +361,96 @@ def plot_mode_shapes(res: ModalResult, threshold: float, title: str = ""):
     return fig
 
 
+# --------------------------------------------------------------------------- linear FRF
+
+#: Columns of results/dynamics/modal_frf.csv.
+FRF_COLUMNS = (
+    "frequency_Hz",
+    "dte_per_te_abs",
+    "dte_per_te_phase_deg",
+    "force_per_k_te_abs",
+)
+
+
+def te_frf(
+    rig: Rig, k_mesh_N_per_m: float | None, frequencies_hz: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Linear response of the rig to a harmonic transmission-error excitation.
+
+    With the test-mesh force ``F = k (a - e) + c a'`` (``a = v . theta`` the
+    approach, i.e. the dynamic transmission error; damper on the approach rate,
+    as in the time integration) and ``e = E exp(i w t)``:
+    ``(K + i w C - w^2 M) theta = v k E``. Returns the complex ratios
+    ``H = a / e`` (DTE per unit TE; -> 0 far above the modes, where the test gears
+    stand still and the teeth absorb the whole TE) and ``F / (k e)`` (dynamic
+    mesh force per static force of the same TE), at ``frequencies_hz`` (> 0).
+
+    The linear-time-invariant counterpart of a survey's H1 estimate of DTE
+    against the excitation (the constant stiffness ``k`` stands for ``k(xi)``).
+    """
+    f = np.asarray(frequencies_hz, dtype=float)
+    if np.any(f <= 0):
+        raise ValueError("FRF frequencies must be > 0 Hz (the rig is free-free)")
+    mats = assemble(rig, k_mesh_N_per_m)
+    w = 2.0 * math.pi * f
+    Z = mats.K[None] + 1j * w[:, None, None] * mats.C[None] - (w**2)[:, None, None] * mats.M[None]
+    rhs = np.broadcast_to(mats.k_test * mats.v_test, (f.size, rig.n_dof))[..., None]
+    theta = np.linalg.solve(Z, rhs.astype(complex))[..., 0]
+    h = theta @ mats.v_test
+    force = h * (1.0 + 1j * w * mats.c_test / mats.k_test) - 1.0
+    return h, force
+
+
+def frf_rows(frequencies_hz: np.ndarray, h: np.ndarray, force: np.ndarray) -> list[dict]:
+    """Rows of :data:`FRF_COLUMNS`."""
+    return [
+        {
+            "frequency_Hz": float(fi),
+            "dte_per_te_abs": float(abs(hi)),
+            "dte_per_te_phase_deg": float(np.degrees(np.angle(hi))),
+            "force_per_k_te_abs": float(abs(gi)),
+        }
+        for fi, hi, gi in zip(frequencies_hz, h, force, strict=True)
+    ]
+
+
+def plot_frf(
+    res: ModalResult,
+    frequencies_hz: np.ndarray,
+    h: np.ndarray,
+    force: np.ndarray,
+    threshold: float,
+    survey_Hz: tuple[float, float] | None = None,
+):
+    """Figure: |DTE/TE| and |F/(k TE)| against frequency, natural frequencies marked."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(9, 5))
+    if survey_Hz is not None:
+        ax.axvspan(*survey_Hz, color="0.92", lw=0, label="survey range (1x)")
+    ax.semilogy(frequencies_hz, np.abs(h), color="tab:blue", label="|DTE / TE|")
+    ax.semilogy(frequencies_hz, np.abs(force), color="tab:green", lw=1.0,
+                label="|F_dyn / (k TE)|")  # fmt: skip
+    flags = res.sensitive(threshold)
+    for j, f in enumerate(res.frequencies_hz):
+        if 0 < f <= frequencies_hz[-1]:
+            ax.axvline(f, color="tab:red" if flags[j] else "0.7", lw=0.6, ls="--")
+    ax.set_xlim(frequencies_hz[0], frequencies_hz[-1])
+    ax.set_xlabel("excitation frequency (Hz)")
+    ax.set_ylabel("ratio (-)")
+    ax.set_title(
+        f"Linear response to a harmonic transmission error, test mesh "
+        f"{res.k_mesh_N_per_m / 1e6:.1f} MN/m (dashed: natural frequencies, red: mesh-sensitive)",
+        fontsize=9,
+    )
+    ax.legend(fontsize=8, loc="upper right")
+    fig.tight_layout()
+    return fig
+
+
 def plot_stiffness_sweep(
     rig: Rig,
     k_nominal_N_per_m: float,
@@ -477,8 +567,33 @@ def _cmd_modal_table(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_modal_frf(args: argparse.Namespace) -> int:
+    from pipeline.atomic import savefig, write_text
+    from pipeline.cli import parse_params
+
+    params = parse_params(args.params, "dynamics")
+    modal = params["modal"]
+    rig = _load(args.rig, params)
+    k = float(modal["k_mesh_cases_N_per_m"][0]) if args.k_mesh is None else args.k_mesh
+    if not args.f_max > args.f_min > 0:
+        raise ConfigError(
+            f"FRF range must satisfy 0 < f_min < f_max, got {args.f_min} Hz .. {args.f_max} Hz"
+        )
+    f = np.linspace(args.f_min, args.f_max, args.points)
+    h, force = te_frf(rig, k, f)
+    write_text(args.out, rows_to_csv(frf_rows(f, h, force), FRF_COLUMNS))
+    if args.figure:
+        import matplotlib.pyplot as plt
+
+        survey = (args.survey_start, args.survey_end) if args.survey_start else None
+        fig = plot_frf(modal_analysis(rig, k), f, h, force, modal["sensitivity_threshold"], survey)
+        savefig(fig, args.figure, dpi=120)
+        plt.close(fig)
+    return 0
+
+
 def register(subparsers: argparse._SubParsersAction) -> None:
-    """Add the ``modal`` and ``modal-table`` subcommands."""
+    """Add the ``modal``, ``modal-table`` and ``modal-frf`` subcommands."""
     from pipeline.cli import add_params_argument
 
     p = subparsers.add_parser(
@@ -522,6 +637,26 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     q.set_defaults(func=_cmd_modal_table)
 
+    r = subparsers.add_parser(
+        "modal-frf",
+        help="linear FRF of DTE and mesh force to a harmonic transmission error",
+        description="Steady harmonic response of the damped rig (test mesh at constant "
+        "stiffness) to a transmission-error excitation e = E exp(i w t).",
+    )
+    add_params_argument(r, "dynamics")
+    r.add_argument("--rig", default=None, help="rig YAML (default: dynamics.rig_file)")
+    r.add_argument("--k-mesh", type=float, default=None,
+                   help="test-mesh stiffness, N/m (default: first of "
+                   "dynamics.modal.k_mesh_cases_N_per_m)")  # fmt: skip
+    r.add_argument("--f-min", type=float, default=10.0, help="lowest frequency, Hz")
+    r.add_argument("--f-max", type=float, default=9800.0, help="highest frequency, Hz")
+    r.add_argument("--points", type=int, default=4000, help="number of frequencies")
+    r.add_argument("--survey-start", type=float, default=None, help="shade from (Hz)")
+    r.add_argument("--survey-end", type=float, default=None, help="shade to (Hz)")
+    r.add_argument("--out", required=True, help="output modal_frf.csv")
+    r.add_argument("--figure", default=None, help="output figure (PNG/SVG/PDF)")
+    r.set_defaults(func=_cmd_modal_frf)
+
 
 __all__ = [
     "MODAL_COLUMNS",
@@ -535,7 +670,9 @@ __all__ = [
     "modal_damping_ratios",
     "modal_summary",
     "modal_rows",
+    "plot_frf",
     "plot_mode_shapes",
+    "te_frf",
     "plot_stiffness_sweep",
     "register",
 ]

@@ -170,11 +170,19 @@ class RigMatrices:
 # --------------------------------------------------------------------------- loading
 
 
-def _number(value: Any, what: str) -> float:
+#: Plausible magnitudes in the file's units (kg m^2, mm, MN m/rad or MN/m): far outside
+#: any machine, and they keep the SI conversion and sqrt(k m_eq) free of overflow.
+_MAGNITUDE = (1e-12, 1e12)
+
+
+def _number(value: Any, what: str, ranged: bool = False) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise RigError(f"{what} must be a number, got {value!r}")
     if not math.isfinite(value):
         raise RigError(f"{what} must be finite, got {value!r}")
+    lo, hi = _MAGNITUDE
+    if ranged and value != 0 and not lo <= abs(value) <= hi:
+        raise RigError(f"{what} = {value!r} is outside the plausible range {lo:g} to {hi:g}")
     return float(value)
 
 
@@ -192,13 +200,13 @@ def _element(raw: Any, pos: int) -> Element:
     name = f"element {eid}"
     if "inertia" not in raw:
         raise RigError(f"{name}: missing 'inertia' (kg m^2)")
-    inertia = _number(raw["inertia"], f"{name}: inertia (kg m^2)")
+    inertia = _number(raw["inertia"], f"{name}: inertia (kg m^2)", ranged=True)
     if inertia <= 0:
         raise RigError(f"{name}: inertia must be > 0 kg m^2, got {inertia!r}")
     kind = str(raw.get("kind", "element"))
     radius = None
     if raw.get("base_radius_mm") is not None:
-        r_mm = _number(raw["base_radius_mm"], f"{name}: base_radius_mm")
+        r_mm = _number(raw["base_radius_mm"], f"{name}: base_radius_mm", ranged=True)
         if r_mm <= 0:
             raise RigError(f"{name}: base_radius_mm must be > 0 mm, got {r_mm!r}")
         radius = r_mm * 1.0e-3
@@ -227,7 +235,7 @@ def _connection(raw: Any, pos: int, elements: dict[int, Element]) -> Connection:
     a, b = between
     kind = raw.get("kind")
     name = f"connections[{pos}] ({kind} {a}-{b})"
-    if kind not in STIFFNESS_TO_SI:
+    if not isinstance(kind, str) or kind not in STIFFNESS_TO_SI:
         raise RigError(f"{name}: kind must be one of {sorted(STIFFNESS_TO_SI)}, got {kind!r}")
     for eid in (a, b):
         if eid not in elements:
@@ -237,7 +245,7 @@ def _connection(raw: Any, pos: int, elements: dict[int, Element]) -> Connection:
     if "stiffness" not in raw:
         unit = "MN m/rad" if kind == "shaft" else "MN/m"
         raise RigError(f"{name}: missing 'stiffness' ({unit})")
-    k = _number(raw["stiffness"], f"{name}: stiffness")
+    k = _number(raw["stiffness"], f"{name}: stiffness", ranged=True)
     if k <= 0:
         raise RigError(f"{name}: stiffness must be > 0, got {k!r}")
     zeta = _number(raw.get("damping_ratio", 0.0), f"{name}: damping_ratio")
@@ -337,6 +345,8 @@ def load_rig(path: str | Path) -> Rig:
         data = yaml.safe_load(path.read_text())
     except FileNotFoundError:
         raise RigError(f"rig file not found: {path}") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise RigError(f"{path}: cannot read the rig file as text: {exc}") from None
     except yaml.YAMLError as exc:
         raise RigError(f"{path}: not valid YAML: {exc}") from None
     return rig_from_dict(data, source=str(path))

@@ -77,31 +77,37 @@ class GeometryError(ValueError):
 
 
 def read_geometry(path: str | Path) -> tuple[int, float]:
-    """``(teeth of gear a, total backlash along the line of action in m)`` from pair.json."""
+    """``(teeth of gear a, total backlash along the line of action in m)`` from pair.json.
+
+    Reads ``gears.a.teeth`` (a positive integer) and ``backlash_mm`` (a finite number
+    >= 0) of the data contract; anything else is a :class:`GeometryError` naming the file.
+    """
     path = Path(path)
     try:
         data = json.loads(path.read_text())
     except FileNotFoundError:
         raise GeometryError(f"geometry file not found: {path}") from None
-    gear = data.get("gears", {}).get("a", {})
-    params = data.get("params", {})
-    teeth = None
-    for key in ("teeth", "z", "n_teeth", "number_of_teeth"):
-        if key in gear:
-            teeth = gear[key]
-            break
-    else:
-        for key in ("teeth_a", "z_a", "z1", "teeth", "z"):
-            if key in params:
-                teeth = params[key]
-                teeth = teeth[0] if isinstance(teeth, list) else teeth
-                break
-    if teeth is None:
-        raise GeometryError(f"{path}: no tooth count (looked for gears.a.teeth, params.teeth)")
-    backlash = data.get("backlash_mm", params.get("backlash_mm"))
-    if backlash is None:
-        raise GeometryError(f"{path}: no backlash_mm (pair quantity along the line of action)")
-    return int(teeth), float(backlash) * 1e-3
+    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise GeometryError(f"{path}: not a JSON file ({exc})") from None
+    gears = data.get("gears") if isinstance(data, dict) else None
+    gear = gears.get("a") if isinstance(gears, dict) else None
+    teeth = gear.get("teeth") if isinstance(gear, dict) else None
+    if isinstance(teeth, bool) or not isinstance(teeth, int) or teeth <= 0:
+        raise GeometryError(
+            f"{path}: gears.a.teeth must be a positive integer (tooth count), got {teeth!r}"
+        )
+    backlash = data.get("backlash_mm")
+    if (
+        isinstance(backlash, bool)
+        or not isinstance(backlash, (int, float))
+        or not math.isfinite(backlash)
+        or backlash < 0
+    ):
+        raise GeometryError(
+            f"{path}: backlash_mm must be a finite number >= 0 (mm along the line of action), "
+            f"got {backlash!r}"
+        )
+    return teeth, float(backlash) * 1e-3
 
 
 def _ltca_torque(path: str | Path) -> float | None:
@@ -297,7 +303,34 @@ def survey(
         params, ltca, force_approach, geometry, rig_path, f0, (f1 - f0) / T, max(f0, f1), sv["rtol"]
     )
     chunks = max(1, int(round(SURVEY_CHUNKS * min(1.0, T / 15.0))))
+    settle = float(sv.get("settle_s", 0.0))
+    if settle > 0:
+        # Run in at the start frequency (not recorded), so the survey does not begin
+        # with the start-up transient of the mesh modes; the ramp then starts from
+        # that state, at the phase reached.
+        m = setup.model
+        P0 = m.system._replace(alpha=0.0, load=m.system.load - m.inertia_load)
+        run_in = integrate(
+            P0,
+            m.y0,
+            m.mode0,
+            0.0,
+            settle,
+            setup.rtol,
+            setup.atol,
+            0.0,
+            1.0,
+            n_samples=0,
+            h_max=setup.h_max,
+            label=f"survey {case} run-in",
+            y_ref=m.y0,
+        )
+        m.y0 = run_in.y_end
+        m.mode0 = run_in.mode_end
+        xi_end = P0.xi0 + P0.f0 * settle
+        m.system = m.system._replace(xi0=xi_end - math.floor(xi_end))
     res = _run(setup, T, 0.0, sv["sample_rate_Hz"], f"survey {case}", chunks, progress)
+    res.attrs["settle_s"] = settle
     res.attrs.update(
         case=case, mesh_frequency_start_Hz=f0, mesh_frequency_end_Hz=f1, ramp_duration_s=T
     )

@@ -35,11 +35,14 @@ Method (``python -m fem --help``)
   tooth contribute nothing: the far field of the clamped sector).
 - Gauges (default, documented choice): hoop strain about the gear axis averaged
   over a 1 mm grid centred at the loaded-side (left) root-fillet point of gear
-  a whose tangent makes 30 deg with the tooth centre line (ISO 6336-3 critical
-  section), tooth 0; three gauges on adjacent teeth = the same signal shifted by
-  one pitch. The hoop strain there is a near-cancellation of the surface
-  strain and the Poisson strain normal to the surface, so it is very sensitive
-  to the position (about 1017 microstrain peak-to-peak at 38 deg instead of 30).
+  a whose tangent makes 38 deg with the tooth centre line, tooth 0; three
+  gauges on adjacent teeth = the same signal shifted by one pitch. The rig's
+  gauge position is not published and the hoop strain there is a
+  near-cancellation of the surface strain and the Poisson strain normal to the
+  surface, so the reading is very sensitive to the position (150 N m: 444
+  microstrain peak-to-peak at the ISO 6336-3 30-deg point, 801 at 35, 1026 at
+  38, 1564 at 45 deg). 38 deg is the position that reproduces the measured
+  1017: the static gauge comparison is a fit, the dynamic one (K_V) is not.
 - Calibration: tip relief v_max sweep at the nominal torque reusing one
   condensed model (the relief changes the gaps, not the compliance).
 

@@ -14,6 +14,7 @@ allows) by exposing ``check_config(section: dict) -> None`` in
 from __future__ import annotations
 
 import copy
+import functools
 import importlib
 import math
 from pathlib import Path
@@ -32,7 +33,12 @@ class ConfigError(ValueError):
 
 
 def load_schema() -> dict[str, Any]:
-    """Assemble the whole-config schema from the per-section files."""
+    """Assemble the whole-config schema from the per-section files (a fresh copy)."""
+    return copy.deepcopy(_schema())
+
+
+@functools.cache
+def _schema() -> dict[str, Any]:
     properties = {}
     for path in sorted(SCHEMA_DIR.glob("*.yaml")):
         properties[path.stem] = yaml.safe_load(path.read_text())
@@ -127,9 +133,7 @@ def validate(config: dict[str, Any], run_stage_checks: bool = True) -> dict[str,
                 f"config key {k} = {v!r} is not allowed: must be a finite number" for k, v in bad
             )
         )
-    errors = sorted(
-        _Validator(load_schema()).iter_errors(config), key=lambda e: list(e.absolute_path)
-    )
+    errors = sorted(_Validator(_schema()).iter_errors(config), key=lambda e: list(e.absolute_path))
     if errors:
         raise ConfigError("invalid config:\n  " + "\n  ".join(_describe(e) for e in errors))
     if run_stage_checks:

@@ -183,6 +183,7 @@ def cmd_frf(args) -> int:
         p["max_model_order"],
         p["stability_frequency_tol"],
         p["stability_damping_tol"],
+        p["backend"],
     )
     modes = identified_modes(poles, p["stability_frequency_tol"], p["min_stable_fraction"])
     modal = read_modal(args.modal)["frequency_Hz"] if args.modal else np.empty(0)
@@ -270,6 +271,22 @@ def cmd_poincare(args) -> int:
             args.out_csv,
             {"time_s": pm.time_s, "dte_um": pm.te_um, "dte_rate_um_per_s": pm.te_rate_um_per_s},
         )
+    if args.out_json:
+        from pipeline.atomic import write_json
+
+        write_json(
+            args.out_json,
+            {
+                "mesh_frequency_Hz": f,
+                "mesh_damping_ratio": run.attrs.get("mesh_damping_ratio"),
+                "initial_offset_um": run.attrs.get("initial_offset_um"),
+                "mesh_model": run.attrs.get("mesh_model"),
+                "n_periods": len(pm.time_s),
+                "n_distinct": n,
+                "te_spread_um": float(np.ptp(pm.te_um)) if len(pm.te_um) else 0.0,
+                "te_span_um": pm.te_span_um,
+            },
+        )
     return 0
 
 
@@ -300,6 +317,10 @@ def cmd_poincare_run(args) -> int:
     dyn["mesh_damping_ratio"] = float(args.zeta)
     dyn["mesh_model"] = a["mesh_model"]
     dyn["steady"]["sample_rate_Hz"] = a["samples_per_period"] * f
+    dyn["steady"]["rtol"] = a["rtol"]
+    for key in ("transient_s", "record_s"):
+        if a[key] is not None:
+            dyn["steady"][key] = a[key]
     cmd = [
         sys.executable,
         "-m",
@@ -507,6 +528,7 @@ def _one_turn(t, x, f_mesh, teeth, fe_angle, fe_g):
 
 
 def cmd_summary(args) -> int:
+    from report.io import teeth_from_pair
     from report.summary import build_summary
 
     text = build_summary(
@@ -518,6 +540,10 @@ def cmd_summary(args) -> int:
         frf_modes=_labelled(args.frf_modes),
         kv=_labelled(args.kv),
         iso=args.iso,
+        campbell=args.campbell,
+        poincare=args.poincare,
+        sensitivity=_labelled(args.sensitivity),
+        teeth=teeth_from_pair(args.pair) if args.pair else 56,
     )
     from pipeline.atomic import write_text
 
@@ -578,6 +604,7 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--label", default="")
     q.add_argument("--out-fig", required=True)
     q.add_argument("--out-csv", default=None)
+    q.add_argument("--out-json", default=None, help="map summary (distinct points, spread)")
     q.set_defaults(func=cmd_poincare)
 
     q = sub.add_parser("poincare-run", help="steady run for a Poincare map (calls dynamics)")
@@ -632,6 +659,10 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--frf-modes", nargs="*", help="LABEL=frf_modes csv")
     q.add_argument("--kv", nargs="*", help="LABEL=kv csv (peak K_V per mesh model)")
     q.add_argument("--iso", default=None, help="iso6336.json of the kv subcommand")
+    q.add_argument("--campbell", default=None, help="results/dynamics/campbell_crossings.csv")
+    q.add_argument("--poincare", nargs="*", default=[], help="Poincare map JSON files")
+    q.add_argument("--sensitivity", nargs="*", default=[], help="PARAM=sensitivity csv")
+    q.add_argument("--pair", default=None, help="results/geometry/pair.json (tooth count)")
     q.add_argument("--out", required=True)
     q.set_defaults(func=cmd_summary)
 

@@ -3,9 +3,11 @@
 H1 = S_xy / S_xx by Welch's method (scipy.signal.csd / welch). The poles come
 from the least-squares complex-frequency (LSCF, "PolyMAX"-family) estimator of
 sdypy-EMA (a maintained modal-analysis package, imported as ``sdypy.EMA``), run
-for increasing model order; the stabilization test (frequency and damping
-within a relative tolerance of a pole at the previous order) is done here so
-that the criterion is explicit and documented.
+for increasing model order; when sdypy-EMA is not installed, :func:`lscf_poles`
+(the same least-squares common-denominator fit, written out here) is used, so
+the stage never depends on the extra package to run. The stabilization test
+(frequency and damping within a relative tolerance of a pole at the previous
+order) is done here so that the criterion is explicit and documented.
 """
 
 from __future__ import annotations
@@ -66,32 +68,36 @@ def identify_poles(
     max_order: int,
     freq_tol: float = 0.01,
     damping_tol: float = 0.05,
+    backend: str = "auto",
 ) -> PoleTable:
     """LSCF poles of ``frf`` in [f_min, f_max] for model orders 2, 4, ..., 2 * max_order.
 
     Only physical poles (0 < zeta < 1, frequency inside the band) are kept. A pole is
     frequency-stable when a pole of the previous order lies within ``freq_tol``
     (relative), and stable when its damping also lies within ``damping_tol``.
+    ``backend``: ``"sdypy"`` (sdypy-EMA's LSCF), ``"own"`` (:func:`lscf_poles`, the same
+    least-squares common-denominator fit written out here) or ``"auto"`` (sdypy-EMA when
+    installed).
     """
-    from sdypy import EMA
-
     if not 0 <= f_min_Hz < f_max_Hz:
         raise ValueError(f"need 0 <= f_min_Hz < f_max_Hz, got {f_min_Hz}, {f_max_Hz}")
-    f = frf.frequency_Hz
-    keep = f <= f_max_Hz
-    h = np.nan_to_num(frf.h1[keep])
-    model = EMA.Model(
-        frf=h[None, :],
-        freq=f[keep],
-        lower=f_min_Hz,
-        upper=f_max_Hz,
-        pol_order_high=int(max_order),
-        frf_form="receptance",
-    )
-    model.get_poles(method="lscf", show_progress=False)
+    if backend not in ("auto", "sdypy", "own"):
+        raise ValueError(f"backend {backend!r} must be 'auto', 'sdypy' or 'own'")
+    use_sdypy = backend == "sdypy"
+    if backend == "auto":
+        try:
+            import sdypy.EMA  # noqa: F401
+
+            use_sdypy = True
+        except ImportError:
+            use_sdypy = False
+    if use_sdypy:
+        per_order = _poles_sdypy(frf, f_min_Hz, f_max_Hz, max_order)
+    else:
+        per_order = _poles_own(frf, f_min_Hz, f_max_Hz, max_order)
     rows: list[tuple[int, float, float, bool, bool]] = []
     prev: tuple[np.ndarray, np.ndarray] | None = None
-    for k, (fp, xi) in enumerate(zip(model.pole_freq, model.pole_xi, strict=True)):
+    for k, (fp, xi) in enumerate(per_order):
         order = 2 * (k + 1)
         fp, xi = np.asarray(fp, float), np.asarray(xi, float)
         ok = (fp >= f_min_Hz) & (fp <= f_max_Hz) & (xi > 0) & (xi < 1)
@@ -116,6 +122,60 @@ def identify_poles(
         np.array(a[3], bool),
         np.array(a[4], bool),
     )
+
+
+def _poles_sdypy(frf: Frf, f_min_Hz: float, f_max_Hz: float, max_order: int):
+    """(frequency_Hz, damping) arrays per order 2, 4, ..., 2 max_order from sdypy-EMA's LSCF."""
+    from sdypy import EMA
+
+    keep = frf.frequency_Hz <= f_max_Hz
+    model = EMA.Model(
+        frf=np.nan_to_num(frf.h1[keep])[None, :],
+        freq=frf.frequency_Hz[keep],
+        lower=f_min_Hz,
+        upper=f_max_Hz,
+        pol_order_high=int(max_order),
+        frf_form="receptance",
+    )
+    model.get_poles(method="lscf", show_progress=False)
+    return list(zip(model.pole_freq, model.pole_xi, strict=True))
+
+
+def lscf_poles(frequency_Hz: np.ndarray, h: np.ndarray, order: int, f_max_Hz: float) -> np.ndarray:
+    """Continuous-time poles of a least-squares common-denominator fit of one FRF.
+
+    Discrete-time model on the unit circle, ``z_k = exp(i w_k T)`` with
+    ``T = 1 / (2 f_max)``: ``H(z) = B(z) / A(z)`` with real polynomial coefficients of
+    degree ``order`` and ``a_order = 1``; the linearised residual ``B - H A`` is
+    minimised (real and imaginary parts stacked). Poles ``s = ln(z_root) / T``.
+    """
+    T = 0.5 / f_max_Hz
+    z = np.exp(1j * 2 * np.pi * np.asarray(frequency_Hz) * T)
+    powers = z[:, None] ** np.arange(order + 1)[None, :]
+    A = np.hstack([powers, -h[:, None] * powers[:, :order]])
+    rhs = h * powers[:, order]
+    # scale each column so lstsq sees a well-balanced matrix
+    M = np.vstack([A.real, A.imag])
+    scale = np.linalg.norm(M, axis=0)
+    scale[scale == 0] = 1.0
+    theta, *_ = np.linalg.lstsq(M / scale, np.concatenate([rhs.real, rhs.imag]), rcond=None)
+    theta /= scale
+    a = np.concatenate([theta[order + 1 :], [1.0]])
+    roots = np.roots(a[::-1])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.log(roots.astype(complex)) / T
+
+
+def _poles_own(frf: Frf, f_min_Hz: float, f_max_Hz: float, max_order: int):
+    sel = (frf.frequency_Hz >= f_min_Hz) & (frf.frequency_Hz <= f_max_Hz)
+    f, h = frf.frequency_Hz[sel], np.nan_to_num(frf.h1[sel])
+    out = []
+    for n in range(2, 2 * max_order + 1, 2):
+        s = lscf_poles(f, h, n, f_max_Hz)
+        s = s[np.isfinite(s) & (s.imag > 0)]
+        wn = np.abs(s)
+        out.append((wn / (2 * np.pi), -s.real / np.maximum(wn, 1e-300)))
+    return out
 
 
 @dataclass

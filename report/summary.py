@@ -39,6 +39,58 @@ def _case_at_stiffness(modal: str | Path, k_N_per_m: float):
     return None
 
 
+def kv_peaks(table: dict, prominence: float = 0.02, n_max: int = 6) -> list[int]:
+    """Indices of the strongest local K_V peaks of a survey table (prominence in K_V units)."""
+    from scipy.signal import find_peaks
+
+    kv = np.nan_to_num(np.asarray(table["kv"], float), nan=1.0)
+    idx, _ = find_peaks(kv, prominence=prominence)
+    if idx.size == 0:
+        idx = np.array([int(np.argmax(kv))])
+    return sorted(idx[np.argsort(kv[idx])[::-1][:n_max]].tolist(), key=lambda i: -kv[i])
+
+
+def dangerous_speeds(kv: dict[str, str], campbell: str | Path | None, teeth: int) -> list[str]:
+    """Markdown table of the survey's resonance peaks with shaft speed and likely mode/order."""
+    cross = read_table(campbell) if campbell and Path(campbell).exists() else None
+    if cross is not None and "case" in cross:
+        # one stiffness case, chosen as for the natural frequencies (the FE midrange)
+        names = list(dict.fromkeys(str(c) for c in cross["case"]))
+        mid = [n for n in names if n.endswith("_midrange")]
+        keep = np.array([str(c) == (mid[0] if mid else names[0]) for c in cross["case"]])
+        cross = {k: v[keep] for k, v in cross.items()}
+    lines = [
+        "## Dangerous speeds: resonance peaks of the surveys",
+        "",
+        "Local K_V maxima of each survey (prominence >= 0.02), strongest first; shaft speed of "
+        f"gear 11 = 60 f_mesh / {teeth}; nearest Campbell crossing (mode, mesh order) from "
+        "`campbell_crossings.csv` (within 3 %; * = mesh-sensitive mode).",
+        "",
+        "| mesh model | mesh frequency, Hz | shaft speed, rpm | K_V | contact loss, % | "
+        "nearest crossing |",
+        "|---|---|---|---|---|---|",
+    ]
+    for label, path in kv.items():
+        t = read_kv(path)
+        for i in kv_peaks(t):
+            f = float(t["mesh_frequency_Hz"][i])
+            near = "-"
+            if cross is not None and len(cross.get("mesh_frequency_Hz", [])):
+                d = np.abs(cross["mesh_frequency_Hz"] - f)
+                near_j = [j for j in np.argsort(d)[:3] if d[j] <= 0.03 * f] or [int(np.argmin(d))]
+                near = "; ".join(
+                    f"mode {int(cross['mode'][j])} ({cross['frequency_hz'][j]:.0f} Hz)"
+                    f"{'*' if str(cross.get('mesh_sensitive', [''] * len(d))[j]) == 'true' else ''}"
+                    f" {int(cross['order'][j])}x at {cross['mesh_frequency_Hz'][j]:.0f} Hz"
+                    for j in near_j
+                )
+            lines.append(
+                f"| {label} | {f:.0f} | {60 * f / teeth:.0f} | {t['kv'][i]:.3f} | "
+                f"{100 * t['contact_loss'][i]:.1f} | {near} |"
+            )
+    return lines + [""]
+
+
 def build_summary(
     published: str | Path,
     modal: str | Path | None = None,
@@ -48,6 +100,10 @@ def build_summary(
     frf_modes: dict[str, str] | None = None,
     kv: dict[str, str] | None = None,
     iso: str | Path | None = None,
+    campbell: str | Path | None = None,
+    teeth: int = 56,
+    poincare: list[str] | None = None,
+    sensitivity: dict[str, str] | None = None,
 ) -> str:
     """Markdown text of the summary table; sections whose input is missing say so."""
     pub = yaml.safe_load(Path(published).read_text())
@@ -177,6 +233,48 @@ def build_summary(
                 f"{100 * np.nanmax(t['contact_loss']):.1f} |"
             )
         lines.append("")
+        lines += dangerous_speeds(kv, campbell, teeth)
+    if sensitivity:
+        lines += [
+            "## Sensitivity of the survey peak K_V",
+            "",
+            "| parameter | value | max K_V | at mesh frequency, Hz | max contact loss, % |",
+            "|---|---|---|---|---|",
+        ]
+        for param, path in sensitivity.items():
+            t = read_table(path)
+            for v, k, f, c in zip(
+                t["value"],
+                t["kv_max"],
+                t["mesh_frequency_at_max_Hz"],
+                t["contact_loss_max"],
+                strict=True,
+            ):
+                lines.append(f"| {param} | {v:g} | {k:.3f} | {f:.0f} | {100 * c:.1f} |")
+        lines.append("")
+    if poincare:
+        lines += [
+            "## Poincare maps",
+            "",
+            "| mesh frequency, Hz | damping ratio | initial TE, um | mesh periods | "
+            "distinct points | spread of TE, um |",
+            "|---|---|---|---|---|---|",
+        ]
+        for path in poincare:
+            d = read_json(path)
+            n = d["n_distinct"]
+            kind = "cloud (>1000)" if n > 1000 else str(n)
+            lines.append(
+                f"| {d['mesh_frequency_Hz']:.1f} | {d['mesh_damping_ratio']} | "
+                f"{d['initial_offset_um']} | {d['n_periods']} | {kind} | "
+                f"{d['te_spread_um']:.3g} |"
+            )
+        lines += [
+            "",
+            "1 distinct point = period-1 (steady) response; a few = subharmonic; many = "
+            "quasi-periodic or chaotic (or a transient not yet decayed).",
+            "",
+        ]
     for label, path in (frf_modes or {}).items():
         t = read_table(path)
         lines += [

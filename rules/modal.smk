@@ -14,9 +14,13 @@ def _torque_label(t):
     return f"{float(t):g}"
 
 
+# null (the default): every torque the FE stage tabulates.
+_MODAL_TORQUES = (
+    config["fem"]["torques_Nm"] if _MODAL["fe_torques_Nm"] is None else _MODAL["fe_torques_Nm"]
+)
 if _MODAL["use_fe_tables"]:
     _fem_torques = {_torque_label(t) for t in config["fem"]["torques_Nm"]}
-    _missing = [t for t in _MODAL["fe_torques_Nm"] if _torque_label(t) not in _fem_torques]
+    _missing = [t for t in _MODAL_TORQUES if _torque_label(t) not in _fem_torques]
     if _missing:
         raise SystemExit(
             f"config.yaml: dynamics.modal.fe_torques_Nm has {_missing}, not in fem.torques_Nm = "
@@ -29,7 +33,7 @@ def _modal_fe_tables(wildcards):
     """The FE mesh tables whose min/midrange/max stiffness become extra modal cases."""
     if not _MODAL["use_fe_tables"]:
         return []
-    return [f"{RESULTS}/fem/ltca_{_torque_label(t)}Nm.csv" for t in _MODAL["fe_torques_Nm"]]
+    return [f"{RESULTS}/fem/ltca_{_torque_label(t)}Nm.csv" for t in _MODAL_TORQUES]
 
 
 def _modal_pair(wildcards):
@@ -108,6 +112,34 @@ rule dynamics_campbell:
         " --out {output.csv:q} --figure {output.fig:q} > {log:q} 2>&1"
 
 
+rule dynamics_modal_frf:
+    input:
+        src=src("dynamics"),
+        rig=config["dynamics"]["rig_file"],
+    output:
+        csv=f"{RESULTS}/dynamics/modal_frf.csv",
+        fig=report(
+            f"{RESULTS}/dynamics/modal_frf.png",
+            category="Rig dynamics",
+            caption="../report/captions/modal_frf.rst",
+        ),
+    params:
+        p=lambda wc: as_json({"rig_file": config["dynamics"]["rig_file"], "modal": _MODAL}),
+        f_start=_SURVEY.get("mesh_frequency_start_Hz", 1400.0),
+        f_end=_SURVEY.get("mesh_frequency_end_Hz", 9800.0),
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+    log:
+        f"{RESULTS}/logs/dynamics/modal_frf.log",
+    shell:
+        "{PY} -m dynamics modal-frf --params {params.p:q} --rig {input.rig:q}"
+        " --f-min 10 --f-max {params.f_end} --points 4000"
+        " --survey-start {params.f_start} --survey-end {params.f_end}"
+        " --out {output.csv:q} --figure {output.fig:q} > {log:q} 2>&1"
+
+
 ALL_TARGETS.extend(
     [
         f"{RESULTS}/dynamics/modal.csv",
@@ -117,5 +149,7 @@ ALL_TARGETS.extend(
         f"{RESULTS}/dynamics/modal_stiffness_sweep.png",
         f"{RESULTS}/dynamics/campbell_crossings.csv",
         f"{RESULTS}/dynamics/modal_campbell.png",
+        f"{RESULTS}/dynamics/modal_frf.csv",
+        f"{RESULTS}/dynamics/modal_frf.png",
     ]
 )

@@ -15,6 +15,11 @@ _rp_CASES = list(config["dynamics"].get("cases", ["linear", "nonlinear"]))
 _rp_SENS_PARAMS = ("mesh_damping_ratio", "te_amplitude_scale", "torque_Nm")
 
 
+def _rp_sub(*keys):
+    """Only the analysis keys a rule uses, as JSON (other keys' changes must not rerun it)."""
+    return as_json({k: _rp_AN[k] for k in keys})
+
+
 def _rp_num(x):
     """Wildcard label of a number: 0.05 -> '0.05', 150.0 -> '150', 6533.3 -> '6533.3'."""
     return f"{float(x):g}"
@@ -95,7 +100,9 @@ rule analysis_kv:
         contact=f"{_rp_OUT}/kv/contact_loss.csv",
         iso=f"{_rp_OUT}/kv/iso6336.json",
     params:
-        p=lambda wc: as_json(_rp_AN),
+        p=lambda wc: _rp_sub(
+            "kv_window_periods", "steady_skip_fraction", "contact_loss_merge_Hz", "iso6336", "gauges"
+        ),
         torque=config["dynamics"]["torque_Nm"],
         kv=lambda wc, input: " ".join(f"{c}={k}" for c, k in zip(_rp_CASES, input.kv)),
         survey=lambda wc, input: " ".join(f"{c}={k}" for c, k in zip(_rp_CASES, input.survey)),
@@ -140,7 +147,7 @@ rule analysis_frf:
     wildcard_constraints:
         case="[a-z]+",
     params:
-        p=lambda wc: as_json(_rp_AN),
+        p=lambda wc: _rp_sub("frf"),
     threads: 1
     resources:
         mem_mb=3000,
@@ -172,7 +179,7 @@ rule analysis_waterfall:
     wildcard_constraints:
         case="[a-z]+",
     params:
-        p=lambda wc: as_json(_rp_AN),
+        p=lambda wc: _rp_sub("waterfall"),
     threads: 1
     resources:
         mem_mb=3000,
@@ -213,7 +220,7 @@ rule analysis_poincare_run:
         zeta=r"[0-9.eE+-]+",
         x0=r"[0-9.eE+-]+",
     params:
-        a=lambda wc: as_json(_rp_AN),
+        a=lambda wc: _rp_sub("poincare"),
         # the damping and mesh model are set per map: the base values must not trigger reruns
         d=lambda wc: as_json(
             dict(
@@ -250,12 +257,13 @@ rule analysis_poincare_map:
             labels={"mesh frequency, Hz": "{freq}", "damping ratio": "{zeta}", "initial TE, um": "{x0}"},
         ),
         csv=f"{_rp_OUT}/poincare/poincare_{{freq}}Hz_zeta{{zeta}}_x{{x0}}um.csv",
+        json=f"{_rp_OUT}/poincare/poincare_{{freq}}Hz_zeta{{zeta}}_x{{x0}}um.json",
     wildcard_constraints:
         freq=r"peak|[0-9.]+",
         zeta=r"[0-9.eE+-]+",
         x0=r"[0-9.eE+-]+",
     params:
-        p=lambda wc: as_json(_rp_AN),
+        p=lambda wc: _rp_sub("poincare"),
     threads: 1
     resources:
         mem_mb=1000,
@@ -265,11 +273,13 @@ rule analysis_poincare_map:
     shell:
         "{PY} -m report poincare --params {params.p:q} --steady {input.h5:q}"
         " --label 'initial TE {wildcards.x0} um' --out-fig {output.fig:q} --out-csv {output.csv:q}"
+        " --out-json {output.json:q}"
         " > {log:q} 2>&1"
 
 
 # ------------------------------------------------------------------ sensitivity
 _rp_SENS = _rp_AN["sensitivity"]
+_rp_SENS_ON = [p for p in _rp_SENS_PARAMS if _rp_SENS[p]] if _rp_SENS["enabled"] else []
 
 
 rule analysis_sensitivity_survey:
@@ -366,7 +376,7 @@ rule analysis_gauges:
         ),
         json=f"{_rp_OUT}/gauges/gauges.json",
     params:
-        p=lambda wc: as_json(_rp_AN),
+        p=lambda wc: _rp_sub("gauges"),
         user=(
             f"--measured-speed {_rp_G['measured_speed_csv']!r} "
             f"--measured-reference {_rp_G['measured_reference_csv']!r}"
@@ -397,6 +407,10 @@ rule report_summary:
         gauges=f"{_rp_OUT}/gauges/gauges.json",
         steady=f"{_rp_OUT}/kv/kv_steady.csv",
         iso=f"{_rp_OUT}/kv/iso6336.json",
+        campbell=f"{_rp_DYN}/campbell_crossings.csv",
+        pair=_rp_PAIR,
+        poincare=[p.replace(".png", ".json") for p in _rp_PC_MAPS],
+        sens=[f"{_rp_OUT}/sensitivity/{p}.csv" for p in _rp_SENS_ON],
         kv=expand(f"{_rp_DYN}/kv_{{case}}.csv", case=_rp_CASES),
         modes=expand(f"{_rp_OUT}/frf/modes_{{case}}.csv", case=_rp_CASES),
     output:
@@ -404,6 +418,8 @@ rule report_summary:
     params:
         kv=lambda wc, input: " ".join(f"{c}={k}" for c, k in zip(_rp_CASES, input.kv)),
         modes=lambda wc, input: " ".join(f"{c}={k}" for c, k in zip(_rp_CASES, input.modes)),
+        poincare=lambda wc, input: " ".join(input.poincare),
+        sens=lambda wc, input: " ".join(f"{p}={k}" for p, k in zip(_rp_SENS_ON, input.sens)),
     threads: 1
     resources:
         mem_mb=500,
@@ -413,7 +429,8 @@ rule report_summary:
     shell:
         "{PY} -m report summary --published {input.published:q} --modal {input.modal:q}"
         " --fem-summary {input.fem:q} --gauges {input.gauges:q} --steady-kv {input.steady:q}"
-        " --iso {input.iso:q}"
+        " --iso {input.iso:q} --campbell {input.campbell:q} --pair {input.pair:q}"
+        " --poincare {params.poincare} --sensitivity {params.sens}"
         " --kv {params.kv} --frf-modes {params.modes} --out {output.md:q} > {log:q} 2>&1"
 
 
@@ -426,10 +443,6 @@ REPORT_TARGETS = (
     + expand(f"{_rp_OUT}/frf/stabilization_{{case}}.png", case=_rp_CASES)
     + expand(f"{_rp_OUT}/waterfall/waterfall_{{case}}.png", case=_rp_CASES)
     + _rp_PC_MAPS
-    + (
-        [f"{_rp_OUT}/sensitivity/{p}.png" for p in _rp_SENS_PARAMS if _rp_SENS[p]]
-        if _rp_SENS["enabled"]
-        else []
-    )
+    + [f"{_rp_OUT}/sensitivity/{p}.png" for p in _rp_SENS_ON]
 )
 ALL_TARGETS.extend(REPORT_TARGETS)

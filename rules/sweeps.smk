@@ -56,7 +56,9 @@ rule sweeps_point:
     output:
         f"{RESULTS}/sweeps/{{sweep_design}}/{{sweep_point}}/point.json",
     params:
-        p=lambda wc: as_json({k: _sweep_point(wc).config[k] for k in ("geometry", "fem", "dynamics")}),
+        p=lambda wc: as_json(
+            _sweeps_design.job_sections(_sweep_point(wc).config, SWEEPS[wc.sweep_design].dynamics)
+        ),
         overrides=lambda wc: as_json(_sweep_point(wc).overrides),
         dynamics=lambda wc: "--dynamics" if SWEEPS[wc.sweep_design].dynamics else "",
     threads: 1

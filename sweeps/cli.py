@@ -48,6 +48,7 @@ def _plan(args: argparse.Namespace) -> int:
 
 def _point(args: argparse.Namespace) -> int:
     from pipeline.atomic import write_json
+    from sweeps.design import job_sections
     from sweeps.point import StageError, run_point
 
     config = _point_params(args.params)
@@ -64,7 +65,7 @@ def _point(args: argparse.Namespace) -> int:
         "point": args.point,
         "overrides": overrides,
         **res,
-        "config": {k: config[k] for k in ("geometry", "fem", "dynamics")},
+        "config": job_sections(config, args.dynamics),
     }
     write_json(out, record)
     return 0
@@ -91,7 +92,7 @@ def main(argv: list[str] | None = None) -> int:
     q.add_argument(
         "--params",
         required=True,
-        help="the point's merged config (JSON or @FILE) with sections geometry, fem, dynamics",
+        help="the point's merged config (JSON or @FILE): sections geometry, fem (, dynamics)",
     )
     q.add_argument("--design", required=True, help="design name (stored in point.json)")
     q.add_argument("--point", required=True, help="point id (stored in point.json)")

@@ -277,3 +277,15 @@ def plan(config: dict[str, Any]) -> dict[str, Design]:
         out[name] = Design(name, points, keys, bool(spec.get("dynamics")),
                            spec.get("figure_x"), spec)  # fmt: skip
     return out
+
+
+def job_sections(config: dict[str, Any], with_dynamics: bool) -> dict[str, Any]:
+    """The config sections a point job uses (its ``--params``): a change elsewhere, such as
+    a figure setting or, without dynamics, the dynamics section, does not rerun the point."""
+    out = {
+        "geometry": {k: v for k, v in config["geometry"].items() if k != "figure"},
+        "fem": {k: v for k, v in config["fem"].items() if k != "figures"},
+    }
+    if with_dynamics:
+        out["dynamics"] = config["dynamics"]
+    return out

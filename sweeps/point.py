@@ -97,7 +97,7 @@ def run_point(
         ltca_npz.append(npz)
         gauges.append(gcsv)
     summary_path = f / "summary.json"
-    tables = ["--ltca", *ltca_npz, "--gauges", *gauges]
+    tables = ["--ltca", *ltca_npz, "--gauges", *gauges, "--unloaded-te", str(g / "unloaded_te.csv")]
     _run(fem_cmd("summary", "--model", model, *tables, "--out", str(summary_path)), label)
     fe = json.loads(summary_path.read_text())
     first = fe["torques"][torques[0]]

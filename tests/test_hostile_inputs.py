@@ -25,15 +25,19 @@ import math
 import numpy as np
 import pytest
 import yaml
-from hypothesis import HealthCheck, example, given, settings
+from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from pipeline import config as cfg
 from tests.conftest import ROOT
 
+#: derandomize: the same examples on every run, so CI pass/fail does not flip between runs
+#: (the known hostile cases found by random search are pinned as explicit tests below).
 SETTINGS = settings(
     max_examples=60,
     deadline=None,
+    derandomize=True,
+    database=None,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
 )
 _counter = itertools.count()
@@ -265,10 +269,25 @@ def test_measured_gauge_csv_reader_valid_or_clear_error(tmp_path_factory, edits)
         return
     np.testing.assert_allclose(rec.time_s, column(rows, "time_s"), rtol=1e-12)
     for name, values in rec.gauges.items():
+        assert name.strip() and name in rows[0], (
+            f"accepted gauge column {name!r}; the file's header is {rows[0]!r}"
+        )
         np.testing.assert_allclose(values, column(rows, name), rtol=1e-12)
         assert np.all(np.isfinite(values))
     assert abs(rec.sample_rate_Hz - 1e5) <= 1e3
     assert np.all(np.diff(rec.time_s) > 0)
+
+
+def test_measured_gauge_csv_header_with_an_empty_column_name(tmp_path):
+    """A trailing comma in the header (spreadsheet export) must not become a gauge named ''."""
+    from report.gauges import read_measured_csv
+
+    path = tmp_path / "gauges_speed.csv"
+    rows = [f"{i * 1e-5:.8f},{i},{2 * i}" for i in range(20)]
+    path.write_text("time_s,gauge_1,\n" + "\n".join(rows) + "\n")
+    rec, err = _call(read_measured_csv, path)
+    assert err is not None, f"accepted gauge columns {list(rec.gauges)}"
+    assert_clear(err, str(path))
 
 
 @SETTINGS
@@ -337,9 +356,25 @@ def _apply_rig_edits(data: dict, edits) -> dict:
 
 @SETTINGS
 @given(edits=rig_edits())
-@example(edits=[("connections", "stiffness", 2, "set", 1e308)])  # MN/m -> N/m overflows
-@example(edits=[("elements", "inertia", 10, "set", 1e-320)])  # 1 / inertia overflows
 def test_rig_loader_valid_or_clear_error(tmp_path_factory, edits):
+    _check_rig_file(tmp_path_factory, edits)
+
+
+@pytest.mark.parametrize(
+    "edits",
+    [
+        [("connections", "stiffness", 2, "set", 1e308)],  # MN/m -> N/m overflows to inf
+        [("elements", "inertia", 10, "set", 1e-320)],  # v^2 / J overflows: m_eq = 0
+        [("connections", "kind", 0, "set", [])],  # unhashable kind
+        [("connections", "kind", 0, "set", {"a": 1})],
+    ],
+    ids=["stiffness_1e308", "inertia_1e-320", "kind_list", "kind_dict"],
+)
+def test_rig_loader_pinned_hostile_cases(tmp_path_factory, edits):
+    _check_rig_file(tmp_path_factory, edits)
+
+
+def _check_rig_file(tmp_path_factory, edits) -> None:
     from dynamics.rig import assemble, equivalent_mass, load_rig
 
     data = _apply_rig_edits(_rig_data(), edits)
@@ -414,20 +449,9 @@ def _geometry_leaves(node, path=()):
         yield path
 
 
-@st.composite
-def pair_edits(draw, leaves):
-    kind = draw(st.sampled_from(["param", "param", "param", "no_params", "params_type", "top",
-                                 "text"]))  # fmt: skip
-    return kind, draw(st.sampled_from(leaves)), draw(hostile_value), draw(st.text(max_size=40))
-
-
-@settings(SETTINGS, max_examples=30)
-@given(data=st.data())
-def test_pair_json_loader_valid_or_clear_error(tmp_path_factory, pair_json, data):
+def _check_pair_file(tmp_path_factory, pair_json, kind, leaf, value, text) -> None:
     from geometry import pair_from_json
 
-    leaves = list(_geometry_leaves(pair_json["params"]))
-    kind, leaf, value, text = data.draw(pair_edits(leaves))
     doc = copy.deepcopy(pair_json)
     if kind == "param":
         node = doc["params"]
@@ -453,13 +477,32 @@ def test_pair_json_loader_valid_or_clear_error(tmp_path_factory, pair_json, data
         assert_clear(exc, str(path), "geometry.", "config key geometry", "params")
         return
     except Exception as exc:  # noqa: BLE001 - the property is about which exceptions leak
-        pytest.fail(f"{kind} {leaf}={value!r}: {type(exc).__name__} leaked: {exc}")
+        pytest.fail(f"{kind} {leaf}={value!r} {text!r}: {type(exc).__name__} leaked: {exc}")
     # accepted: the pair is the file's pair
     p = json.loads(body)["params"]
     assert pair.a.teeth == p["gear_a"]["teeth"] and pair.b.teeth == p["gear_b"]["teeth"]
     assert pair.a.module_m == pytest.approx(p["module_mm"] * 1e-3)
     assert pair.a.relief.v_max_m == pytest.approx(p["gear_a"]["relief"]["v_max_um"] * 1e-6)
     assert math.isfinite(pair.transverse_contact_ratio) and pair.transverse_contact_ratio >= 1
+
+
+@settings(SETTINGS, max_examples=40)
+@given(data=st.data())
+def test_pair_json_params_mutations_valid_or_clear_error(tmp_path_factory, pair_json, data):
+    """One hostile value at one key of ``params``: the pair of the file, or the key named."""
+    leaf = data.draw(st.sampled_from(list(_geometry_leaves(pair_json["params"]))))
+    _check_pair_file(tmp_path_factory, pair_json, "param", leaf, data.draw(hostile_value), "")
+
+
+@SETTINGS
+@given(
+    kind=st.sampled_from(["no_params", "params_type", "top", "text"]),
+    value=hostile_value,
+    text=st.text(max_size=40),
+)
+def test_pair_json_corrupt_file_clear_error(tmp_path_factory, pair_json, kind, value, text):
+    """No ``params``, ``params`` not a mapping, top level not an object, not JSON at all."""
+    _check_pair_file(tmp_path_factory, pair_json, kind, None, value, text)
 
 
 @SETTINGS
@@ -512,6 +555,7 @@ def _in_range(sub: dict):
                     exclude_min="exclusiveMinimum" in sub,
                     exclude_max="exclusiveMaximum" in sub,
                     allow_nan=False,
+                    allow_subnormal=False,  # subnormals: test_fem_check_config_subnormal_mesh_size
                 )  # fmt: skip
                 | st.sampled_from([lo, hi]).filter(
                     lambda v, s=sub: (
@@ -559,9 +603,9 @@ def _validate_or_clear(section: str, values: dict):
     """Schema first (values are in range), then the section's own check_config."""
     import importlib
 
-    data = cfg.validate({section: _nest(values)}, run_stage_checks=False)
     checks = importlib.import_module(f"{section}.checks")
     try:
+        data = cfg.validate({section: _nest(values)}, run_stage_checks=False)
         checks.check_config(data[section])
         return data[section]
     except cfg.ConfigError as exc:
@@ -591,13 +635,23 @@ def test_geometry_check_config_valid_or_clear_error(values):
 @SETTINGS
 @given(values=section_values("fem"))
 def test_fem_check_config_valid_or_clear_error(values):
+    _check_fem(values)
+
+
+@pytest.mark.parametrize("h", [5e-324, 1e-310])
+def test_fem_check_config_subnormal_mesh_size(h):
+    """A mesh size that is > 0 in mm but underflows to 0 (or a denormal) in metres."""
+    _check_fem({("mesh", "h_contact_mm"): h}, min_h_m=1e-300)  # a normal float in metres
+
+
+def _check_fem(values, min_h_m: float = 0.0) -> None:
     from fem.gears import FemSettings
 
     section = _validate_or_clear("fem", values)
     if section is None:
         return
     s = FemSettings.from_config(section)
-    assert 0 < s.h_contact_m <= s.h_coarse_m
+    assert min_h_m < s.h_contact_m <= s.h_coarse_m, f"{values} gives {s}"
     assert section["position_chunks"] <= section["positions_per_period"]
 
 
@@ -610,3 +664,102 @@ def test_dynamics_check_config_valid_or_clear_error(values):
     sv = section["survey"]
     assert sv["mesh_frequency_start_Hz"] != sv["mesh_frequency_end_Hz"]
     assert sv["ramp_duration_s"] > 0 and section["steady"]["record_s"] > 0
+
+
+# --------------------------------------------------------------------------- other readers
+
+
+@st.composite
+def pair_doc_edits(draw):
+    """A hostile value at one of the keys the dynamics/report stages read from pair.json."""
+    where = draw(st.sampled_from(["gears.a.teeth", "backlash_mm", "gears", "gears.a", "top"]))
+    return where, draw(hostile_value | st.sampled_from([56.7, -56, 0, "56", True]))
+
+
+def _pair_doc(pair_json, where, value) -> str:
+    doc = copy.deepcopy(pair_json)
+    if where == "top":
+        return json.dumps(value)
+    node = doc
+    parts = where.split(".")
+    for k in parts[:-1]:
+        node = node[k]
+    node[parts[-1]] = value
+    return json.dumps(doc)
+
+
+@SETTINGS
+@given(edit=pair_doc_edits())
+def test_dynamics_pair_json_reader_valid_or_clear_error(tmp_path_factory, pair_json, edit):
+    """dynamics.runs.read_geometry: (teeth of gear a, backlash in m) as the file states them."""
+    from dynamics.runs import read_geometry
+
+    where, value = edit
+    path = _fresh(tmp_path_factory, "pair.json")
+    path.write_text(_pair_doc(pair_json, where, value))
+    try:
+        teeth, backlash_m = read_geometry(path)
+    except ValueError as exc:
+        assert_clear(exc, str(path))
+        return
+    except Exception as exc:  # noqa: BLE001
+        pytest.fail(f"{where} = {value!r}: {type(exc).__name__} leaked: {exc}")
+    doc = json.loads(path.read_text())
+    assert isinstance(doc["gears"]["a"]["teeth"], int) and not isinstance(
+        doc["gears"]["a"]["teeth"], bool
+    ), f"{where} = {value!r} accepted as {teeth} teeth"
+    assert teeth == doc["gears"]["a"]["teeth"] and teeth > 0
+    assert math.isfinite(backlash_m) and backlash_m >= 0, f"{where} = {value!r}: {backlash_m}"
+    assert backlash_m == pytest.approx(doc["backlash_mm"] * 1e-3)
+
+
+@SETTINGS
+@given(edit=pair_doc_edits())
+def test_report_pair_json_reader_valid_or_clear_error(tmp_path_factory, pair_json, edit):
+    """report.io.teeth_from_pair: the tooth count as the file states it, or a clear error."""
+    from report.io import teeth_from_pair
+
+    where, value = edit
+    path = _fresh(tmp_path_factory, "pair.json")
+    path.write_text(_pair_doc(pair_json, where, value))
+    try:
+        teeth = teeth_from_pair(path)
+    except ValueError as exc:
+        assert_clear(exc, str(path))
+        return
+    except Exception as exc:  # noqa: BLE001
+        pytest.fail(f"{where} = {value!r}: {type(exc).__name__} leaked: {exc}")
+    raw = json.loads(path.read_text())["gears"]["a"]["teeth"]
+    assert isinstance(raw, int) and not isinstance(raw, bool) and teeth == raw > 0, (
+        f"{where} = {value!r} accepted as {teeth} teeth"
+    )
+
+
+def _kv_rows(n: int = 12) -> list[list[str]]:
+    rows = [["mesh_frequency_Hz", "kv", "contact_loss", "back_side_impacts"]]
+    for i in range(n):
+        rows.append([f"{1400 + 700 * i:g}", f"{1 + 0.05 * i:.6g}", "0", "0"])
+    return rows
+
+
+@SETTINGS
+@given(edits=csv_mutations(12, 4))
+def test_kv_table_reader_valid_or_clear_error(tmp_path_factory, edits):
+    """report.io.read_kv (kv_{case}.csv): finite numbers equal to the file's, or a clear error."""
+    from report.io import read_kv
+
+    rows = mutate_table(_kv_rows(), edits)
+    path = _fresh(tmp_path_factory, "kv_linear.csv")
+    path.write_text(to_csv(rows))
+    try:
+        table = read_kv(path)
+    except ValueError as exc:
+        assert_clear(exc, str(path))
+        return
+    except Exception as exc:  # noqa: BLE001
+        pytest.fail(f"{edits}: {type(exc).__name__} leaked: {exc}")
+    for name in _kv_rows()[0]:
+        values = np.asarray(table[name])
+        assert values.dtype.kind == "f", f"{name}: {values!r} (edits {edits})"
+        assert np.all(np.isfinite(values)), f"{name}: {values!r} (edits {edits})"
+        np.testing.assert_allclose(values, column(rows, name), rtol=1e-12)

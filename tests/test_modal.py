@@ -274,3 +274,58 @@ def test_cli_table_and_campbell(tmp_path, capsys):
         str(cr_path),
     )
     assert rc_bad == 2 and "survey range" in capsys.readouterr().err
+
+
+def test_te_frf_two_gears_against_hand_formula():
+    from dynamics.modal import te_frf
+    from dynamics.rig import connection_damping, equivalent_mass, rig_from_dict
+
+    data = {
+        "elements": [
+            {"id": 1, "inertia": 0.01, "kind": "gear", "base_radius_mm": 50.0},
+            {"id": 2, "inertia": 0.04, "kind": "gear", "base_radius_mm": 100.0},
+        ],
+        "connections": [
+            {"between": [1, 2], "kind": "mesh", "stiffness": 200.0, "damping_ratio": 0.05,
+             "role": "test"},
+        ],
+    }  # fmt: skip
+    rig = rig_from_dict(data)
+    k, c, m = 200e6, connection_damping(rig, rig.test_mesh), equivalent_mass(rig, rig.test_mesh)
+    f = np.array([100.0, 1000.0, 5000.0, 20000.0])
+    w = 2 * np.pi * f
+    h, force = te_frf(rig, None, f)
+    expected = k / (k + 1j * w * c - w**2 * m)  # the relative coordinate is one oscillator
+    assert h == pytest.approx(expected, rel=1e-9)
+    assert force == pytest.approx(expected * (1 + 1j * w * c / k) - 1, rel=1e-9)
+
+
+def test_te_frf_of_the_rig_peaks_at_the_test_mesh_mode(rig, nominal):
+    from dynamics.modal import te_frf
+
+    f = np.linspace(20.0, 5000.0, 2000)
+    h, _ = te_frf(rig, 30.8e6, f)
+    # Largest response at mode 5, the mode with most test-mesh strain energy.
+    j = int(np.argmax(nominal.mesh_energy_fraction))
+    assert f[np.argmax(np.abs(h))] == pytest.approx(nominal.frequencies_hz[j], rel=0.01)
+    assert np.abs(h[-1]) < 0.1  # far above the mesh modes the gears barely follow the TE
+
+
+def test_cli_modal_frf(tmp_path, capsys):
+    out = tmp_path / "frf.csv"
+    rc = _main("modal-frf", "--f-min", "100", "--f-max", "3000", "--points", "50",
+               "--out", str(out), "--figure", str(tmp_path / "frf.png"),
+               "--survey-start", "1400", "--survey-end", "9800")  # fmt: skip
+    assert rc == 0
+    with out.open() as fh:
+        rows = list(csv.DictReader(fh))
+    assert len(rows) == 50
+    assert list(rows[0]) == [
+        "frequency_Hz",
+        "dte_per_te_abs",
+        "dte_per_te_phase_deg",
+        "force_per_k_te_abs",
+    ]
+    assert (tmp_path / "frf.png").stat().st_size > 10_000
+    assert _main("modal-frf", "--f-min", "0", "--out", str(out)) == 2
+    assert "FRF range" in capsys.readouterr().err

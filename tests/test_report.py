@@ -232,3 +232,14 @@ def test_cli_with_user_gauge_files_extracts_the_measured_kv(tmp_path):
     assert g["dynamic"]["kv_measured"] == pytest.approx(1.25, rel=0.01)
     assert g["static"]["measured_pp_microstrain"] == pytest.approx(1017.0, rel=0.01)
     assert str(spd) in g["dynamic"]["measured_source"]
+
+
+def test_kv_peaks_lists_the_resonances_strongest_first():
+    from report.summary import kv_peaks
+
+    f = np.linspace(1400, 9800, 800)
+    kv = 1 + 0.3 * np.exp(-(((f - 2650) / 30) ** 2)) + 0.1 * np.exp(-(((f - 1500) / 30) ** 2))
+    idx = kv_peaks({"mesh_frequency_Hz": f, "kv": kv})
+    assert len(idx) == 2
+    assert f[idx[0]] == pytest.approx(2650, abs=15)
+    assert f[idx[1]] == pytest.approx(1500, abs=15)

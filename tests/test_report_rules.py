@@ -90,3 +90,55 @@ def test_report_rules_build_from_a_tiny_config(tmp_path):
     assert r.returncode == 0, r.stderr[-3000:]
     html = (res / "report.html").read_text(errors="replace")
     assert "Analysis" in html
+
+
+@pytest.mark.slow
+def test_poincare_and_sensitivity_jobs_call_the_integrator(tmp_path):
+    """The rules that run new integrations, on the real integrator with tiny runs."""
+    meshtable = pytest.importorskip("dynamics.meshtable")
+    pytest.importorskip("dynamics.runs")
+    for name in ("report", "pipeline", "data", "dynamics"):
+        (tmp_path / name).symlink_to(ROOT / name)
+    (tmp_path / "Snakefile").write_text(SNAKEFILE)
+    write_tree(tmp_path / "results", survey_duration_s=0.5)
+    meshtable.write_synthetic_tables(tmp_path / "results" / "fem")
+    cfg = {
+        "dynamics": {
+            "survey": {"ramp_duration_s": 0.3},
+            "steady": {"mesh_frequencies_Hz": [6533.3], "transient_s": 0.02, "record_s": 0.01},
+        },
+        "analysis": {
+            "poincare": {"include_peak": True, "mesh_frequencies_Hz": [6000.0],
+                         "mesh_damping_ratios": [0.05], "initial_dte_um": [0.0, 5.0]},
+            "sensitivity": {"ramp_duration_s": 0.3, "mesh_damping_ratio": [0.02],
+                            "te_amplitude_scale": [2.0], "torque_Nm": [100.0]},
+        },
+    }  # fmt: skip
+    (tmp_path / "config.yaml").write_text(yaml.safe_dump(cfg))
+    targets = [
+        "results/analysis/poincare/poincare_peakHz_zeta0.05_x0um.png",
+        "results/analysis/poincare/poincare_6000Hz_zeta0.05_x5um.png",
+        "results/analysis/sensitivity/mesh_damping_ratio.png",
+        "results/analysis/sensitivity/te_amplitude_scale.png",
+        "results/analysis/sensitivity/torque_Nm.png",
+        "results/summary.md",
+    ]
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    snake = [sys.executable, "-m", "snakemake", "--cores", "2", "--quiet"]
+    r = subprocess.run(snake + ["--"] + targets, cwd=tmp_path, env=env, capture_output=True,
+                       text=True)  # fmt: skip
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    for t in targets:
+        assert (tmp_path / t).stat().st_size > 0, t
+    summary = (tmp_path / "results/summary.md").read_text()
+    assert "## Poincare maps" in summary and "| torque_Nm | 100 |" in summary
+    # the Poincare run at the automatic peak ran at the peak of kv_linear.csv (~5000 Hz)
+    import json
+
+    info = json.loads(
+        (tmp_path / "results/analysis/poincare/steady_peakHz_zeta0.05_x0um.json").read_text()
+    )
+    assert 4500 < info["mesh_frequency_Hz"] < 5500
+    assert info["initial_offset_um"] == 0.0
+    # sample rate = samples_per_period x mesh frequency (grid-exact Poincare samples)
+    assert info["sample_rate_Hz"] == pytest.approx(32 * info["mesh_frequency_Hz"])

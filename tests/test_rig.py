@@ -10,6 +10,8 @@ import numpy as np
 import pytest
 import scipy.linalg
 import yaml
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from dynamics.rig import (
     RigError,
@@ -328,3 +330,41 @@ def test_with_damping_replaces_only_the_chosen_ratios(rig):
     assert m.c_test == pytest.approx(assemble(rig).c_test)
     with pytest.raises(RigError, match="shafts must be finite and >= 0"):
         with_damping(rig, shafts=-0.1)
+
+
+@st.composite
+def chain_rigs(draw):
+    """Random open chains of 2-8 elements: shafts and external meshes, one test mesh."""
+    n = draw(st.integers(2, 8))
+    # Ranges kept within ~1e10 of eigenvalue spread, so "zero" is unambiguous.
+    inertia = st.floats(1e-2, 1.0)
+    kinds = draw(st.lists(st.sampled_from(["shaft", "mesh"]), min_size=n - 1, max_size=n - 1))
+    kinds[draw(st.integers(0, n - 2))] = "mesh"
+    test = draw(st.sampled_from([i for i, k in enumerate(kinds) if k == "mesh"]))
+    elements = [
+        {"id": i + 1, "inertia": draw(inertia), "kind": "gear",
+         "base_radius_mm": draw(st.floats(20.0, 200.0))}
+        for i in range(n)
+    ]  # fmt: skip
+    connections = []
+    for i, kind in enumerate(kinds):
+        conn = {"between": [i + 1, i + 2], "kind": kind,
+                "stiffness": draw(st.floats(1.0, 1000.0)),
+                "damping_ratio": draw(st.floats(0.0, 0.2))}  # fmt: skip
+        if i == test:
+            conn["role"] = "test"
+        connections.append(conn)
+    return rig_from_dict({"elements": elements, "connections": connections})
+
+
+@settings(max_examples=40, deadline=None, derandomize=True)
+@given(chain_rigs())
+def test_random_chains_have_one_rigid_mode_in_the_null_space(rig):
+    m = assemble(rig)
+    theta = loop_ratios(rig)
+    scale = np.abs(m.K).max() * np.abs(theta).max()
+    assert np.abs(m.K @ theta).max() < 1e-9 * scale
+    _assert_sym_psd(m.K)
+    _assert_sym_psd(m.C)
+    lam = scipy.linalg.eigh(m.K, m.M, eigvals_only=True)
+    assert np.sum(lam < 1e-12 * lam.max()) == 1

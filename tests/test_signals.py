@@ -19,8 +19,15 @@ def _sdof(fn, zeta, fs, e):
     return signal.lfilter(np.ravel(b), np.ravel(a), e)
 
 
+def _backend(name):
+    if name == "sdypy":
+        pytest.importorskip("sdypy.EMA")
+    return name
+
+
+@pytest.mark.parametrize("backend", ["sdypy", "own"])
 @pytest.mark.parametrize(("fn", "zeta"), [(100.0, 0.02), (260.0, 0.05)])
-def test_frf_of_sdof_recovers_frequency_and_damping(fn, zeta):
+def test_frf_of_sdof_recovers_frequency_and_damping(fn, zeta, backend):
     fs = 2000.0
     rng = np.random.default_rng(1)
     e = rng.standard_normal(int(300 * fs))  # random excitation
@@ -29,20 +36,23 @@ def test_frf_of_sdof_recovers_frequency_and_damping(fn, zeta):
     # H1 magnitude at the natural frequency of a base-excited SDOF ~ 1 / (2 zeta)
     i = np.argmin(np.abs(frf.frequency_Hz - fn))
     assert abs(np.abs(frf.h1[i]) * 2 * zeta - 1) < 0.05
-    poles = identify_poles(frf, 0.2 * fn, 3 * fn, max_order=10)
+    poles = identify_poles(frf, 0.2 * fn, 3 * fn, max_order=10, backend=_backend(backend))
     modes = identified_modes(poles)
     assert len(modes) == 1
     assert modes[0].frequency_Hz == pytest.approx(fn, rel=0.02)
     assert modes[0].damping_ratio == pytest.approx(zeta, rel=0.02)
 
 
-def test_frf_of_two_modes_finds_both():
+@pytest.mark.parametrize("backend", ["sdypy", "own"])
+def test_frf_of_two_modes_finds_both(backend):
     fs = 4000.0
     rng = np.random.default_rng(2)
     e = rng.standard_normal(int(200 * fs))
     x = _sdof(300.0, 0.03, fs, e) + 0.5 * _sdof(700.0, 0.02, fs, e)
     frf = h1_estimate(e, x, fs, resolution_Hz=0.25)
-    modes = identified_modes(identify_poles(frf, 100.0, 1200.0, max_order=16))
+    modes = identified_modes(
+        identify_poles(frf, 100.0, 1200.0, max_order=16, backend=_backend(backend))
+    )
     found = sorted(m.frequency_Hz for m in modes)
     assert len(found) == 2
     assert found[0] == pytest.approx(300.0, rel=0.02)

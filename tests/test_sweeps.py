@@ -9,6 +9,8 @@ import shutil
 
 import pytest
 import yaml
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from pipeline import config as cfg
 from sweeps import design as sd
@@ -104,6 +106,15 @@ def test_merged_config_applies_base_then_point_with_wildcards():
     assert point.overrides == {RELIEF: 12.5}
 
 
+def test_job_params_hold_only_the_sections_a_point_uses():
+    config = cfg.validate(_config([]))
+    fe_only = sd.job_sections(config, with_dynamics=False)
+    assert set(fe_only) == {"geometry", "fem"}
+    assert "figure" not in fe_only["geometry"] and "figures" not in fe_only["fem"]
+    assert fe_only["fem"]["mesh"] == config["fem"]["mesh"]
+    assert sd.job_sections(config, with_dynamics=True)["dynamics"] == config["dynamics"]
+
+
 def test_override_does_not_touch_the_base_config():
     config = cfg.validate(_config([{"name": "d", "grid": {RELIEF: [11]}}]))
     before = copy.deepcopy(config)
@@ -179,6 +190,55 @@ def test_default_config_has_no_sweep():
     assert sd.plan(config) == {}
 
 
+_AXES = [
+    RELIEF,
+    "geometry.backlash_mm",
+    "geometry.gear_a.teeth",
+    "fem.positions_per_period",
+    "fem.torques_Nm",
+    "fem.mesh.h_contact_mm",
+    "dynamics.mesh_damping_ratio",
+]
+_values = st.one_of(
+    st.none(),
+    st.booleans(),
+    st.integers(-5, 200),
+    st.floats(-10, 1e4, allow_nan=False),
+    st.text(max_size=3),
+    st.lists(st.integers(1, 600), min_size=1, max_size=2),
+)
+
+
+@settings(max_examples=40, deadline=None, derandomize=True, database=None,
+          suppress_health_check=[HealthCheck.too_slow])  # fmt: skip
+@given(
+    grid=st.dictionaries(
+        st.sampled_from(_AXES), st.lists(_values, min_size=1, max_size=2), min_size=1, max_size=2
+    )
+)
+def test_any_grid_expands_fully_or_names_design_and_key(grid):
+    """Random grids: every combination is a validated point with a unique id, or a clear error."""
+    spec = {"name": "prop", "grid": grid}
+    try:
+        designs = _plan([spec])
+    except cfg.ConfigError as exc:
+        text = str(exc)
+        assert "prop" in text or "sweeps.designs.0" in text, text  # the design
+        assert "config key" in text or "override" in text, text  # and the key at fault
+        return
+    points = designs["prop"].points
+    n = 1
+    for values in grid.values():
+        n *= len(values)
+    assert len(points) == n and len(set(points)) == n
+    for p in points.values():
+        for key, value in p.overrides.items():
+            node = p.config
+            for part in key.replace("gear_*", "gear_b").split("."):
+                node = node[part]
+            assert node == value
+
+
 # --------------------------------------------------------------------------- collect
 
 
@@ -218,6 +278,15 @@ def test_nan_result_stops_the_point():
         _check_finite({"k_midrange_MN_per_m": 30.0, "lste_pp_um": float("nan")}, "sweep d/p")
 
 
+def test_failing_stage_stops_the_point_naming_it_and_writes_no_point_json(tmp_path):
+    from sweeps.point import run_point
+
+    config = cfg.validate(_config([]))
+    with pytest.raises(StageError, match=r"sweep d/p: `/bin/false -m geometry build .*exit code 1"):
+        run_point(config, tmp_path / "p", label="sweep d/p", python="/bin/false")
+    assert not (tmp_path / "p" / "point.json").exists()
+
+
 # --------------------------------------------------------------------------- workflow
 
 
@@ -254,8 +323,9 @@ def test_two_point_design_end_to_end_then_one_new_value_plans_one_job(tmp_path):
         "dynamics.steady.mesh_frequencies_Hz": [6533],
         "dynamics.steady.transient_s": 0.03,
         "dynamics.steady.record_s": 0.01,
+        "dynamics.steady.rtol": 1e-3,
     }
-    spec = {"name": "tiny", "grid": {RELIEF: [10, 20]}, "base": base, "dynamics": True}
+    spec = {"name": "tiny", "grid": {RELIEF: [60, 90]}, "base": base, "dynamics": True}
     work = copy_project(tmp_path, _config([spec]))
     _reuse_numba_cache(work)
     target = "results/sweeps/tiny/summary.csv"
@@ -263,8 +333,8 @@ def test_two_point_design_end_to_end_then_one_new_value_plans_one_job(tmp_path):
     snakemake(work, "--cores", "2", target, timeout=300)
 
     table = list(csv.DictReader((work / target).open()))
-    assert [float(r[RELIEF]) for r in table] == [10.0, 20.0]
-    for row, v in zip(table, (10, 20), strict=True):
+    assert [float(r[RELIEF]) for r in table] == [60.0, 90.0]
+    for row, v in zip(table, (60, 90), strict=True):
         pdir = work / "results/sweeps/tiny" / row["point"]
         # the override reached the geometry stage, for both gears
         pair = json.loads((pdir / "geometry/pair.json").read_text())
@@ -285,6 +355,8 @@ def test_two_point_design_end_to_end_then_one_new_value_plans_one_job(tmp_path):
     assert float(table[0]["lste_pp_um"]) != pytest.approx(float(table[1]["lste_pp_um"]), rel=1e-3)
     assert (work / "results/sweeps/tiny/summary.png").stat().st_size > 1000
 
-    spec["grid"][RELIEF] = [10, 20, 30]
-    (work / "config.yaml").write_text(yaml.safe_dump(_config([spec]), sort_keys=False))
+    spec["grid"][RELIEF] = [60, 90, 120]
+    changed = _config([spec])
+    changed["geometry"]["figure"] = {"relief_magnification": 5.0}  # not used by the points
+    (work / "config.yaml").write_text(yaml.safe_dump(changed, sort_keys=False))
     assert planned_jobs(work, target) == {"sweeps_point": 1, "sweeps_collect": 1}

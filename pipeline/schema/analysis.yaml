@@ -76,6 +76,11 @@ properties:
         default: 0.05
         exclusiveMinimum: 0.0
         maximum: 1.0
+      backend:
+        type: string
+        description: "LSCF implementation: sdypy (sdypy-EMA), own (report.frf.lscf_poles) or auto (sdypy-EMA when installed)"
+        enum: [auto, sdypy, own]
+        default: auto
       min_stable_fraction:
         type: number
         description: "a stable-pole cluster is reported as a mode when stable in at least this fraction of the orders (-)"
@@ -93,6 +98,22 @@ properties:
         description: "mesh model of the Poincare steady-state runs"
         enum: [linear, nonlinear]
         default: linear
+      rtol:
+        type: number
+        description: "relative tolerance of the Poincare steady runs (-); tighter than the 1e-3 of dynamics.steady, which is enough for K_V but blurs a Poincare section with integration noise (about 0.5 um of TE at 1e-3, 0.01 um at 1e-6)"
+        default: 1.0e-6
+        exclusiveMinimum: 0.0
+        maximum: 0.1
+      transient_s:
+        type: [number, "null"]
+        description: "transient discarded before the Poincare record (s); null = dynamics.steady.transient_s"
+        default: null
+        exclusiveMinimum: 0.0
+      record_s:
+        type: [number, "null"]
+        description: "recorded duration of the Poincare runs (s); null = dynamics.steady.record_s"
+        default: null
+        exclusiveMinimum: 0.0
       samples_per_period:
         type: integer
         description: "output samples per mesh period of the Poincare runs (the sample rate is this x the mesh frequency, so the once-per-period samples fall on the grid) (-)"

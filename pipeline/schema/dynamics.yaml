@@ -72,6 +72,12 @@ properties:
         exclusiveMinimum: 0
         maximum: 600
         default: 15
+      settle_s:
+        type: number
+        description: "run-in at the start frequency before the ramp, not recorded, so the survey does not begin with the start-up transient (s)"
+        minimum: 0
+        maximum: 10
+        default: 0.1
       rtol:
         type: number
         description: "relative tolerance of the adaptive integrator (-)"
@@ -143,10 +149,10 @@ properties:
         description: "also analyse the min, midrange and max secant mesh stiffness of every results/fem/ltca_{torque}Nm.csv (-)"
         default: true
       fe_torques_Nm:
-        type: array
-        description: "torques (N m) whose FE tables results/fem/ltca_{torque}Nm.csv feed the modal cases when use_fe_tables is true"
+        type: [array, "null"]
+        description: "torques (N m) whose FE tables results/fem/ltca_{torque}Nm.csv feed the modal cases when use_fe_tables is true; null = every torque of fem.torques_Nm"
         items: {type: number, exclusiveMinimum: 0}
-        default: [150]
+        default: null
       sensitivity_threshold:
         type: number
         description: "a mode is flagged mesh-sensitive when d ln f / d ln k_mesh (= half its test-mesh strain-energy fraction) exceeds this (-)"

@@ -50,7 +50,7 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      h_contact_mm: {type: number, description: "element size on the drive flanks and gauge fillets, mm", exclusiveMinimum: 0, maximum: 10, default: 0.125}
+      h_contact_mm: {type: number, description: "element size on the drive flanks and gauge fillets, mm", minimum: 0.01, maximum: 10, default: 0.125}
       h_coarse_mm: {type: number, description: "element size far from contact and gauges, mm", exclusiveMinimum: 0, maximum: 50, default: 2.0}
       mesher:
         type: string
