@@ -17,15 +17,38 @@ ramp and zero at constant speed.
 
 Preload
 -------
-The servo locks the torque in by an imposed relative twist ``eps`` of the
-shaft between the two opposite-hand slave gears on a common shaft (the shaft
-connection whose ends are both non-test gears; elements 4-5 in table 4):
-that shaft stores ``k_p (theta_a - theta_b - eps)^2 / 2``. ``eps`` is sized
-once, at rest, so that the loop closes with the test mesh carrying
-``F0 = M / r_b`` at the mean FE loaded approach; every element of the loop
-then carries the loop torque scaled by its gear ratio. The twist is fixed (a
-position-controlled servo), so the quasi-static mesh force still varies a
-little with the transmission error, in proportion to the loop's compliance.
+The servo locks the loop torque in at the common shaft of the two
+opposite-hand slave gears (the shaft connection whose ends are both non-test
+gears; elements 4-5 in table 4). Two servo laws, ``dynamics.preload``:
+
+``torque`` (default)
+    A force-controlled servo: it holds the *torque* in the slave shaft, not
+    its twist (axially shifting opposite-hand helical gears with a constant
+    actuator force twists the loop by whatever the teeth need while the torque
+    stays put). The 4-5 connection is therefore a torque source: its elastic
+    and damping terms leave ``K``/``C`` (the shaft's own compliance is in
+    series with the actuator's free travel) and a constant pair ``+T`` on
+    gear 4, ``-T`` on gear 5 (sign per loop) takes their place. The loop cut
+    there is statically determinate, so in static equilibrium every element
+    of the loop carries the loop torque scaled by the gear ratios and the test
+    mesh carries ``F0 = M / r_b`` *exactly, at every phase, whatever the
+    transmission error* -- SPEC section 4's requirement ("the locked-in loop
+    torque M must appear in every element of the loop ... the test mesh then
+    carries M / r_b"), and the reason the quasi-static run reproduces
+    ``lste(xi)``. The pair must act on the slave shaft: the paper's pair on
+    11/12 loads the test mesh through the loop's compliance and puts only part
+    of M through the loop. With the motor a perfect speed source the static
+    state is unique: the branch 5-6-...-11 is held by the test mesh alone
+    (``K`` without the mesh is singular there, ``K + k v v^T`` is not).
+``twist``
+    A position-controlled servo: an imposed relative twist ``eps`` of that
+    shaft, which stores ``k_p (theta_a - theta_b - eps)^2 / 2``. ``eps`` is
+    sized once so that the loop closes with the test mesh carrying ``F0`` at
+    the constant approach whose phase-averaged mesh force is ``F0``
+    (:func:`mean_force_approach`). Because the loop is ~4.5x more compliant
+    than the mesh, the static mesh force then follows the transmission error
+    by ~2.5 % with the FE tables. (A constant torque pair on 4/5 with the
+    shaft kept elastic is the same model, ``eps = T / k_p``.)
 
 Test mesh
 ---------
@@ -540,6 +563,9 @@ class RigModel:
     teeth: int
     y0: np.ndarray  # initial state at t = 0 (see rig_model's ``initial``)
     mode0: int
+    y_ref: np.ndarray  # mean static state: the integrator's error reference
+    preload: str = "torque"  # servo law: "torque" (force-controlled) or "twist"
+    preload_torque_Nm: float = 0.0  # servo pair on gear a of preload_shaft (-it on gear b)
 
     @property
     def n_state(self) -> int:
@@ -555,6 +581,9 @@ def preload_shaft(rig: Rig) -> tuple[int, int]:
     raise ValueError("the rig has no shaft between two slave gears to lock the preload into")
 
 
+PRELOADS = ("torque", "twist")
+
+
 def rig_model(
     rig: Rig,
     law: MeshLaw,
@@ -564,6 +593,7 @@ def rig_model(
     f0_Hz: float,
     alpha_Hz_per_s: float = 0.0,
     initial: str = "mean",
+    preload: str = "torque",
 ) -> RigModel:
     """Assemble the free-coordinate model, size the preload and find the static state.
 
@@ -584,7 +614,12 @@ def rig_model(
         ``"mean"`` (default): start at rest in the mean static state (mesh force
         F0 at the mean loaded approach); ``"static"``: the exact static
         equilibrium at phase 0.
+    preload
+        ``"torque"`` (force-controlled servo, default) or ``"twist"``
+        (position-controlled), see the module docstring.
     """
+    if preload not in PRELOADS:
+        raise ValueError(f"preload must be one of {PRELOADS}, got {preload!r}")
     k_mean = law.stiffness.mean()
     mats = assemble(rig, k_test_N_per_m=k_mean)
     test = rig.test_mesh
@@ -596,8 +631,8 @@ def rig_model(
     pos = {int(r): k for k, r in enumerate(free)}
     ratios = loop_ratios(rig, motor)
     J = np.diag(mats.M)[free]
-    K = mats.K_rest[np.ix_(free, free)]
-    C = mats.C_rest[np.ix_(free, free)]
+    K = mats.K_rest[np.ix_(free, free)].copy()
+    C = mats.C_rest[np.ix_(free, free)].copy()
     i11, i12 = rig.index(test.a), rig.index(test.b)
     r11 = rig.element(test.a).base_radius_m
     r12 = rig.element(test.b).base_radius_m
@@ -605,30 +640,49 @@ def rig_model(
     v = np.zeros(len(free))
     v[d11] += r11
     v[d12] += r12
-
-    # Preload: an imposed twist eps in the slave shaft, sized at rest.
-    pa, pb = preload_shaft(rig)
-    kp = next(c.stiffness for c in rig.connections if {c.a, c.b} == {pa, pb})
-    tvec = np.zeros(len(free))
-    tvec[pos[rig.index(pa)]] += kp
-    tvec[pos[rig.index(pb)]] -= kp
-    F0 = law.static_force_N
-    a0 = law.lste.mean()
     n = len(free)
-    A = np.zeros((n + 1, n + 1))
-    A[:n, :n] = K
-    A[:n, n] = -tvec
-    A[n, :n] = v
-    rhs_vec = np.concatenate([-v * F0, [a0]])
-    sized = np.linalg.solve(A, rhs_vec)
-    eps = float(sized[n])
-    q_mean = sized[:n]
 
     # Speed schedule: mesh frequency f = z |rho_11| phi' / (2 pi).
     rho11 = ratios[i11]
     phi_dd = 2.0 * math.pi * alpha_Hz_per_s / (teeth * abs(rho11))
     inertia_load = -J * ratios[free] * phi_dd
-    load = eps * tvec + inertia_load
+
+    pa, pb = preload_shaft(rig)
+    kp = next(c.stiffness for c in rig.connections if {c.a, c.b} == {pa, pb})
+    ia, ib = pos[rig.index(pa)], pos[rig.index(pb)]
+    u = np.zeros(n)  # generalized force of a unit torque pair (+1 on a, -1 on b)
+    u[ia], u[ib] = 1.0, -1.0
+    F0 = law.static_force_N
+    a0 = mean_force_approach(law)
+    if preload == "twist":
+        # An imposed twist eps in the slave shaft, sized at rest.
+        tvec = kp * u
+        A = np.zeros((n + 1, n + 1))
+        A[:n, :n] = K
+        A[:n, n] = -tvec
+        A[n, :n] = v
+        sized = np.linalg.solve(A, np.concatenate([-v * F0, [a0]]))
+        eps = float(sized[n])
+        q_mean = sized[:n]
+        pair = eps * kp
+        load = eps * tvec + inertia_load
+    else:
+        # The servo holds the slave-shaft torque: the connection leaves K and C and a
+        # constant pair T u acts instead. T from the statics of the branch the cut
+        # frees (held by the test mesh alone): its rigid rotation ``nb`` does no work
+        # against K, so T u . nb = F0 v . nb.
+        # (the off-diagonal entries are this connection's alone: its k and c)
+        kc_ = np.zeros((n, n))
+        kc_[np.ix_([ia, ib], [ia, ib])] = [[1.0, -1.0], [-1.0, 1.0]]
+        K = K + K[ia, ib] * kc_
+        C = C + C[ia, ib] * kc_
+        K[np.abs(K) < 1e-12 * np.abs(K).max()] = 0.0
+        C[np.abs(C) < 1e-12 * max(np.abs(C).max(), 1e-300)] = 0.0
+        nb = branch_rigid_mode(K, v)
+        pair = F0 * float(v @ nb) / float(u @ nb)
+        eps = 0.0
+        q_mean, _ = bordered_static(K, v, pair * u, a0)
+        load = pair * u + inertia_load
     system = make_system(
         J,
         K,
@@ -653,7 +707,11 @@ def rig_model(
         # ramp's inertia load: the lightly damped low modes (51 Hz, zeta ~0.001) then
         # start near their mean and do not ring for seconds as after a start from the
         # equilibrium at one particular phase.
-        q0 = q_mean + np.linalg.solve(K, -J * ratios[free] * phi_dd)
+        if preload == "twist":
+            dq = np.linalg.solve(K, inertia_load)
+        else:
+            dq = np.linalg.solve(K + k_mean * np.outer(v, v), inertia_load)
+        q0 = q_mean + dq
         y0 = np.concatenate([q0, np.zeros(n)])
         s0 = float(v @ q0 - law.excitation(system.pgain * q0[d11]))
         mode0 = 1 if s0 >= 0 else (-1 if s0 <= -2 * half_backlash_m else 0)
@@ -675,15 +733,94 @@ def rig_model(
         teeth=teeth,
         y0=y0,
         mode0=mode0,
+        y_ref=np.concatenate([q_mean, np.zeros(n)]),
+        preload=preload,
+        preload_torque_Nm=float(pair),
     )
+
+
+def branch_rigid_mode(K: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Null vector of a singular ``K`` (the branch held only by the test mesh), ``v.n = 1``."""
+    w, V = np.linalg.eigh(K)
+    scale = np.abs(w).max()
+    null = np.flatnonzero(np.abs(w) < 1e-9 * scale)
+    if len(null) != 1:
+        raise ValueError(
+            f"cutting the preload shaft must free exactly one branch, got {len(null)} "
+            "zero-stiffness modes"
+        )
+    nb = V[:, null[0]]
+    nb[np.abs(nb) < 1e-12 * np.abs(nb).max()] = 0.0
+    if abs(float(v @ nb)) < 1e-9 * np.linalg.norm(v) * np.linalg.norm(nb):
+        raise ValueError("the test mesh does not hold the branch freed by the preload shaft")
+    return nb / float(v @ nb)
+
+
+def bordered_static(
+    K: np.ndarray, v: np.ndarray, load: np.ndarray, approach: float
+) -> tuple[np.ndarray, float]:
+    """``q, F`` with ``K q = load - v F`` and ``v . q = approach``."""
+    n = len(v)
+    A = np.zeros((n + 1, n + 1))
+    A[:n, :n] = K
+    A[:n, n] = v
+    A[n, :n] = v
+    sol = np.linalg.solve(A, np.concatenate([load, [approach]]))
+    return sol[:n], float(sol[n])
+
+
+def mean_force_approach(law: MeshLaw, n_phase: int = 512) -> float:
+    """The constant approach ``a0`` at which the mesh force averages ``F0`` over a period.
+
+    ``mean_xi G(xi, a0 - e(xi)) = F0``: the state the loop vibrates about once the
+    speed is well above the mesh resonances (the approach then hardly follows the
+    phase). Sizing the preload there makes the mean running mesh force ``M / r_b``;
+    sizing at the mean of ``lste`` instead leaves it off by the covariance of the
+    stiffness and the transmission error (~2 % with the FE tables).
+    """
+    xi = (np.arange(n_phase) + 0.5) / n_phase
+    e = law.excitation(xi)
+    F0 = law.static_force_N
+
+    def excess(a: float) -> float:
+        s = a - e
+        return float(np.mean(np.where(s > 0, law.force(xi, np.maximum(s, 0.0)), 0.0))) - F0
+
+    lo = float(e.min())
+    hi = float(law.lste(xi).max())
+    while excess(hi) < 0:
+        hi += hi - lo
+    return brentq(excess, lo, hi, xtol=1e-15, rtol=1e-13)
 
 
 def static_state(system: System, K: np.ndarray, v: np.ndarray, law: MeshLaw):
     """Static equilibrium at ``t = 0`` (zero velocities) and its contact mode.
 
-    ``q = K^-1 (T - v F)`` so the approach is ``a = A - B F``; the force solves
-    ``F = G(xi, a - e(xi))`` (``xi`` moves with ``q_11``: a few fixed-point passes).
+    Twist preload (``K`` regular): ``q = K^-1 (T - v F)`` so the approach is
+    ``a = A - B F``; the force solves ``F = G(xi, a - e(xi))`` (``xi`` moves with
+    ``q_11``: a few fixed-point passes). Torque preload (``K`` singular on the
+    branch the test mesh holds): statics fixes ``F``; the approach solves
+    ``G(xi, a - e(xi)) = F``.
     """
+    P = system
+    w = np.linalg.eigvalsh(K)
+    if np.min(np.abs(w)) < 1e-9 * np.max(np.abs(w)):
+        nb = branch_rigid_mode(K, v)
+        F = float(P.load @ nb)
+        if F <= 0.0:
+            raise ValueError("the torque preload pulls the test teeth apart (F <= 0)")
+        q, _ = bordered_static(K, v, P.load, float(law.lste(0.0)))
+        for _ in range(20):
+            xi = P.xi0 + P.pgain * q[P.pidx]
+            e = float(law.excitation(xi))
+            s_top = max(float(law.lste(xi)) - e, F / law.stiffness.mean()) * 4.0 + 1e-9
+            s = brentq(lambda s_, xi=xi: float(law.force(xi, s_)) - F, 0.0, s_top, xtol=1e-16)
+            q_new, _ = bordered_static(K, v, P.load, e + s)
+            done = np.max(np.abs(q_new - q)) <= 1e-13 * np.max(np.abs(q_new))
+            q = q_new
+            if done:
+                break
+        return np.concatenate([q, np.zeros_like(q)]), 1
     P = system
     Kinv_T = np.linalg.solve(K, P.load)
     Kinv_v = np.linalg.solve(K, v)

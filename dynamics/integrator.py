@@ -64,7 +64,11 @@ _E3 = np.ascontiguousarray(_dc.E3, dtype=np.float64)
 _E5 = np.ascontiguousarray(_dc.E5, dtype=np.float64)
 _D = np.ascontiguousarray(_dc.D, dtype=np.float64)  # (4, 16)
 
-SAFETY, MIN_FACTOR, MAX_FACTOR = 0.9, 0.2, 10.0
+# Step-size controller: a safety factor of 0.8 and growth <= 4x per step (instead of the
+# usual 0.9 / 10x): on the FE tables, whose stiffness jumps where tooth pairs enter or
+# leave contact, the usual values rejected ~30 % of the attempts; these need ~6 % fewer
+# right-hand-side evaluations for the same accuracy (benchmarks/integrator.py).
+SAFETY, MIN_FACTOR, MAX_FACTOR = 0.8, 0.2, 4.0
 OK, STEP_UNDERFLOW, NOT_FINITE, CHATTER, TOO_MANY_STEPS = 0, 1, 2, 3, 4
 _STATUS = {
     STEP_UNDERFLOW: "step size underflow (the step controller cannot meet the tolerance)",
@@ -330,6 +334,7 @@ def integrate_chunk(
     stats,
     max_steps,
     yref,
+    need,
 ):
     """Advance ``(st[0]=t, y, f)`` to ``t_end``; fill output samples; return a status.
 
@@ -479,7 +484,13 @@ def integrate_chunk(
                     t, y, ynew, f, fnew, h_try, mode, fv, iv, sp, tab, kc, K, Fd, ytmp2
                 )
                 dense_ready[0] = True
-            _dense_state(Fd, y, (tk - t) / h_try, yd)
+            if out_y.shape[0] > 0:
+                _dense_state(Fd, y, (tk - t) / h_try, yd)
+            else:
+                # only the coordinates the outputs read (mesh, phase, their neighbours)
+                xk = (tk - t) / h_try
+                for c in need:
+                    yd[c] = _dense_component(Fd, y, c, xk)
             _sample(
                 tk,
                 yd,
@@ -534,6 +545,17 @@ def integrate_chunk(
 
 
 # --------------------------------------------------------------------------- driver
+
+
+def _output_components(P: System) -> np.ndarray:
+    """State entries a sample reads: mesh and phase coordinates and the mesh rows' couplings."""
+    n = P.n
+    rows = {int(d) for d in P.mi}
+    cols = set(rows) | {int(P.pidx)}
+    for r in rows:
+        cols |= {int(j) for j in P.ki[P.kp[r] : P.kp[r + 1]]}
+        cols |= {int(j) for j in P.ci[P.cp[r] : P.cp[r + 1]]}
+    return np.array(sorted(cols | {n + c for c in cols}), np.int64)
 
 
 @dataclass
@@ -605,6 +627,7 @@ def integrate(
         raise IntegrationError(f"{label}: non-finite initial state at t = {t0} s")
     atol = np.broadcast_to(np.asarray(atol, float), (ny,)).copy()
     yref = np.zeros(ny) if y_ref is None else np.asarray(y_ref, float).copy()
+    need = _output_components(P)
     if n_samples is None:
         n_samples = int(math.floor((t1 - sample_start) / sample_dt * (1 + 1e-12))) + 1
     n_samples = max(int(n_samples), 0)
@@ -664,6 +687,7 @@ def integrate(
                 stats,
                 200_000_000,
                 yref,
+                need,
             )
             if status != OK:
                 raise IntegrationError(

@@ -27,6 +27,14 @@ Choices (documented here and in the schema)
   with ``backlash_mm`` from the geometry unless ``params.backlash_mm`` is set.
 - K_V windows are ``kv_window_mesh_periods`` whole mesh periods of the rigid
   schedule; K_V = peak mesh force / (M / r_b) in the window.
+- Initial state: at rest in the mean static state (preload at the approach
+  whose phase-averaged force is M / r_b, plus the ramp's inertia load), see
+  :func:`dynamics.equations.rig_model`; ``survey.settle_s`` optionally runs in
+  at the start frequency first. Lightly damped low modes (51 Hz, zeta 0.001)
+  keep a memory of the start for seconds, which matters for short test ramps.
+- ``steady.rtol``: the schema default is the paper's 1e-3; ``config.yaml`` sets
+  1e-6 because at 1e-3 the sub-micrometre TE peak-to-peak at 6533 Hz is off by
+  ~0.7 um (K_V by ~0.6 %); a 1.2 s run costs ~1 s at 1e-6.
 """
 
 from __future__ import annotations
@@ -194,7 +202,16 @@ def prepare(
     zeta = test.damping_ratio if zeta is None else float(zeta)
     r_b = rig.element(test.a).base_radius_m
     law, note = build_law(params, ltca, force_approach, r_b)
-    model = rig_model(rig, law, teeth, 0.5 * backlash, zeta, f0_Hz, alpha_Hz_per_s)
+    model = rig_model(
+        rig,
+        law,
+        teeth,
+        0.5 * backlash,
+        zeta,
+        f0_Hz,
+        alpha_Hz_per_s,
+        preload=str(params.get("preload", "torque")),
+    )
     n = model.system.n
     atol = np.concatenate(
         [
@@ -255,7 +272,7 @@ def _run(
         n_chunks=chunks,
         progress=progress,
         label=label,
-        y_ref=m.y0,
+        y_ref=m.y_ref,
     )
     t = sol.time_s
     f = P.f0 + P.alpha * t
@@ -273,7 +290,9 @@ def _run(
         "rtol": float(setup.rtol),
         "teeth": int(setup.teeth),
         "half_backlash_um": setup.half_backlash_m * 1e6,
+        "preload": m.preload,
         "preload_twist_rad": float(m.preload_twist_rad),
+        "preload_torque_Nm": float(m.preload_torque_Nm),
         "preload_shaft": f"{m.preload_shaft[0]}-{m.preload_shaft[1]}",
         "mesh_law": setup.law_note,
         "n_steps": int(sol.n_steps),
@@ -323,7 +342,7 @@ def survey(
             n_samples=0,
             h_max=setup.h_max,
             label=f"survey {case} run-in",
-            y_ref=m.y0,
+            y_ref=m.y_ref,
         )
         m.y0 = run_in.y_end
         m.mode0 = run_in.mode_end

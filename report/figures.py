@@ -57,7 +57,7 @@ def kv_figure(
             ax.axvline(f_res, color="k", ls=":", lw=1, label=f"ISO SDOF resonance {f_res:.0f} Hz")
     ax.axhline(1.0, color="grey", lw=0.5)
     ax.set_ylabel("K_V = peak / static mesh force")
-    ax.legend(fontsize=8, loc="upper left")
+    ax.legend(fontsize=8, loc="upper right")
     ax.set_title(title or "Dynamic overload factor")
     ax.grid(alpha=0.3)
     ax2.set_ylabel("separated, % of window")
@@ -202,24 +202,25 @@ def waterfall_figure(wf: Waterfall, orders: list[int], modal_Hz: np.ndarray, tit
 
 
 def sensitivity_figure(param: str, unit: str, curves: list[tuple[float, dict]], title: str = ""):
-    """K_V curves of a survey for each value of one parameter."""
-    fig, ax = plt.subplots(figsize=(9, 5))
+    """K_V curves of a survey for each value of one parameter; contact loss below."""
+    fig, (ax, ax2) = plt.subplots(
+        2, 1, figsize=(9, 6), sharex=True, gridspec_kw={"height_ratios": [3, 1]}
+    )
     cmap = plt.get_cmap("viridis")
     n = max(len(curves) - 1, 1)
     for i, (value, t) in enumerate(sorted(curves, key=lambda c: c[0])):
-        ax.plot(
-            t["mesh_frequency_Hz"],
-            t["kv"],
-            color=cmap(i / n),
-            lw=1.0,
-            label=f"{param} = {value:g}{unit}",
-        )
+        c = cmap(i / n)
+        label = f"{param} = {value:g}{unit}"
+        ax.plot(t["mesh_frequency_Hz"], t["kv"], color=c, lw=1.0, label=label)
+        ax2.plot(t["mesh_frequency_Hz"], 100 * np.asarray(t["contact_loss"]), color=c, lw=1.0)
     ax.axhline(1.0, color="grey", lw=0.5)
-    ax.set_xlabel("mesh frequency, Hz")
     ax.set_ylabel("K_V")
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     ax.set_title(title or f"Sensitivity of K_V to {param}")
+    ax2.set_ylabel("separated, %")
+    ax2.set_xlabel("mesh frequency, Hz")
+    ax2.grid(alpha=0.3)
     fig.tight_layout()
     return fig
 

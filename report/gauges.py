@@ -60,7 +60,11 @@ def read_measured_csv(
     path = Path(path)
     if not path.is_file():
         raise MeasuredFileError(f"measured gauge file {path} does not exist")
-    lines = [ln for ln in path.read_text().splitlines() if ln.strip() and not ln.startswith("#")]
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise MeasuredFileError(f"{path}: cannot read the file as text: {exc}") from None
+    lines = [ln for ln in text.splitlines() if ln.strip() and not ln.startswith("#")]
     if not lines:
         raise MeasuredFileError(
             f"{path}: empty file (expected a header '{time_column},gauge_1,...')"
@@ -74,8 +78,8 @@ def read_measured_csv(
     gauge_cols = [h for h in header if h != time_column]
     if not gauge_cols:
         raise MeasuredFileError(f"{path}: no gauge column beside '{time_column}'")
-    if len(set(header)) != len(header):
-        raise MeasuredFileError(f"{path}: duplicate column names in {header}")
+    if len(set(header)) != len(header) or "" in header:
+        raise MeasuredFileError(f"{path}: empty or duplicate column names in {header}")
     try:
         data = np.loadtxt(lines[1:], delimiter=",", ndmin=2, dtype=float)
     except ValueError as exc:

@@ -32,7 +32,7 @@ def _case_at_stiffness(modal: str | Path, k_N_per_m: float):
     if "case" not in t or "k_mesh_N_per_m" not in t:
         return None
     for name in dict.fromkeys(str(c) for c in t["case"]):
-        sel = np.array([str(c) == name for c in t["case"]])
+        sel = np.array([str(c) == name for c in t["case"]], dtype=bool)
         if abs(float(t["k_mesh_N_per_m"][sel][0]) - k_N_per_m) <= 1e-3 * k_N_per_m:
             m = read_modal(modal, name)
             return name, np.asarray(m["frequency_Hz"], float)
@@ -57,7 +57,8 @@ def dangerous_speeds(kv: dict[str, str], campbell: str | Path | None, teeth: int
         # one stiffness case, chosen as for the natural frequencies (the FE midrange)
         names = list(dict.fromkeys(str(c) for c in cross["case"]))
         mid = [n for n in names if n.endswith("_midrange")]
-        keep = np.array([str(c) == (mid[0] if mid else names[0]) for c in cross["case"]])
+        pick = mid[0] if mid else (names[0] if names else "")
+        keep = np.array([str(c) == pick for c in cross["case"]], dtype=bool)
         cross = {k: v[keep] for k, v in cross.items()}
     lines = [
         "## Dangerous speeds: resonance peaks of the surveys",

@@ -131,8 +131,11 @@ def test_killed_job_leaves_no_result_and_rerun_recovers_the_same(built):
     assert proc.poll() is None, "the job finished before it could be killed"
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
+    # Killed like a power loss (Snakemake too): nothing that looks like a result is left.
     assert not target.exists()
     assert not (work / "results" / "dynamics" / "survey_linear.h5").exists()
+    # Snakemake's own lock survives a SIGKILL; --unlock is the documented recovery.
+    snakemake(work, "--unlock")
     snakemake(work, "--cores", "1", "results/dynamics/kv_linear.csv", timeout=600)
     assert target.read_text() == reference
 

@@ -243,3 +243,19 @@ def test_kv_peaks_lists_the_resonances_strongest_first():
     assert len(idx) == 2
     assert f[idx[0]] == pytest.approx(2650, abs=15)
     assert f[idx[1]] == pytest.approx(1500, abs=15)
+
+
+def test_summary_with_no_campbell_crossing_in_the_survey_range(tmp_path):
+    from report.summary import build_summary
+
+    res = tmp_path / "results"
+    write_tree(res, survey_duration_s=0.2)
+    cross = res / "dynamics" / "campbell_crossings.csv"
+    cross.write_text(cross.read_text().splitlines()[0] + "\n")  # header only
+    text = build_summary(
+        ROOT / "data" / "published_results.yaml",
+        modal=res / "dynamics" / "modal.csv",
+        kv={"linear": str(res / "dynamics" / "kv_linear.csv")},
+        campbell=cross,
+    )
+    assert "## Dangerous speeds" in text

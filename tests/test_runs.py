@@ -291,3 +291,13 @@ def test_bad_mesh_table_is_refused_before_integrating(inputs, tmp_path, capsys, 
     err = capsys.readouterr().err
     assert message in err and "ltca_150Nm.csv" in err
     assert not (tmp_path / "x.h5").exists()
+
+
+def test_survey_with_run_in_continues_from_its_state(inputs):
+    p = _params(survey={"ramp_duration_s": 0.2, "settle_s": 0.02})
+    res = runs.survey(p, inputs["ltca"], None, inputs["pair"], RIG, "runin", progress=False)
+    assert res.attrs["settle_s"] == 0.02
+    # the ramp starts where the run-in left the loop: vibrating, not at rest
+    assert np.any(res.setup.model.y0[res.setup.model.system.n :] != 0.0)
+    assert res.solution.time_s[0] == 0.0 and res.mesh_frequency_Hz[0] == pytest.approx(1400)
+    assert np.all(np.isfinite(res.solution.mesh_force_N))

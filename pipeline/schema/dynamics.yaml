@@ -14,6 +14,11 @@ properties:
     description: "test-mesh law: linear (k_tangent(xi) and e(xi) = lste - F0/k_tangent at torque_Nm, the paper's) or nonlinear (FE force-approach law F(xi, approach) over loads) (-)"
     enum: [linear, nonlinear]
     default: linear
+  preload:
+    type: string
+    description: "servo law locking the torque into the loop at the 4-5 slave shaft (-): torque = force-controlled, a constant torque pair replaces that shaft's elasticity, so the static test-mesh force is M / r_b exactly at every phase (SPEC section 4); twist = position-controlled, a fixed imposed twist of that shaft (the static mesh force then follows the TE through the loop compliance, ~2.5 % with the FE tables)"
+    enum: [torque, twist]
+    default: torque
   torque_Nm:
     type: number
     description: "torque locked into the loop by the servo, on the test gears (N m); test-mesh static force M / r_b"
@@ -74,10 +79,10 @@ properties:
         default: 15
       settle_s:
         type: number
-        description: "run-in at the start frequency before the ramp, not recorded, so the survey does not begin with the start-up transient (s)"
+        description: "run-in at constant start frequency before the ramp, not recorded (s); 0 = start the ramp from rest in the mean static state with the ramp's inertia load (the ramp then starts without a load step)"
         minimum: 0
         maximum: 10
-        default: 0.1
+        default: 0.0
       rtol:
         type: number
         description: "relative tolerance of the adaptive integrator (-)"
