@@ -244,8 +244,10 @@ def pack(P: System) -> tuple[np.ndarray, ...]:
         raise ValueError("e(xi) and k(xi) must share one phase grid")
     sp = np.ascontiguousarray(np.stack([P.ecoef, P.kcoef]))
     tab = np.ascontiguousarray(np.stack([P.fnodes, P.dnodes]))
-    # K and C by diagonals (DIA): contiguous, vectorisable loops without index
-    # indirection; the rig is a ring, so only a handful of diagonals are non-zero.
+    # K and C row by row in a padded (ELLPACK) layout: every row holds W entries
+    # (W = the most non-zeros of a row, 4 for the rig: a chain/loop couples each DOF
+    # to <= 3 others), padded with zeros pointing at the row itself. The row sums are
+    # then branch-free gathers (the dense 16 x 16 product does ~8x the work).
     K = np.zeros((n, n))
     Cm = np.zeros((n, n))
     for i in range(n):
@@ -253,17 +255,19 @@ def pack(P: System) -> tuple[np.ndarray, ...]:
             K[i, P.ki[jj]] += P.kd[jj]
         for jj in range(P.cp[i], P.cp[i + 1]):
             Cm[i, P.ci[jj]] += P.cd[jj]
-    rows, cols = np.nonzero((K != 0) | (Cm != 0))
-    offsets = np.unique(cols - rows)
-    kc = np.zeros((len(offsets), 2, n))
-    for d, off in enumerate(offsets):
-        for i in range(max(0, -off), min(n, n - off)):
-            kc[d, 0, i] = K[i, i + off]
-            kc[d, 1, i] = Cm[i, i + off]
-    head_i[I_NDIA] = len(offsets)
+    nz = (K != 0) | (Cm != 0)
+    W = max(1, int(nz.sum(axis=1).max()))
+    kc = np.zeros((n, 2, W))
+    cols = np.repeat(np.arange(n, dtype=np.int64)[:, None], W, axis=1)
+    for i in range(n):
+        js = np.flatnonzero(nz[i])
+        cols[i, : len(js)] = js
+        kc[i, 0, : len(js)] = K[i, js]
+        kc[i, 1, : len(js)] = Cm[i, js]
+    head_i[I_NDIA] = W
     head_i[I_ODIA] = io
-    iv.append(offsets.astype(np.int64))
-    io += len(offsets)
+    iv.append(cols.ravel())
+    io += cols.size
     return np.concatenate(fv), np.concatenate(iv), sp, tab, kc
 
 
@@ -426,16 +430,23 @@ def compression_rate(t, y, dy, fv, iv, sp, tab, kc):
     return aw - n_sp * v * xid
 
 
+@njit(cache=True, fastmath=_FAST, inline="always")
+def _row_force(i, y, fv, iv, kc):
+    """``load_i - (K y)_i - (C y')_i`` of row ``i`` (padded row layout, see :func:`pack`)."""
+    n = iv[I_N]
+    W = iv[I_NDIA]
+    o = iv[I_ODIA] + i * W
+    acc = fv[iv[I_LOAD] + i]
+    for m in range(W):
+        j = iv[o + m]
+        acc -= kc[i, 0, m] * y[j] + kc[i, 1, m] * y[n + j]
+    return acc
+
+
 @njit(cache=True, fastmath=_FAST)
 def acceleration(y, i, F, fv, iv, sp, tab, kc):
     """Vibratory acceleration of free coordinate ``i`` given the mesh force ``F``."""
-    n = iv[I_N]
-    acc = fv[iv[I_LOAD] + i]
-    odia = iv[I_ODIA]
-    for d in range(iv[I_NDIA]):
-        j = i + iv[odia + d]
-        if 0 <= j < n:
-            acc -= kc[d, 0, i] * y[j] + kc[d, 1, i] * y[n + j]
+    acc = _row_force(i, y, fv, iv, kc)
     if i == iv[I_MI0]:
         acc -= fv[F_MR0] * F
     if i == iv[I_MI1]:
@@ -448,21 +459,12 @@ def rhs(t, y, mode, fv, iv, sp, tab, kc, dy):
     """Write ``dy/dt`` into ``dy``; return the mesh force (N)."""
     n = iv[I_N]
     F = mesh_eval(t, y, mode, fv, iv, sp, tab, kc)[0]
-    ominv, oload, odia = iv[I_MINV], iv[I_LOAD], iv[I_ODIA]
-    m0, m1 = iv[I_MI0], iv[I_MI1]
-    nd = iv[I_NDIA]
+    ominv = iv[I_MINV]
     for i in range(n):
-        acc = fv[oload + i]
-        # a row's diagonals, gathered into one scalar sum (no stores inside)
-        for d in range(nd):
-            j = i + iv[odia + d]
-            if 0 <= j < n:
-                acc -= kc[d, 0, i] * y[j] + kc[d, 1, i] * y[n + j]
-        if i == m0:
-            acc -= fv[F_MR0] * F
-        if i == m1:
-            acc -= fv[F_MR1] * F
-        dy[n + i] = acc * fv[ominv + i]
+        dy[n + i] = _row_force(i, y, fv, iv, kc) * fv[ominv + i]
+    m0, m1 = iv[I_MI0], iv[I_MI1]
+    dy[n + m0] -= fv[F_MR0] * F * fv[ominv + m0]
+    dy[n + m1] -= fv[F_MR1] * F * fv[ominv + m1]
     for i in range(n):
         dy[i] = y[n + i]
     return F
@@ -566,6 +568,7 @@ class RigModel:
     y_ref: np.ndarray  # mean static state: the integrator's error reference
     preload: str = "torque"  # servo law: "torque" (force-controlled) or "twist"
     preload_torque_Nm: float = 0.0  # servo pair on gear a of preload_shaft (-it on gear b)
+    ramp_mesh_force_N: float = 0.0  # mean static test-mesh force during the speed ramp
 
     @property
     def n_state(self) -> int:
@@ -666,6 +669,8 @@ def rig_model(
         q_mean = sized[:n]
         pair = eps * kp
         load = eps * tvec + inertia_load
+        F_in = v @ np.linalg.solve(K + law.stiffness.mean() * np.outer(v, v), inertia_load)
+        ramp_force = F0 - law.stiffness.mean() * float(F_in)
     else:
         # The servo holds the slave-shaft torque: the connection leaves K and C and a
         # constant pair T u acts instead. T from the statics of the branch the cut
@@ -683,6 +688,8 @@ def rig_model(
         eps = 0.0
         q_mean, _ = bordered_static(K, v, pair * u, a0)
         load = pair * u + inertia_load
+        # A speed ramp: the test mesh alone accelerates the freed branch.
+        ramp_force = F0 + float(inertia_load @ nb)
     system = make_system(
         J,
         K,
@@ -736,6 +743,7 @@ def rig_model(
         y_ref=np.concatenate([q_mean, np.zeros(n)]),
         preload=preload,
         preload_torque_Nm=float(pair),
+        ramp_mesh_force_N=float(ramp_force),
     )
 
 

@@ -10,7 +10,8 @@ stage's ``lste`` convention) and ``e(xi)`` is the model's excitation:
     ``G = k(xi) s`` with ``k = k_tangent`` at the nominal torque and
     ``e(xi) = lste(xi) - F0 / k_tangent(xi)``, so that ``a = lste(xi)`` gives
     exactly ``F = F0 = M / r_b``: the static solution reproduces the FE loaded
-    transmission error. (With ``k_secant`` the same construction would make
+    transmission error (at every phase, not only at the table's: ``e`` is
+    fitted on a finer grid, :func:`linear_law`). (With ``k_secant`` the same construction would make
     ``e`` constant; the tangent keeps the small-vibration stiffness right.)
 ``nonlinear``
     ``G`` is the FE force-approach law ``F(xi, a)`` itself with
@@ -362,17 +363,35 @@ def load_force_approach(path: str | Path) -> ForceApproachTable:
 # --------------------------------------------------------------------------- laws
 
 
+#: Oversampling of the linear law's phase grid: ``e`` is fitted through
+#: ``lste(xi) - F0 / k(xi)`` of the table splines on this many times finer a grid.
+LINEAR_OVERSAMPLE = 8
+
+
 def linear_law(ltca: LtcaTable, static_force_N: float, te_scale: float = 1.0) -> MeshLaw:
-    """The paper's linear law at the table's torque (see the module docstring)."""
-    k = PeriodicSpline.fit(ltca.phase, ltca.k_tangent_N_per_m)
-    lste = PeriodicSpline.fit(ltca.phase, ltca.lste_m)
-    e_nodes = ltca.lste_m - static_force_N / ltca.k_tangent_N_per_m
-    e = _scaled_about_mean(PeriodicSpline.fit(ltca.phase, e_nodes), te_scale)
+    """The paper's linear law at the table's torque (see the module docstring).
+
+    ``k`` and ``lste`` are splines through the table; ``e`` is fitted to
+    ``lste(xi) - F0 / k(xi)`` on a grid :data:`LINEAR_OVERSAMPLE` times finer
+    (and ``k``, ``lste`` refitted there), so that ``k(xi) (lste(xi) - e(xi)) = F0``
+    holds *between* the table's phases too (to ~1e-5 relative, instead of the
+    ~1 % that separately interpolated ``k`` and ``e`` give where the stiffness
+    jumps as a tooth pair engages).
+    """
+    k_tab = PeriodicSpline.fit(ltca.phase, ltca.k_tangent_N_per_m)
+    lste_tab = PeriodicSpline.fit(ltca.phase, ltca.lste_m)
+    n_fine = LINEAR_OVERSAMPLE * len(ltca.phase)
+    x0 = float(ltca.phase[0])
+    grid = x0 + np.arange(n_fine) / n_fine
+    k_nodes = k_tab(grid)
+    k = PeriodicSpline.fit(grid, k_nodes)
+    lste = PeriodicSpline.fit(grid, lste_tab(grid))
+    e = _scaled_about_mean(
+        PeriodicSpline.fit(grid, lste_tab(grid) - static_force_N / k_nodes), te_scale
+    )
     if te_scale != 1.0:
         # The static approach follows the scaled excitation (same compliance).
-        lste = PeriodicSpline.fit(
-            ltca.phase, e(ltca.phase) + static_force_N / ltca.k_tangent_N_per_m
-        )
+        lste = PeriodicSpline.fit(grid, e(grid) + static_force_N / k_nodes)
     return MeshLaw("linear", e, k, static_force_N, lste)
 
 

@@ -187,8 +187,13 @@ def prepare(
     alpha_Hz_per_s: float,
     f_max_Hz: float,
     rtol: float,
+    initial: str = "mean",
 ) -> Setup:
-    """Load and check the inputs, build the model (no integration yet)."""
+    """Load and check the inputs, build the model (no integration yet).
+
+    ``initial``: ``"mean"`` (the runs' start, see the module docstring) or
+    ``"static"`` (exact static equilibrium at phase 0, for quasi-static checks).
+    """
     checks.check_config(params)
     rig = load_rig(rig_path)
     teeth, backlash = read_geometry(geometry)
@@ -210,8 +215,17 @@ def prepare(
         zeta,
         f0_Hz,
         alpha_Hz_per_s,
+        initial=initial,
         preload=str(params.get("preload", "torque")),
     )
+    if model.ramp_mesh_force_N <= 0.2 * model.static_force_N:
+        raise ConfigError(
+            f"the speed ramp ({alpha_Hz_per_s:g} Hz/s of mesh frequency) needs "
+            f"{model.static_force_N - model.ramp_mesh_force_N:.0f} N of the test mesh's "
+            f"{model.static_force_N:.0f} N static force to accelerate the loop "
+            f"(dynamics.preload = {model.preload}): the teeth would separate; lengthen "
+            "dynamics.survey.ramp_duration_s or raise dynamics.torque_Nm"
+        )
     n = model.system.n
     atol = np.concatenate(
         [
@@ -293,6 +307,7 @@ def _run(
         "preload": m.preload,
         "preload_twist_rad": float(m.preload_twist_rad),
         "preload_torque_Nm": float(m.preload_torque_Nm),
+        "ramp_mesh_force_N": float(m.ramp_mesh_force_N),
         "preload_shaft": f"{m.preload_shaft[0]}-{m.preload_shaft[1]}",
         "mesh_law": setup.law_note,
         "n_steps": int(sol.n_steps),
@@ -365,8 +380,12 @@ def steady(
     frequency_Hz: float,
     progress: bool = True,
     initial_offset_m: float = 0.0,
+    initial: str = "mean",
 ) -> RunResult:
-    """A constant-speed run at ``frequency_Hz``; records after ``steady.transient_s``."""
+    """A constant-speed run at ``frequency_Hz``; records after ``steady.transient_s``.
+
+    ``initial`` as in :func:`prepare`.
+    """
     sd = params["steady"]
     if not frequency_Hz > 0:
         raise ConfigError(f"steady mesh frequency must be > 0 Hz, got {frequency_Hz}")
@@ -380,6 +399,7 @@ def steady(
         0.0,
         frequency_Hz,
         sd["rtol"],
+        initial,
     )
     t_rec = float(sd["transient_s"])
     t1 = t_rec + float(sd["record_s"])

@@ -24,6 +24,7 @@ from fem.elastic import Body, hoop_strain_functional, make_body
 from fem.flanks import InvoluteFlank
 from fem.gauges import gauge_strip, strip_facets
 from fem.material import Material
+from fem.mesh import mesh_sector
 from geometry.gear import GearPair
 from geometry.kinematics import gear_angles, gear_center
 from geometry.profile import sector_teeth_indices
@@ -45,7 +46,6 @@ class FemSettings:
     gauge_angle_deg: float = 30.0
     gauge_length_m: float = 1.0e-3
     solver: str = "auto"
-    mesher: str = "auto"
 
     @classmethod
     def from_config(cls, fem: dict) -> FemSettings:
@@ -62,7 +62,6 @@ class FemSettings:
             gauge_angle_deg=g["tangent_angle_deg"],
             gauge_length_m=g["length_mm"] * 1e-3,
             solver=fem["solver"],
-            mesher=m["mesher"],
         )
 
 
@@ -83,7 +82,7 @@ class GearModel:
 
 
 def mesh_gear(pair: GearPair, name: str, settings: FemSettings):
-    """Sector mesh of gear ``name`` (``fem.mesh`` if present, else the private mesher)."""
+    """Sector mesh of gear ``name`` (:func:`fem.mesh.mesh_sector`)."""
     n = int(pair.params["sector_teeth"])
     bore = pair.params["bore_radius_mm"] * 1e-3
     gauges = None
@@ -96,25 +95,9 @@ def mesh_gear(pair: GearPair, name: str, settings: FemSettings):
                 "length_m": settings.gauge_length_m,
             }
         ]
-    if settings.mesher in ("auto", "fem.mesh"):
-        try:
-            from fem.mesh import mesh_sector  # written by the geometry helper
-        except ImportError:
-            if settings.mesher == "fem.mesh":
-                raise
-        else:
-            return mesh_sector(
-                pair,
-                name,
-                n,
-                bore,
-                settings.h_contact_m,
-                settings.h_coarse_m,
-                gauges=gauges,
-            )
-    from fem.sector_tmp import mesh_sector_tmp
-
-    return mesh_sector_tmp(pair, name, n, bore, settings.h_contact_m, settings.h_coarse_m)
+    return mesh_sector(
+        pair, name, n, bore, settings.h_contact_m, settings.h_coarse_m, gauges=gauges
+    )
 
 
 def contact_pairs(pair: GearPair) -> list[int]:

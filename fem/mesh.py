@@ -88,7 +88,8 @@ def contact_teeth(pair: GearPair, gear: str, n_teeth: int) -> list[int]:
     return sorted(k for k in ks if k in teeth)
 
 
-def _check_inputs(pair, gear, n_teeth, bore_radius_m, h_contact_m, h_coarse_m) -> None:
+def check_inputs(pair, gear, n_teeth, bore_radius_m, h_contact_m, h_coarse_m) -> None:
+    """Refuse a sector the mesher cannot build (:class:`MeshInputError`), before gmsh runs."""
     if gear not in ("a", "b"):
         raise MeshInputError(f"gear = {gear!r} is not allowed: must be 'a' or 'b'")
     g = pair.gear(gear)
@@ -405,7 +406,7 @@ def mesh_sector(
     import time
 
     t_start = time.perf_counter()
-    _check_inputs(pair, gear, n_teeth, bore_radius_m, h_contact_m, h_coarse_m)
+    check_inputs(pair, gear, n_teeth, bore_radius_m, h_contact_m, h_coarse_m)
     gauges = list(gauges or [])
     pieces = _cut_gauges(_tooth_pieces(pair, gear, n_teeth, h_contact_m), pair, gear, gauges)
     refine = contact_teeth(pair, gear, n_teeth) if refine_teeth is None else list(refine_teeth)

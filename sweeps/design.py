@@ -194,17 +194,13 @@ def _check_point(merged: dict[str, Any], where: str) -> None:
 
 
 def _check_mesher(fem: dict[str, Any], geo: dict[str, Any], pair, where: str) -> None:
-    """The sector mesher's own input limits (not all are in fem.checks yet), at parse time."""
-    if fem["mesh"]["mesher"] not in ("auto", "fem.mesh"):
-        return
-    try:
-        from fem.mesh import _check_inputs
-    except ImportError:
-        return
+    """The sector mesher's own input limits, at parse time (before any job)."""
+    from fem.mesh import check_inputs
+
     try:
         h = (fem["mesh"]["h_contact_mm"] * 1e-3, fem["mesh"]["h_coarse_mm"] * 1e-3)
         for gear in ("a", "b"):
-            _check_inputs(pair, gear, int(geo["sector_teeth"]), geo["bore_radius_mm"] * 1e-3, *h)
+            check_inputs(pair, gear, int(geo["sector_teeth"]), geo["bore_radius_mm"] * 1e-3, *h)
     except ValueError as exc:
         raise ConfigError(
             f"{where}: the FE sector mesher refuses gear {gear}: {exc} (config keys "

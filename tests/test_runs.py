@@ -39,16 +39,20 @@ def _params(**over):
 
 
 def test_quasi_static_linear_model_reproduces_fe_statics(inputs):
-    """At 140 Hz the mesh force is M / r_b and the TE is the FE loaded TE (within 2 %).
+    """At 140 Hz the mesh force is M / r_b and the TE is lste (within 2 %), smooth TE.
 
-    The servo's twist is fixed, so the loop torque follows the TE ripple a
-    little (loop compliance ~4.5x the mesh's): ~0.7 % here with a 6 um lste ripple.
+    On the synthetic tables (a smooth 6 um lste ripple) with the closed-loop
+    (twist) servo 140 Hz is quasi-static (0.7 %: the loop compliance). With the
+    torque servo the freed branch's 100 Hz mode lies below 140 Hz and the mesh
+    takes part of the ripple (2.0-2.5 %); on the FE tables neither servo is
+    quasi-static at 140 Hz (see the tests on ``FE_LTCA`` below).
     """
-    p = _params(steady={"transient_s": 0.1, "record_s": 0.05, "rtol": 1e-6})
+    p = _params(preload="twist", steady={"transient_s": 0.1, "record_s": 0.05, "rtol": 1e-6})
     res = runs.steady(p, inputs["ltca"], None, inputs["pair"], RIG, 140.0, progress=False)
     sol = res.solution
     F0 = 150.0 / 0.0645
     assert res.attrs["static_mesh_force_N"] == pytest.approx(F0)
+    assert res.attrs["preload"] == "twist"
     assert np.all(sol.contact_state == 1)
     assert np.max(np.abs(sol.mesh_force_N / F0 - 1.0)) < 0.02
     lste = res.setup.model.law.lste(sol.mesh_phase)  # at the actual phase of gear 11
@@ -58,34 +62,148 @@ def test_quasi_static_linear_model_reproduces_fe_statics(inputs):
     assert summary["contact_loss_fraction"] == 0.0
 
 
-def test_preload_runs_through_every_loop_element_scaled_by_ratios(inputs):
-    p = _params()
-    setup = runs.prepare(p, inputs["ltca"], None, inputs["pair"], RIG, 6533.0, 0.0, 6533.0, 1e-6)
-    m = setup.model
-    rig = load_rig(RIG)
+def _shaft_and_mesh_torques(rig, m, q_free):
+    """Torque (N m) in every shaft, ``k (q_a - q_b)``, and load (N) of every mesh."""
     q = np.zeros(rig.n_dof)
-    q[m.free] = m.y0[: m.system.n]
-    M = 150.0
-    F = M / 0.0645
-    torque = {}
+    q[m.free] = q_free
+    shafts, meshes = {}, {}
     pa, pb = m.preload_shaft
     for c in rig.connections:
-        if c.kind != "shaft":
-            continue
-        twist = q[rig.index(c.a)] - q[rig.index(c.b)]
-        if (c.a, c.b) == (pa, pb):
-            twist -= m.preload_twist_rad
-        torque[(c.a, c.b)] = c.stiffness * twist
+        qa, qb = q[rig.index(c.a)], q[rig.index(c.b)]
+        if c.kind == "shaft":
+            if (c.a, c.b) == (pa, pb):
+                # the servo: its torque (torque preload) or the twisted elastic shaft
+                shafts[(c.a, c.b)] = (
+                    m.preload_torque_Nm
+                    if m.preload == "torque"
+                    else c.stiffness * (qa - qb - m.preload_twist_rad)
+                )
+            else:
+                shafts[(c.a, c.b)] = c.stiffness * (qa - qb)
+        elif c.role != "test":
+            ra = rig.element(c.a).base_radius_m
+            rb = rig.element(c.b).base_radius_m
+            meshes[(c.a, c.b)] = (c.stiffness * (ra * qa + rb * qb), ra, rb)
+    return shafts, meshes
+
+
+def _assert_loop_carries(shafts, meshes, M):
     # the motor branch carries nothing, the test shafts M, the slave shaft M r_slow / r_fast
-    assert abs(torque[(1, 2)]) < 1e-6 * M and abs(torque[(2, 3)]) < 1e-6 * M
-    for shaft in [(6, 7), (7, 8), (10, 11), (12, 13), (16, 17)]:
-        assert abs(torque[shaft]) == pytest.approx(F * 0.0645, rel=1e-8)
-    assert abs(torque[(4, 5)]) == pytest.approx(F * 0.0645 * 172 / 56, rel=1e-8)
+    assert abs(shafts[(1, 2)]) < 1e-6 * M and abs(shafts[(2, 3)]) < 1e-6 * M
+    test_side = [shafts[s] for s in [(6, 7), (7, 8), (8, 9), (9, 10), (10, 11)]]
+    other_side = [shafts[s] for s in [(12, 13), (13, 14), (14, 15), (15, 16), (16, 17)]]
+    assert np.allclose(test_side, test_side[0], rtol=1e-8)
+    assert np.allclose(other_side, other_side[0], rtol=1e-8)
+    assert abs(test_side[0]) == pytest.approx(M, rel=1e-8)
+    assert abs(other_side[0]) == pytest.approx(M, rel=1e-8)
+    assert abs(shafts[(4, 5)]) == pytest.approx(M * 172 / 56, rel=1e-8)
+    # slave meshes: line-of-action load x base radius = the torque of the shafts they join
+    assert abs(meshes[(5, 6)][0]) * 0.056 == pytest.approx(M, rel=1e-8)
+    assert abs(meshes[(17, 3)][0]) * 0.056 == pytest.approx(M, rel=1e-8)
+    assert abs(meshes[(3, 4)][0]) * 0.172 == pytest.approx(M * 172 / 56, rel=1e-8)
+
+
+@pytest.mark.parametrize("preload", ["torque", "twist"])
+def test_preload_runs_through_every_loop_element_scaled_by_ratios(inputs, preload):
+    p = _params(preload=preload)
+    setup = runs.prepare(p, inputs["ltca"], None, inputs["pair"], RIG, 6533.0, 0.0, 6533.0, 1e-6)
+    m = setup.model
+    assert m.preload == preload
+    shafts, meshes = _shaft_and_mesh_torques(load_rig(RIG), m, m.y0[: m.system.n])
+    _assert_loop_carries(shafts, meshes, 150.0)
+
+
+# ------------------------------------------------------- on a real FE table (tests/data)
+
+#: The FE stage's 150 N m table (tests/data/fe_ltca_150Nm.md): lste 77 um mean,
+#: 19 um peak-to-peak with kinks where a second pair engages.
+FE_LTCA = str(ROOT / "tests" / "data" / "fe_ltca_150Nm.csv")
+
+
+def test_torque_preload_statics_exact_at_every_phase_on_fe_table(inputs):
+    """Static equilibrium (motor held, rigid mode constrained by it) at 24 phases.
+
+    The torque-controlled servo: the loop carries M (x the gear ratios) and the
+    test mesh M / r_b at every phase, and the approach is the FE loaded TE, to
+    rounding; the position-controlled twist misses by the loop compliance.
+    """
+    from dynamics.equations import static_state
+
+    rig = load_rig(RIG)
+    M, F0 = 150.0, 150.0 / 0.0645
+    setup = runs.prepare(_params(), FE_LTCA, None, inputs["pair"], RIG, 140.0, 0.0, 140.0, 1e-6)
+    m = setup.model
+    v = np.zeros(m.system.n)
+    v[m.system.mi] = m.system.mr
+    twist = runs.prepare(
+        _params(preload="twist"), FE_LTCA, None, inputs["pair"], RIG, 140.0, 0.0, 140.0, 1e-6
+    ).model
+    spread = []
+    for xi0 in np.arange(24) / 24 + 0.01:
+        y, mode = static_state(m.system._replace(xi0=xi0), m.K, v, m.law)
+        q = y[: m.system.n]
+        xi = xi0 + m.system.pgain * q[m.system.pidx]
+        a = float(v @ q)
+        assert mode == 1
+        assert float(m.law.force(xi, a - m.law.excitation(xi))) == pytest.approx(F0, rel=1e-9)
+        assert a == pytest.approx(float(m.law.lste(xi)), abs=1e-11)  # 1e-5 um
+        _assert_loop_carries(*_shaft_and_mesh_torques(rig, m, q), M)
+        yt, _ = static_state(twist.system._replace(xi0=xi0), twist.K, v, twist.law)
+        at = float(v @ yt[: m.system.n])
+        xit = xi0 + twist.system.pgain * yt[twist.system.pidx]
+        spread.append(float(twist.law.force(xit, at - twist.law.excitation(xit))) / F0 - 1)
+    # the twist servo's static mesh force follows the 19 um TE: ~2.5 % with this table
+    assert 0.015 < np.max(np.abs(spread)) < 0.04
+
+
+@pytest.mark.parametrize("f_mesh", [1.0, 140.0])
+def test_quasi_static_limit_on_fe_table(inputs, f_mesh):
+    """The FE table: quasi-static at 1 Hz; at 140 Hz a documented dynamic deviation.
+
+    With the torque servo the loop cut at the slave shaft has a 100 Hz mode
+    (zeta 0.08 %, 16 % test-mesh strain energy; the 878 Hz mode carries 62 %).
+    The sharp FE TE (19 um p-p, kinks at pair engagement) excites both: a
+    frequency-domain estimate (mean stiffness, lste harmonics through the rig's
+    receptance) gives max |F / F0 - 1| = 0.02 % at 1 Hz, 2.6 % at 4 Hz and
+    6.6 % at 140 Hz (fundamental above the 100 Hz mode 4.9 %, 6th-8th harmonics
+    on the 878 Hz mode 1.2-1.3 % each; 9th-11th < 0.3 %). The simulation gives
+    0.04 % / 0.03 % (force / TE) at 1 Hz and ~9 % / ~6.7 % at 140 Hz
+    (time-varying stiffness on top). Smoothing the finite-difference jitter of
+    k_tangent changes the 140 Hz figures by < 0.1 %: the deviation is the
+    model's physics, not numerics. So 140 Hz is *not* quasi-static for this
+    model with the FE TE; the 2 % requirement is asserted at 1 Hz, and at 140 Hz
+    the deviation is bounded (12 % / 9 %) and the time-mean force must still be
+    M / r_b (momentum balance of the branch the test mesh holds).
+    """
+    record = 1.0 if f_mesh < 10 else 0.05
+    transient = 0.0 if f_mesh < 10 else 1.0
+    p = _params(steady={"transient_s": transient, "record_s": record, "rtol": 1e-7})
+    res = runs.steady(
+        p, FE_LTCA, None, inputs["pair"], RIG, f_mesh, progress=False, initial="static"
+    )
+    sol = res.solution
+    F0 = 150.0 / 0.0645
+    lste = res.setup.model.law.lste(sol.mesh_phase)
+    f_dev = np.max(np.abs(sol.mesh_force_N / F0 - 1.0))
+    te_dev = np.max(np.abs(sol.approach_m - lste)) / np.max(np.abs(lste))
+    print(f"{f_mesh:g} Hz: max |F/F0 - 1| = {f_dev:.4%}, max |TE - lste| / max lste = {te_dev:.4%}")
+    assert np.all(sol.contact_state == 1)
+    if f_mesh < 10:
+        assert f_dev < 0.02 and te_dev < 0.02
+        assert f_dev < 0.002  # the limit is really reached (0.04 %)
+    else:
+        assert 0.02 < f_dev < 0.12 and 0.02 < te_dev < 0.09
+        # whole mesh periods: the branch's mean momentum balance fixes the mean force
+        n = int(round(np.floor(sol.mesh_phase[-1] - sol.mesh_phase[0]) / f_mesh * 1e5))
+        assert np.mean(sol.mesh_force_N[:n]) == pytest.approx(F0, rel=5e-3)
 
 
 def test_short_survey_cli_writes_the_data_contract(inputs, tmp_path):
     h5p, kvp = tmp_path / "survey_linear.h5", tmp_path / "kv_linear.csv"
-    params = json.dumps({"survey": {"ramp_duration_s": 0.3}})
+    # a 0.3 s ramp: the torque servo would leave the test mesh to accelerate the branch
+    # 5-11 alone (5.6 kN > M / r_b, refused below); the twist servo's stiff slave shaft
+    # takes most of that inertia load
+    params = json.dumps({"preload": "twist", "survey": {"ramp_duration_s": 0.3}})
     rc = main(
         [
             "survey",
@@ -293,8 +411,20 @@ def test_bad_mesh_table_is_refused_before_integrating(inputs, tmp_path, capsys, 
     assert not (tmp_path / "x.h5").exists()
 
 
+def test_ramp_too_fast_for_the_torque_servo_is_refused(inputs, tmp_path, capsys):
+    rc = _cli(inputs, tmp_path, {"survey": {"ramp_duration_s": 0.3}})
+    assert rc == 2
+    err = capsys.readouterr().err
+    assert "ramp_duration_s" in err and "separate" in err
+    assert not (tmp_path / "x.h5").exists()
+    # the default 15 s ramp: the branch's inertia costs the test mesh ~4.8 % of M / r_b
+    setup = runs.prepare(_params(), FE_LTCA, None, inputs["pair"], RIG, 1400, 560, 9800, 1e-6)
+    m = setup.model
+    assert m.ramp_mesh_force_N / m.static_force_N == pytest.approx(0.952, abs=0.005)
+
+
 def test_survey_with_run_in_continues_from_its_state(inputs):
-    p = _params(survey={"ramp_duration_s": 0.2, "settle_s": 0.02})
+    p = _params(preload="twist", survey={"ramp_duration_s": 0.2, "settle_s": 0.02})
     res = runs.survey(p, inputs["ltca"], None, inputs["pair"], RIG, "runin", progress=False)
     assert res.attrs["settle_s"] == 0.02
     # the ramp starts where the run-in left the loop: vibrating, not at rest

@@ -101,7 +101,7 @@ def test_merged_config_applies_base_then_point_with_wildcards():
     assert c["geometry"]["gear_b"]["relief"]["v_max_um"] == 12.5  # '*' = both gears
     assert c["fem"]["positions_per_period"] == 8
     assert c["fem"]["mesh"]["h_contact_mm"] == 0.35
-    assert c["fem"]["mesh"]["mesher"] == "auto"  # defaults filled around the override
+    assert c["fem"]["contact"]["friction_coef"] == 0.2  # defaults filled around the override
     assert c["dynamics"]["mesh_damping_ratio"] == 0.02
     assert point.overrides == {RELIEF: 12.5}
 

@@ -52,11 +52,6 @@ properties:
     properties:
       h_contact_mm: {type: number, description: "element size on the drive flanks and gauge fillets, mm", minimum: 0.01, maximum: 10, default: 0.125}
       h_coarse_mm: {type: number, description: "element size far from contact and gauges, mm", exclusiveMinimum: 0, maximum: 50, default: 2.0}
-      mesher:
-        type: string
-        description: "sector mesher: fem.mesh (geometry helper's), tmp (private fallback), auto = fem.mesh if importable"
-        enum: ["auto", "fem.mesh", "tmp"]
-        default: "auto"
   contact:
     type: object
     description: "contact discretisation and friction"
