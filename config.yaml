@@ -36,6 +36,7 @@ fem:
 dynamics:
   rig_file: data/rig_table4.yaml     # lumped 17-DOF rig (paper's table 4)
   torque_Nm: 150                     # torque locked into the loop by the servo
+  preload: twist                     # servo: twist (closed loop, the paper's modes) | torque (README)
   mesh_model: linear                 # law of the steady runs (surveys: one per case)
   cases: [linear, nonlinear]         # one vibration survey per test-mesh law
   mesh_damping_ratio: null           # null = the rig file's 0.05

@@ -40,6 +40,12 @@ gears; elements 4-5 in table 4). Two servo laws, ``dynamics.preload``:
     of M through the loop. With the motor a perfect speed source the static
     state is unique: the branch 5-6-...-11 is held by the test mesh alone
     (``K`` without the mesh is singular there, ``K + k v v^T`` is not).
+    Dynamic consequences (measured, see tests/test_runs.py): the freed branch
+    adds a 100 Hz mode (zeta 0.08 %, 16 % test-mesh strain energy) that the
+    closed-loop modal analysis (dynamics.modal) does not have, and shifts the
+    main mesh mode 900 -> 878 Hz; and during a speed ramp the test mesh alone
+    accelerates the branch (``ramp_mesh_force_N``: -4.8 % of ``F0`` for the
+    default 15 s survey).
 ``twist``
     A position-controlled servo: an imposed relative twist ``eps`` of that
     shaft, which stores ``k_p (theta_a - theta_b - eps)^2 / 2``. ``eps`` is
@@ -437,6 +443,19 @@ def _row_force(i, y, fv, iv, kc):
     W = iv[I_NDIA]
     o = iv[I_ODIA] + i * W
     acc = fv[iv[I_LOAD] + i]
+    if W == 4:  # the rig's loop: unrolled, no loop overhead
+        j0, j1, j2, j3 = iv[o], iv[o + 1], iv[o + 2], iv[o + 3]
+        acc -= (
+            kc[i, 0, 0] * y[j0]
+            + kc[i, 0, 1] * y[j1]
+            + kc[i, 0, 2] * y[j2]
+            + kc[i, 0, 3] * y[j3]
+            + kc[i, 1, 0] * y[n + j0]
+            + kc[i, 1, 1] * y[n + j1]
+            + kc[i, 1, 2] * y[n + j2]
+            + kc[i, 1, 3] * y[n + j3]
+        )
+        return acc
     for m in range(W):
         j = iv[o + m]
         acc -= kc[i, 0, m] * y[j] + kc[i, 1, m] * y[n + j]

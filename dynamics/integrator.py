@@ -34,9 +34,12 @@ naming the run and the time.
 
 from __future__ import annotations
 
+import hashlib
 import math
+import os
 import time
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 from numba import njit
@@ -57,6 +60,40 @@ from dynamics.equations import (
 )
 
 _NS = _dc.N_STAGES  # 12
+
+
+def _drop_stale_kernel_cache() -> None:
+    """Delete the numba cache of these kernels when their sources changed.
+
+    ``cache=True`` keys a compiled function on its own file only, but the kernels
+    here inline :mod:`dynamics.equations`' right-hand side: after an edit there
+    they would silently run the old machine code (seen: NaNs after a change of
+    the packed K/C layout). A hash of both sources guards the cache files.
+    """
+    if os.environ.get("NUMBA_CACHE_DIR") or os.environ.get("NUMBA_DISABLE_JIT"):
+        return
+    here = Path(__file__).resolve().parent
+    digest = hashlib.sha1(
+        b"".join((here / name).read_bytes() for name in ("equations.py", "integrator.py"))
+    ).hexdigest()
+    cache = here / "__pycache__"
+    stamp = cache / "numba_kernels.sha1"
+    try:
+        if stamp.read_text() == digest:
+            return
+    except OSError:
+        pass
+    try:
+        cache.mkdir(exist_ok=True)
+        for f in list(cache.glob("integrator.*.nb?")) + list(cache.glob("equations.*.nb?")):
+            f.unlink(missing_ok=True)
+        stamp.write_text(digest)
+    except OSError:  # a read-only or racing cache: numba recompiles what it misses
+        pass
+
+
+_drop_stale_kernel_cache()
+
 _A = np.ascontiguousarray(_dc.A, dtype=np.float64)  # (16, 16), rows 13..15: dense-output stages
 _B = np.ascontiguousarray(_dc.B, dtype=np.float64)
 _C = np.ascontiguousarray(_dc.C, dtype=np.float64)

@@ -32,6 +32,12 @@ Choices (documented here and in the schema)
   :func:`dynamics.equations.rig_model`; ``survey.settle_s`` optionally runs in
   at the start frequency first. Lightly damped low modes (51 Hz, zeta 0.001)
   keep a memory of the start for seconds, which matters for short test ramps.
+- Speed ramp with the torque servo (``preload: torque``): the branch 5-...-11
+  that the servo frees is accelerated by the test mesh alone, so the mean
+  static mesh force during the ramp is ``M / r_b`` minus that inertia load
+  (``ramp_mesh_force_N`` in the attrs): -4.8 % for the default 15 s survey,
+  -14 % for a 5 s ramp; a warning is printed below 80 %. K_V stays
+  peak / (M / r_b). (The twist servo's stiff slave shaft carries it: +0.1 %.)
 - ``steady.rtol``: the schema default is the paper's 1e-3; ``config.yaml`` sets
   1e-6 because at 1e-3 the sub-micrometre TE peak-to-peak at 6533 Hz is off by
   ~0.7 um (K_V by ~0.6 %); a 1.2 s run costs ~1 s at 1e-6.
@@ -73,6 +79,9 @@ KV_COLUMNS = ("mesh_frequency_Hz", "kv", "contact_loss", "back_side_impacts")
 #: action of the test gears; rates scale with 2 pi f_max. The error is measured
 #: from the static equilibrium, so rtol applies to the vibration itself.
 ATOL_ANGLE_RAD = 1e-6 / 0.0645
+#: A ramp whose inertia load leaves the test mesh less than this fraction of M / r_b
+#: (mean static force during the ramp) is warned about.
+RAMP_FORCE_WARN = 0.8
 #: Progress-bar updates (integration chunks) of a full-length survey.
 SURVEY_CHUNKS = 150
 
@@ -218,13 +227,17 @@ def prepare(
         initial=initial,
         preload=str(params.get("preload", "torque")),
     )
-    if model.ramp_mesh_force_N <= 0.2 * model.static_force_N:
-        raise ConfigError(
-            f"the speed ramp ({alpha_Hz_per_s:g} Hz/s of mesh frequency) needs "
+    if model.ramp_mesh_force_N < RAMP_FORCE_WARN * model.static_force_N:
+        # Not refused (short test ramps are legitimate), but the results are then far
+        # from a survey at M / r_b: say so where the run is logged.
+        print(
+            f"warning: the speed ramp ({alpha_Hz_per_s:g} Hz/s of mesh frequency) takes "
             f"{model.static_force_N - model.ramp_mesh_force_N:.0f} N of the test mesh's "
             f"{model.static_force_N:.0f} N static force to accelerate the loop "
-            f"(dynamics.preload = {model.preload}): the teeth would separate; lengthen "
-            "dynamics.survey.ramp_duration_s or raise dynamics.torque_Nm"
+            f"(dynamics.preload = {model.preload}; mean static mesh force during the ramp "
+            f"{model.ramp_mesh_force_N:.0f} N): lengthen dynamics.survey.ramp_duration_s "
+            "for a survey at M / r_b",
+            file=sys.stderr,
         )
     n = model.system.n
     atol = np.concatenate(

@@ -131,7 +131,9 @@ def test_torque_preload_statics_exact_at_every_phase_on_fe_table(inputs):
 
     rig = load_rig(RIG)
     M, F0 = 150.0, 150.0 / 0.0645
-    setup = runs.prepare(_params(), FE_LTCA, None, inputs["pair"], RIG, 140.0, 0.0, 140.0, 1e-6)
+    setup = runs.prepare(
+        _params(preload="torque"), FE_LTCA, None, inputs["pair"], RIG, 140.0, 0.0, 140.0, 1e-6
+    )
     m = setup.model
     v = np.zeros(m.system.n)
     v[m.system.mi] = m.system.mr
@@ -156,8 +158,8 @@ def test_torque_preload_statics_exact_at_every_phase_on_fe_table(inputs):
     assert 0.015 < np.max(np.abs(spread)) < 0.04
 
 
-@pytest.mark.parametrize("f_mesh", [1.0, 140.0])
-def test_quasi_static_limit_on_fe_table(inputs, f_mesh):
+@pytest.mark.parametrize("preload,f_mesh", [("torque", 1.0), ("torque", 140.0), ("twist", 140.0)])
+def test_quasi_static_limit_on_fe_table(inputs, preload, f_mesh):
     """The FE table: quasi-static at 1 Hz; at 140 Hz a documented dynamic deviation.
 
     With the torque servo the loop cut at the slave shaft has a 100 Hz mode
@@ -173,11 +175,17 @@ def test_quasi_static_limit_on_fe_table(inputs, f_mesh):
     model's physics, not numerics. So 140 Hz is *not* quasi-static for this
     model with the FE TE; the 2 % requirement is asserted at 1 Hz, and at 140 Hz
     the deviation is bounded (12 % / 9 %) and the time-mean force must still be
-    M / r_b (momentum balance of the branch the test mesh holds).
+    M / r_b (momentum balance of the branch the test mesh holds). The default
+    position-controlled servo (twist, the closed loop of the published modes)
+    gives ~5 % / ~4.3 % at 140 Hz (frequency-domain estimate 5.65 % in force):
+    ~2.5 % of it is static (the loop compliance lets the force follow the TE),
+    the rest the 6th-8th harmonics on the ~900 Hz mesh mode.
     """
     record = 1.0 if f_mesh < 10 else 0.05
     transient = 0.0 if f_mesh < 10 else 1.0
-    p = _params(steady={"transient_s": transient, "record_s": record, "rtol": 1e-7})
+    p = _params(
+        preload=preload, steady={"transient_s": transient, "record_s": record, "rtol": 1e-7}
+    )
     res = runs.steady(
         p, FE_LTCA, None, inputs["pair"], RIG, f_mesh, progress=False, initial="static"
     )
@@ -191,6 +199,8 @@ def test_quasi_static_limit_on_fe_table(inputs, f_mesh):
     if f_mesh < 10:
         assert f_dev < 0.02 and te_dev < 0.02
         assert f_dev < 0.002  # the limit is really reached (0.04 %)
+    elif preload == "twist":
+        assert 0.025 < f_dev < 0.08 and 0.02 < te_dev < 0.07
     else:
         assert 0.02 < f_dev < 0.12 and 0.02 < te_dev < 0.09
         # whole mesh periods: the branch's mean momentum balance fixes the mean force
@@ -411,16 +421,29 @@ def test_bad_mesh_table_is_refused_before_integrating(inputs, tmp_path, capsys, 
     assert not (tmp_path / "x.h5").exists()
 
 
-def test_ramp_too_fast_for_the_torque_servo_is_refused(inputs, tmp_path, capsys):
-    rc = _cli(inputs, tmp_path, {"survey": {"ramp_duration_s": 0.3}})
-    assert rc == 2
-    err = capsys.readouterr().err
-    assert "ramp_duration_s" in err and "separate" in err
-    assert not (tmp_path / "x.h5").exists()
-    # the default 15 s ramp: the branch's inertia costs the test mesh ~4.8 % of M / r_b
-    setup = runs.prepare(_params(), FE_LTCA, None, inputs["pair"], RIG, 1400, 560, 9800, 1e-6)
+def test_ramp_inertia_load_of_the_torque_servo_is_reported(inputs, capsys):
+    # the default 15 s ramp: the freed branch's inertia costs the test mesh ~4.8 % of F0
+    setup = runs.prepare(
+        _params(preload="torque"), FE_LTCA, None, inputs["pair"], RIG, 1400, 560, 9800, 1e-6
+    )
     m = setup.model
     assert m.ramp_mesh_force_N / m.static_force_N == pytest.approx(0.952, abs=0.005)
+    assert "warning" not in capsys.readouterr().err
+    # independent check: the branch 5..11's rigid inertia times its acceleration
+    rig = load_rig(RIG)
+    rho = m.ratios
+    branch = [rig.index(i) for i in (5, 6, 7, 8, 9, 10, 11)]
+    J = np.array([rig.elements[i].inertia_kg_m2 for i in branch])
+    # virtual work: sum J rho^2 phi'' = (torque at gear 11) |rho_11|
+    torque_on_11 = float(np.sum(J * rho[branch] ** 2)) * m.motor_accel_rad_per_s2
+    torque_on_11 /= abs(rho[rig.index(11)])
+    assert m.static_force_N - m.ramp_mesh_force_N == pytest.approx(torque_on_11 / 0.0645, rel=1e-6)
+    # a 0.3 s ramp needs more than the preload: warned about, not refused
+    runs.prepare(
+        _params(preload="torque"), FE_LTCA, None, inputs["pair"], RIG, 1400, 28000, 9800, 1e-6
+    )
+    err = capsys.readouterr().err
+    assert "warning" in err and "ramp_duration_s" in err
 
 
 def test_survey_with_run_in_continues_from_its_state(inputs):

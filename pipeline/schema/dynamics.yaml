@@ -16,9 +16,9 @@ properties:
     default: linear
   preload:
     type: string
-    description: "servo law locking the torque into the loop at the 4-5 slave shaft (-): torque = force-controlled, a constant torque pair replaces that shaft's elasticity, so the static test-mesh force is M / r_b exactly at every phase (SPEC section 4); twist = position-controlled, a fixed imposed twist of that shaft (the static mesh force then follows the TE through the loop compliance, ~2.5 % with the FE tables)"
+    description: "servo law locking the torque into the loop at the 4-5 slave shaft (-): torque = force-controlled, a constant torque pair replaces that shaft's elasticity, so the static test-mesh force is M / r_b exactly at every phase (SPEC section 4); twist = position-controlled, a fixed imposed twist of that shaft (the static mesh force then follows the TE through the loop compliance, ~2.5 % with the FE tables). Default twist: it keeps the closed loop whose modes match the published ones, while torque frees the 5..11 branch (an extra ~100 Hz mode) and makes the test mesh alone accelerate it during a ramp"
     enum: [torque, twist]
-    default: torque
+    default: twist
   torque_Nm:
     type: number
     description: "torque locked into the loop by the servo, on the test gears (N m); test-mesh static force M / r_b"
