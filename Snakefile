@@ -6,6 +6,7 @@
 # that stage and what depends on it.
 
 import json
+import os
 import sys
 from pathlib import Path
 
@@ -21,6 +22,13 @@ except _cfg.ConfigError as _err:
 
 PY = sys.executable
 RESULTS = "results"
+
+# benchmarks/resources.py sets this to record each job's wall time and peak memory
+# (GNU time), the measurements behind the rules' `mem_mb` and `runtime`.
+if os.environ.get("GEAR_RIG_MEASURE_TO"):
+    shell.prefix(
+        f"/usr/bin/time -a -o {os.environ['GEAR_RIG_MEASURE_TO']} -f '%e\t%M\t%C' "
+    )
 #: Final outputs; each rules/<stage>.smk appends its own.
 ALL_TARGETS = []
 

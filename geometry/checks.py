@@ -134,8 +134,10 @@ def check_config(section: dict[str, Any]) -> None:
         _fail(
             "center_distance_mm",
             section["center_distance_mm"],
-            f"transverse contact ratio {eps:.4f} < 1 "
-            "(raise the addenda or reduce the centre distance)",
+            f"transverse contact ratio {eps:.4f} < 1 with {PREFIX}.gear_a.addendum_coef = "
+            f"{section['gear_a']['addendum_coef']!r}, {PREFIX}.gear_b.addendum_coef = "
+            f"{section['gear_b']['addendum_coef']!r} (raise the addenda or reduce the centre "
+            "distance)",
         )
     n = section["sector_teeth"]
     need = math.ceil(eps) + 1

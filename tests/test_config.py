@@ -95,7 +95,13 @@ _hostile = st.one_of(
 )
 
 
-@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(
+    max_examples=300,
+    deadline=None,
+    derandomize=True,
+    database=None,
+    suppress_health_check=[HealthCheck.too_slow],
+)
 @given(key=st.sampled_from(_LEAVES), value=_hostile)
 def test_hostile_values_give_valid_config_or_config_error(key, value):
     """Any value at any key: a filled config or a ConfigError naming the key, never a traceback."""
