@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from fem.condense import Compliance, condense, make_grid
-from fem.contact import ContactSolution, solve_contact
+from fem.contact import ContactError, ContactSolution, solve_contact
 from fem.elastic import Body, hoop_strain_functional, make_body
 from fem.flanks import InvoluteFlank
 from fem.gauges import gauge_strip, strip_facets
@@ -296,7 +296,11 @@ def solve_position(
 ) -> PositionResult:
     """Contact solve at one torque (N m) for a prepared position."""
     b = model.thickness_m
-    sol = solve_contact(prob.g0, prob.C, prob.a, prob.m, torque_Nm / b, active0)
+    try:
+        sol = solve_contact(prob.g0, prob.C, prob.a, prob.m, torque_Nm / b, active0)
+    except ContactError as exc:
+        # name the case: a sweep must never leave a silent hole in a table
+        raise ContactError(f"{exc} at {torque_Nm:g} N m, mesh phase xi = {prob.xi:.4f}") from None
     # points beyond the candidate window (initial gap > window) were not checked for
     # penetration: the rigid approach must stay well inside it
     window = model.settings.window_m

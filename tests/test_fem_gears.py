@@ -169,3 +169,16 @@ def test_approach_beyond_the_candidate_window_is_an_error(relieved):
     prob = setup_position(relieved, 0.3)
     with pytest.raises(ContactWindowError, match="window_um"):
         solve_position(relieved, prob, 5000.0)
+
+
+def test_contact_solve_that_does_not_converge_names_the_case(relieved, monkeypatch):
+    import functools
+
+    import fem.gears
+    from fem.contact import ContactError, solve_contact
+
+    # one active-set iteration cannot find the 20-odd loaded points of a double contact
+    monkeypatch.setattr(fem.gears, "solve_contact", functools.partial(solve_contact, max_iter=1))
+    prob = setup_position(relieved, 0.1)
+    with pytest.raises(ContactError, match=r"did not converge.*150 N m, mesh phase xi = 0\.1000"):
+        solve_position(relieved, prob, 150.0)
