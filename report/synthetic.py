@@ -196,18 +196,9 @@ def write_tree(out: str | Path, survey_duration_s: float = 1.0, fs_Hz: float = 5
         rows["mesh_energy_fraction"].append(0.3 if j + 1 in (6, 8, 9, 10, 11, 13) else 0.01)
         rows["mesh_sensitive"].append("true" if j + 1 in (6, 8, 9, 10, 11, 13) else "false")
     write_table(dyn / "modal.csv", rows)
-    cross = {
-        k: []
-        for k in (
-            "case",
-            "mode",
-            "frequency_hz",
-            "order",
-            "mesh_frequency_Hz",
-            "shaft_speed_rpm",
-            "mesh_sensitive",
-        )
-    }
+    from dynamics.campbell import CROSSING_COLUMNS
+
+    cross = {k: [] for k in CROSSING_COLUMNS}
     for j, f in enumerate(rows["frequency_hz"]):
         for n in (1, 2, 3):
             if f > 0 and 1400 <= f / n <= 9800:
