@@ -108,6 +108,23 @@ def _constant_law(k: float, e: np.ndarray | None = None) -> MeshLaw:
     return MeshLaw("linear", ee, kk, 0.0, ee)
 
 
+def _single_gear(J, r, law, c, b, contact, f0, load=0.0):
+    """One gear of inertia ``J`` on the test mesh (base radius ``r``), nothing else."""
+    return make_system(
+        np.array([J]),
+        np.zeros((1, 1)),
+        np.zeros((1, 1)),
+        np.array([load]),
+        (0, 0),
+        (r, 0.0),
+        law,
+        c,
+        b,
+        contact=contact,
+        f0=f0,
+    )
+
+
 def test_energy_conserved_undamped_constant_stiffness():
     rig = load_rig(RIG)
     base = rig_model(rig, _constant_law(30.8e6), 56, 0.0, 0.0, 1000.0)
@@ -147,19 +164,7 @@ def test_single_dof_forced_response_matches_analytic():
     c = 2 * zeta * math.sqrt(k * m)
     phase = np.arange(64) / 64
     law = _constant_law(k, A * np.sin(2 * np.pi * phase))
-    P = make_system(
-        np.array([J]),
-        np.zeros((1, 1)),
-        np.zeros((1, 1)),
-        np.zeros(1),
-        (0, 0),
-        (r, 0.0),
-        law,
-        c,
-        0.0,
-        contact=0,
-        f0=f,
-    )
+    P = _single_gear(J, r, law, c, 0.0, contact=0, f0=f)
     w = 2 * np.pi * f
     X = k * A / (k - m * w**2 + 1j * c * w)  # x = Im(X exp(i w t)) for e = A sin(w t)
     y0 = np.array([X.imag / r, (X * 1j * w).imag / r])
@@ -175,19 +180,7 @@ def test_backlash_free_flight_then_impacts_at_predicted_times():
     m = J / r**2
     gap, speed = 10e-6, 0.01  # start 10 um from the drive flank, approaching at 10 mm/s
     law = _constant_law(k)
-    P = make_system(
-        np.array([J]),
-        np.zeros((1, 1)),
-        np.zeros((1, 1)),
-        np.zeros(1),
-        (0, 0),
-        (r, 0.0),
-        law,
-        0.0,
-        b,
-        contact=1,
-        f0=1000.0,
-    )
+    P = _single_gear(J, r, law, 0.0, b, contact=1, f0=1000.0)
     y0 = np.array([-gap / r, speed / r])
     t_hit = gap / speed
     t_sep = t_hit + math.pi * math.sqrt(m / k)  # half period of the undamped contact
@@ -216,19 +209,7 @@ def test_chunked_run_equals_single_run(tables):
 
 def test_numerical_failure_names_run_and_time():
     law = _constant_law(30e6)
-    P = make_system(
-        np.array([0.0063]),
-        np.zeros((1, 1)),
-        np.zeros((1, 1)),
-        np.array([np.nan]),
-        (0, 0),
-        (0.0645, 0.0),
-        law,
-        0.0,
-        0.0,
-        contact=0,
-        f0=1000.0,
-    )
+    P = _single_gear(0.0063, 0.0645, law, 0.0, 0.0, contact=0, f0=1000.0, load=np.nan)
     with pytest.raises(
         IntegrationError, match=r"case-x: integration failed at t = 0 s.*non-finite"
     ):

@@ -208,33 +208,21 @@ def test_quasi_static_limit_on_fe_table(inputs, preload, f_mesh):
         assert np.mean(sol.mesh_force_N[:n]) == pytest.approx(F0, rel=5e-3)
 
 
+def _dynamics_cli(command: str, params: str, inputs: dict, *extra, ltca=None) -> int:
+    """``python -m dynamics <command>`` on the test tables, as the Snakemake rule calls it."""
+    tables = ["--ltca", ltca or inputs["ltca"], "--force-approach", inputs["fa"]]
+    where = ["--geometry", inputs["pair"], "--rig", RIG]
+    return main([command, "--params", params, *tables, *where, *map(str, extra), "--no-progress"])
+
+
 def test_short_survey_cli_writes_the_data_contract(inputs, tmp_path):
     h5p, kvp = tmp_path / "survey_linear.h5", tmp_path / "kv_linear.csv"
     # a 0.3 s ramp: the torque servo would leave the test mesh to accelerate the branch
     # 5-11 alone (5.6 kN > M / r_b, refused below); the twist servo's stiff slave shaft
     # takes most of that inertia load
     params = json.dumps({"preload": "twist", "survey": {"ramp_duration_s": 0.3}})
-    rc = main(
-        [
-            "survey",
-            "--params",
-            params,
-            "--ltca",
-            inputs["ltca"],
-            "--force-approach",
-            inputs["fa"],
-            "--geometry",
-            inputs["pair"],
-            "--rig",
-            RIG,
-            "--case",
-            "linear",
-            "--out-h5",
-            str(h5p),
-            "--out-kv",
-            str(kvp),
-            "--no-progress",
-        ]
+    rc = _dynamics_cli(
+        "survey", params, inputs, "--case", "linear", "--out-h5", h5p, "--out-kv", kvp
     )
     assert rc == 0
     with h5py.File(h5p) as h5:
@@ -278,27 +266,16 @@ def test_steady_cli_json(inputs, tmp_path):
     params = json.dumps(
         {"mesh_model": "nonlinear", "steady": {"transient_s": 0.02, "record_s": 0.01}}
     )
-    rc = main(
-        [
-            "steady",
-            "--params",
-            params,
-            "--ltca",
-            inputs["ltca"],
-            "--force-approach",
-            inputs["fa"],
-            "--geometry",
-            inputs["pair"],
-            "--rig",
-            RIG,
-            "--frequency-Hz",
-            "6533",
-            "--out-json",
-            str(out),
-            "--out-h5",
-            str(tmp_path / "s.h5"),
-            "--no-progress",
-        ]
+    rc = _dynamics_cli(
+        "steady",
+        params,
+        inputs,
+        "--frequency-Hz",
+        "6533",
+        "--out-json",
+        out,
+        "--out-h5",
+        tmp_path / "s.h5",
     )
     assert rc == 0
     d = json.loads(out.read_text())
@@ -337,29 +314,8 @@ class _Sol:
 
 
 def _cli(inputs, tmp_path, params, ltca=None, extra=()):
-    return main(
-        [
-            "survey",
-            "--params",
-            json.dumps(params),
-            "--ltca",
-            ltca or inputs["ltca"],
-            "--force-approach",
-            inputs["fa"],
-            "--geometry",
-            inputs["pair"],
-            "--rig",
-            RIG,
-            "--case",
-            "x",
-            "--out-h5",
-            str(tmp_path / "x.h5"),
-            "--out-kv",
-            str(tmp_path / "x.csv"),
-            "--no-progress",
-            *extra,
-        ]
-    )
+    out = ["--case", "x", "--out-h5", tmp_path / "x.h5", "--out-kv", tmp_path / "x.csv"]
+    return _dynamics_cli("survey", json.dumps(params), inputs, *out, *extra, ltca=ltca)
 
 
 def test_ramp_beyond_max_shaft_speed_is_refused(inputs, tmp_path, capsys):
