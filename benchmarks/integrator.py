@@ -37,6 +37,10 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
+# Single-threaded BLAS: both integrators are serial, and idle BLAS threads spinning
+# after the model set-up would otherwise inflate the measured process (CPU) times.
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
 
 
 def _scipy(ref, m, s, window, repeats, sol):

@@ -200,13 +200,9 @@ def make_system(
 #: that a blow-up is still detected.
 _FAST = {"reassoc", "contract"}
 
-#: Reassociation and FMA contraction only (vectorised sums); NaN/inf semantics kept so
-#: that a blow-up is still detected.
-_FAST = {"reassoc", "contract"}
-
 I_N, I_CONTACT, I_MODEL, I_PIDX, I_MI0, I_MI1 = 0, 1, 2, 3, 4, 5
 I_KP, I_KI, I_CP, I_CI, I_MINV, I_LOAD, I_KD, I_CD = 6, 7, 8, 9, 10, 11, 12, 13
-I_NDIA, I_ODIA = 14, 15
+# 14, 15: unused (formerly a sparse layout of K and C)
 F_CMESH, F_HB, F_X0, F_SSTEP, F_XI0, F_F0, F_ALPHA, F_PGAIN, F_MR0, F_MR1 = range(10)
 _HEAD = 16
 
@@ -250,10 +246,10 @@ def pack(P: System) -> tuple[np.ndarray, ...]:
         raise ValueError("e(xi) and k(xi) must share one phase grid")
     sp = np.ascontiguousarray(np.stack([P.ecoef, P.kcoef]))
     tab = np.ascontiguousarray(np.stack([P.fnodes, P.dnodes]))
-    # K and C row by row in a padded (ELLPACK) layout: every row holds W entries
-    # (W = the most non-zeros of a row, 4 for the rig: a chain/loop couples each DOF
-    # to <= 3 others), padded with zeros pointing at the row itself. The row sums are
-    # then branch-free gathers (the dense 16 x 16 product does ~8x the work).
+    # [K | C] as one dense, row-major (n, 2n) array: each row's force is then a
+    # contiguous dot product that the compiler vectorises. (A padded sparse layout with
+    # 4 entries per row does 1/8 of the multiplications but gathers through an index
+    # array; measured ~1.6x slower per right-hand side on this 16-coordinate rig.)
     K = np.zeros((n, n))
     Cm = np.zeros((n, n))
     for i in range(n):
@@ -261,19 +257,7 @@ def pack(P: System) -> tuple[np.ndarray, ...]:
             K[i, P.ki[jj]] += P.kd[jj]
         for jj in range(P.cp[i], P.cp[i + 1]):
             Cm[i, P.ci[jj]] += P.cd[jj]
-    nz = (K != 0) | (Cm != 0)
-    W = max(1, int(nz.sum(axis=1).max()))
-    kc = np.zeros((n, 2, W))
-    cols = np.repeat(np.arange(n, dtype=np.int64)[:, None], W, axis=1)
-    for i in range(n):
-        js = np.flatnonzero(nz[i])
-        cols[i, : len(js)] = js
-        kc[i, 0, : len(js)] = K[i, js]
-        kc[i, 1, : len(js)] = Cm[i, js]
-    head_i[I_NDIA] = W
-    head_i[I_ODIA] = io
-    iv.append(cols.ravel())
-    io += cols.size
+    kc = np.ascontiguousarray(np.hstack([K, Cm]))
     return np.concatenate(fv), np.concatenate(iv), sp, tab, kc
 
 
@@ -309,6 +293,15 @@ def _poly4(c, k, j, i, u):
 @njit(cache=True, inline="always")
 def _poly3(c, j, i, u):
     m = c.shape[2]
+    if m == 6:
+        # Estrin's scheme for the default quintic: 3 dependent multiply-adds instead of 5
+        # (the mesh force is on the critical path of every stage)
+        u2 = u * u
+        return (
+            (c[j, i, 0] + c[j, i, 1] * u)
+            + u2 * (c[j, i, 2] + c[j, i, 3] * u)
+            + u2 * u2 * (c[j, i, 4] + c[j, i, 5] * u)
+        )
     v = c[j, i, m - 1]
     for p in range(m - 2, -1, -1):
         v = v * u + c[j, i, p]
@@ -438,28 +431,11 @@ def compression_rate(t, y, dy, fv, iv, sp, tab, kc):
 
 @njit(cache=True, fastmath=_FAST, inline="always")
 def _row_force(i, y, fv, iv, kc):
-    """``load_i - (K y)_i - (C y')_i`` of row ``i`` (padded row layout, see :func:`pack`)."""
-    n = iv[I_N]
-    W = iv[I_NDIA]
-    o = iv[I_ODIA] + i * W
-    acc = fv[iv[I_LOAD] + i]
-    if W == 4:  # the rig's loop: unrolled, no loop overhead
-        j0, j1, j2, j3 = iv[o], iv[o + 1], iv[o + 2], iv[o + 3]
-        acc -= (
-            kc[i, 0, 0] * y[j0]
-            + kc[i, 0, 1] * y[j1]
-            + kc[i, 0, 2] * y[j2]
-            + kc[i, 0, 3] * y[j3]
-            + kc[i, 1, 0] * y[n + j0]
-            + kc[i, 1, 1] * y[n + j1]
-            + kc[i, 1, 2] * y[n + j2]
-            + kc[i, 1, 3] * y[n + j3]
-        )
-        return acc
-    for m in range(W):
-        j = iv[o + m]
-        acc -= kc[i, 0, m] * y[j] + kc[i, 1, m] * y[n + j]
-    return acc
+    """``load_i - ([K | C] y)_i`` of row ``i`` (dense row-major ``kc``, see :func:`pack`)."""
+    acc = 0.0
+    for j in range(kc.shape[1]):
+        acc += kc[i, j] * y[j]
+    return fv[iv[I_LOAD] + i] - acc
 
 
 @njit(cache=True, fastmath=_FAST)
@@ -486,6 +462,22 @@ def rhs(t, y, mode, fv, iv, sp, tab, kc, dy):
     dy[n + m1] -= fv[F_MR1] * F * fv[ominv + m1]
     for i in range(n):
         dy[i] = y[n + i]
+    return F
+
+
+@njit(cache=True, fastmath=_FAST)
+def rhs_row(t, y, mode, fv, iv, sp, tab, kc, out, r):
+    """:func:`rhs` into row ``r`` of ``out`` (no array view per call)."""
+    n = iv[I_N]
+    F = mesh_eval(t, y, mode, fv, iv, sp, tab, kc)[0]
+    ominv = iv[I_MINV]
+    for i in range(n):
+        out[r, n + i] = _row_force(i, y, fv, iv, kc) * fv[ominv + i]
+    m0, m1 = iv[I_MI0], iv[I_MI1]
+    out[r, n + m0] -= fv[F_MR0] * F * fv[ominv + m0]
+    out[r, n + m1] -= fv[F_MR1] * F * fv[ominv + m1]
+    for i in range(n):
+        out[r, i] = y[n + i]
     return F
 
 

@@ -57,6 +57,7 @@ from dynamics.equations import (
     pack,
     phase_dof,
     rhs,
+    rhs_row,
 )
 
 _NS = _dc.N_STAGES  # 12
@@ -168,7 +169,7 @@ def _dense_coefficients(t, y, ynew, f, fnew, h, mode, fv, iv, sp, tab, kc, K, Fd
             if a != 0.0:
                 for i in range(ny):
                     ytmp[i] += a * K[j, i]
-        rhs(t + _C[s] * h, ytmp, mode, fv, iv, sp, tab, kc, K[s])
+        rhs_row(t + _C[s] * h, ytmp, mode, fv, iv, sp, tab, kc, K, s)
     for i in range(ny):
         dy = ynew[i] - y[i]
         Fd[0, i] = dy
@@ -241,15 +242,22 @@ def _hermite(g0, g1, d0, d1, h, x):
 
 
 @njit(cache=True)
-def _find_event(t, y, ynew, f, fnew, h, mode, fv, iv, sp, tab, kc, Fd, ytmp, dense_ready, K, ytmp2):
+def _find_event(
+    t, y, ynew, f, fnew, h, mode, fv, iv, sp, tab, kc, Fd, ytmp, dense_ready, K, ytmp2, gcache
+):
     """Earliest switching event in the step: ``(x in (0,1], new mode)`` or ``(2, mode)``.
 
     ``dense_ready[0]`` tells whether ``Fd`` already holds this step's dense output.
+    ``gcache = [valid, g_0, g'_0, g_1, g'_1]``: the switching functions and rates at
+    the step start (those of the previous step's end; ``valid = 0`` after an event);
+    on return it holds them at the step end.
     """
     if contact_law(iv) == 0:
         return 2.0, mode
     best_x = 2.0
     best_mode = mode
+    gnext = np.empty(4)
+    needed = np.zeros(2, np.bool_)
     for which in range(2):
         # sign: +1 when the function must stay positive in this mode.
         if mode == 1:
@@ -265,15 +273,23 @@ def _find_event(t, y, ynew, f, fnew, h, mode, fv, iv, sp, tab, kc, Fd, ytmp, den
             if which == 0:
                 continue
             sign, new = -1.0, 0
-        g0 = sign * _switch_value(t, y, fv, iv, sp, tab, kc, which)
-        g1 = sign * _switch_value(t + h, ynew, fv, iv, sp, tab, kc, which)
+        needed[which] = True
+        # the step start is the previous step's end: reuse its values (bit-identical)
+        if gcache[0] != 0.0:
+            g0, d0 = sign * gcache[1 + 2 * which], sign * gcache[2 + 2 * which]
+        else:
+            g0 = sign * _switch_value(t, y, fv, iv, sp, tab, kc, which)
+            d0 = sign * compression_rate(t, y, f, fv, iv, sp, tab, kc)
+        g1u = _switch_value(t + h, ynew, fv, iv, sp, tab, kc, which)
+        d1u = compression_rate(t + h, ynew, fnew, fv, iv, sp, tab, kc)
+        gnext[2 * which] = g1u
+        gnext[1 + 2 * which] = d1u
+        g1, d1 = sign * g1u, sign * d1u
         x_hi = -1.0
         x_lo = 0.0
         if g1 < 0.0:
             x_hi = 1.0
         else:
-            d0 = sign * compression_rate(t, y, f, fv, iv, sp, tab, kc)
-            d1 = sign * compression_rate(t + h, ynew, fnew, fv, iv, sp, tab, kc)
             for k in range(1, 8):
                 xk = k / 8.0
                 if _hermite(g0, g1, d0, d1, h, xk) < 0.0:
@@ -305,6 +321,12 @@ def _find_event(t, y, ynew, f, fnew, h, mode, fv, iv, sp, tab, kc, Fd, ytmp, den
         if x_hi < best_x:
             best_x = x_hi
             best_mode = new
+    # the mode keeps the same switching functions for the next step unless an event occurs
+    gcache[0] = 1.0 if best_x > 1.0 else 0.0
+    for which in range(2):
+        if needed[which]:
+            gcache[1 + 2 * which] = gnext[2 * which]
+            gcache[2 + 2 * which] = gnext[1 + 2 * which]
     return best_x, best_mode
 
 
@@ -389,6 +411,7 @@ def integrate_chunk(
     err3 = np.empty(ny)
     yd = np.empty(ny)
     dense_ready = np.zeros(1, np.bool_)
+    gcache = np.zeros(5)  # switching functions at the step start (see _find_event)
     nout = out_a.shape[0]
     t = st[0]
     h = st[1]
@@ -448,7 +471,7 @@ def integrate_chunk(
                 if a != 0.0:
                     for i in range(ny):
                         ytmp[i] += a * K[j, i]
-            rhs(t + _C[s] * h_try, ytmp, mode, fv, iv, sp, tab, kc, K[s])
+            rhs_row(t + _C[s] * h_try, ytmp, mode, fv, iv, sp, tab, kc, K, s)
         for i in range(ny):
             ynew[i] = y[i]
         for j in range(_NS):
@@ -456,7 +479,7 @@ def integrate_chunk(
             if b != 0.0:
                 for i in range(ny):
                     ynew[i] += b * K[j, i]
-        rhs(t + h_try, ynew, mode, fv, iv, sp, tab, kc, K[_NS])
+        rhs_row(t + h_try, ynew, mode, fv, iv, sp, tab, kc, K, _NS)
         stats[2] += _NS
         # error estimate (5th and 3rd order combination, as in DOP853)
         for i in range(ny):
@@ -509,7 +532,24 @@ def integrate_chunk(
         dense_ready[0] = False
         fnew = K[_NS]
         x_ev, new_mode = _find_event(
-            t, y, ynew, f, fnew, h_try, mode, fv, iv, sp, tab, kc, Fd, yd, dense_ready, K, ytmp2
+            t,
+            y,
+            ynew,
+            f,
+            fnew,
+            h_try,
+            mode,
+            fv,
+            iv,
+            sp,
+            tab,
+            kc,
+            Fd,
+            yd,
+            dense_ready,
+            K,
+            ytmp2,
+            gcache,
         )
         t_valid = t + h_try if x_ev > 1.0 else t + x_ev * h_try
         # output samples inside (t, t_valid]
