@@ -435,6 +435,85 @@ def steady(
     return res
 
 
+#: Columns of results/dynamics/kv_periodic_linear.csv.
+PERIODIC_COLUMNS = (
+    "mesh_frequency_Hz",
+    "kv",
+    "te_peak_to_peak_um",
+    "min_compression_um",
+    "contact_kept",
+)
+
+
+def periodic_kv(
+    params: dict[str, Any],
+    ltca: str,
+    geometry: str,
+    rig_path: str,
+    progress: bool = True,
+) -> dict[str, np.ndarray]:
+    """Steady-state K_V of the linear model over the survey range, by harmonic balance.
+
+    One periodic solution (:func:`dynamics.harmonic.periodic_response`) per
+    ``periodic.resolution_Hz`` step from ``survey.mesh_frequency_start_Hz`` to
+    ``..._end_Hz``: the endurance-run answer at every speed, without transients.
+    Valid in permanent contact only: ``contact_kept`` is 0 (and ``kv`` then only
+    indicative) where the periodic solution would separate the flanks
+    (``min_compression_um < 0``); the time-integrated survey and steady runs
+    handle contact loss. The mesh phase follows the rigid rotation (the small
+    feedback of gear 11's vibration on the phase is left out).
+    """
+    from dynamics.harmonic import periodic_response
+
+    sv, pc = params["survey"], params["periodic"]
+    f_lo, f_hi = float(sv["mesh_frequency_start_Hz"]), float(sv["mesh_frequency_end_Hz"])
+    step = float(pc["resolution_Hz"])
+    freqs = np.arange(f_lo, f_hi + 0.5 * step, step)
+    p = {**params, "mesh_model": "linear"}
+    setup = prepare(p, ltca, None, geometry, rig_path, f_lo, 0.0, f_hi, 1e-6)
+    m = setup.model
+    F0 = m.static_force_N
+    out = {c: np.zeros(len(freqs)) for c in PERIODIC_COLUMNS}
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=len(freqs), desc="periodic K_V", unit="speed", leave=False)
+    for i, f in enumerate(freqs):
+        pr = periodic_response(m, float(f), int(pc["n_harmonics"]))
+        t, a, F = pr.one_period(max(1024, 4 * len(pr.harmonics)))
+        s = a - m.law.excitation(pr.xi0 + f * t)
+        out["mesh_frequency_Hz"][i] = f
+        out["kv"][i] = float(np.max(F)) / F0
+        out["te_peak_to_peak_um"][i] = float(np.ptp(a)) * 1e6
+        out["min_compression_um"][i] = float(np.min(s)) * 1e6
+        out["contact_kept"][i] = float(np.min(s) >= 0.0)
+        if bar is not None:
+            bar.update()
+    if bar is not None:
+        bar.close()
+    return out
+
+
+def write_periodic_csv(path: str | Path, table: dict[str, np.ndarray]) -> None:
+    """results/dynamics/kv_periodic_linear.csv."""
+    from pipeline.atomic import write_text
+
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(PERIODIC_COLUMNS)
+    for row in zip(*(table[c] for c in PERIODIC_COLUMNS), strict=True):
+        w.writerow([f"{v:.6g}" for v in row[:-1]] + [int(row[-1])])
+    write_text(path, buf.getvalue())
+
+
+def read_periodic_csv(path: str | Path) -> dict[str, np.ndarray]:
+    """Read a kv_periodic_linear.csv back."""
+    with Path(path).open(newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    return {c: np.array([float(r[c]) for r in rows]) for c in PERIODIC_COLUMNS}
+
+
 # --------------------------------------------------------------------------- post-processing
 
 
@@ -578,8 +657,9 @@ def kv_figure(
     out: str,
     steady_json: list[str] | None = None,
     published: str | None = None,
+    periodic: str | None = None,
 ) -> None:
-    """K_V against mesh frequency for every survey case (plus steady runs, measurement)."""
+    """K_V against mesh frequency: survey cases, steady runs, periodic curve, measurement."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -592,6 +672,17 @@ def kv_figure(
         kv = read_kv_csv(p)
         label = Path(p).stem.removeprefix("kv_")
         ax.plot(kv["mesh_frequency_Hz"], kv["kv"], lw=0.8, label=f"survey {label}")
+    if periodic:
+        pt = read_periodic_csv(periodic)
+        kept = np.where(pt["contact_kept"] > 0, pt["kv"], np.nan)
+        ax.plot(
+            pt["mesh_frequency_Hz"],
+            kept,
+            color="k",
+            lw=0.9,
+            ls="--",
+            label="steady state, linear (harmonic balance)",
+        )
     for p in steady_json or []:
         d = json.loads(Path(p).read_text())
         ax.plot(
@@ -709,12 +800,29 @@ def _cmd_steady(args: argparse.Namespace) -> int:
 
 
 def _cmd_kv_figure(args: argparse.Namespace) -> int:
-    kv_figure(args.kv, args.out, args.steady, args.published)
+    kv_figure(args.kv, args.out, args.steady, args.published, args.periodic)
+    return 0
+
+
+def _cmd_periodic(args: argparse.Namespace) -> int:
+    if args.ltca is None:
+        raise ConfigError("periodic needs --ltca (the linear law's FE table)")
+    params = _params(args)
+    t = time.perf_counter()
+    table = periodic_kv(params, args.ltca, args.geometry, args.rig, not args.no_progress)
+    write_periodic_csv(args.out_csv, table)
+    i = int(np.argmax(np.where(table["contact_kept"] > 0, table["kv"], -np.inf)))
+    print(
+        f"periodic K_V: {len(table['kv'])} mesh frequencies in {time.perf_counter() - t:.1f} s; "
+        f"max {table['kv'][i]:.3f} at {table['mesh_frequency_Hz'][i]:.0f} Hz (in contact); "
+        f"{int(np.sum(table['contact_kept'] == 0))} with contact loss",
+        file=sys.stderr,
+    )
     return 0
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
-    """Add the ``survey``, ``steady`` and ``kv-figure`` subcommands."""
+    """Add the ``survey``, ``steady``, ``periodic`` and ``kv-figure`` subcommands."""
     p = subparsers.add_parser(
         "survey",
         help="speed-ramp vibration survey -> survey_{case}.h5 and kv_{case}.csv",
@@ -746,9 +854,20 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     q.add_argument("--out-h5", default=None, help="output time history HDF5")
     q.set_defaults(func=_guard(_cmd_steady))
 
+    h = subparsers.add_parser(
+        "periodic",
+        help="steady-state K_V curve by harmonic balance -> kv_periodic_linear.csv",
+        description="Periodic steady state of the linear model at every dynamics.periodic."
+        "resolution_Hz over the survey range (permanent contact; no time integration).",
+    )
+    _add_inputs(h)
+    h.add_argument("--out-csv", required=True, help="output CSV (mesh_frequency_Hz, kv, ...)")
+    h.set_defaults(func=_guard(_cmd_periodic))
+
     r = subparsers.add_parser("kv-figure", help="figure of K_V against mesh frequency")
     r.add_argument("--kv", nargs="+", required=True, help="kv_{case}.csv files")
     r.add_argument("--steady", nargs="*", default=[], help="steady_{f}Hz.json files")
     r.add_argument("--published", default=None, help="data/published_results.yaml (measured)")
+    r.add_argument("--periodic", default=None, help="kv_periodic_linear.csv (harmonic balance)")
     r.add_argument("--out", required=True, help="output figure (PNG/SVG/PDF)")
     r.set_defaults(func=_guard(_cmd_kv_figure))

@@ -544,6 +544,7 @@ def cmd_summary(args) -> int:
         poincare=args.poincare,
         sensitivity=_labelled(args.sensitivity),
         teeth=teeth_from_pair(args.pair) if args.pair else 56,
+        periodic=args.periodic,
     )
     from pipeline.atomic import write_text
 
@@ -663,6 +664,9 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--poincare", nargs="*", default=[], help="Poincare map JSON files")
     q.add_argument("--sensitivity", nargs="*", default=[], help="PARAM=sensitivity csv")
     q.add_argument("--pair", default=None, help="results/geometry/pair.json (tooth count)")
+    q.add_argument(
+        "--periodic", default=None, help="results/dynamics/kv_periodic_linear.csv (steady state)"
+    )
     q.add_argument("--out", required=True)
     q.set_defaults(func=cmd_summary)
 

@@ -50,8 +50,25 @@ def kv_peaks(table: dict, prominence: float = 0.02, n_max: int = 6) -> list[int]
     return sorted(idx[np.argsort(kv[idx])[::-1][:n_max]].tolist(), key=lambda i: -kv[i])
 
 
-def dangerous_speeds(kv: dict[str, str], campbell: str | Path | None, teeth: int) -> list[str]:
-    """Markdown table of the survey's resonance peaks with shaft speed and likely mode/order."""
+def read_periodic(path: str | Path) -> dict[str, np.ndarray]:
+    """``kv_periodic_linear.csv`` as a K_V table (``contact_loss`` 1 where contact is lost)."""
+    cols = ("mesh_frequency_Hz", "kv", "contact_kept")
+    t = read_table(path, cols, numeric=cols)
+    t["contact_loss"] = 1.0 - np.asarray(t["contact_kept"], float)
+    return t
+
+
+def dangerous_speeds(
+    kv: dict[str, str],
+    campbell: str | Path | None,
+    teeth: int,
+    periodic: str | Path | None = None,
+) -> list[str]:
+    """Markdown table of the survey's resonance peaks with shaft speed and likely mode/order.
+
+    ``periodic``: the steady-state curve of the harmonic balance, listed as its own
+    mesh model (its contact column says ``lost`` where the periodic solution separates).
+    """
     cross = read_table(campbell) if campbell and Path(campbell).exists() else None
     if cross is not None and "case" in cross:
         # one stiffness case, chosen as for the natural frequencies (the FE midrange)
@@ -71,8 +88,10 @@ def dangerous_speeds(kv: dict[str, str], campbell: str | Path | None, teeth: int
         "nearest crossing |",
         "|---|---|---|---|---|---|",
     ]
-    for label, path in kv.items():
-        t = read_kv(path)
+    tables = [(label, read_kv(path), False) for label, path in kv.items()]
+    if periodic and Path(periodic).exists():
+        tables.append(("linear, steady state (harmonic balance)", read_periodic(periodic), True))
+    for label, t, is_periodic in tables:
         for i in kv_peaks(t):
             f = float(t["mesh_frequency_Hz"][i])
             near = "-"
@@ -85,9 +104,12 @@ def dangerous_speeds(kv: dict[str, str], campbell: str | Path | None, teeth: int
                     f" {int(cross['order'][j])}x at {cross['mesh_frequency_Hz'][j]:.0f} Hz"
                     for j in near_j
                 )
+            if is_periodic:
+                loss = "lost" if t["contact_loss"][i] > 0 else "kept"
+            else:
+                loss = f"{100 * t['contact_loss'][i]:.1f}"
             lines.append(
-                f"| {label} | {f:.0f} | {60 * f / teeth:.0f} | {t['kv'][i]:.3f} | "
-                f"{100 * t['contact_loss'][i]:.1f} | {near} |"
+                f"| {label} | {f:.0f} | {60 * f / teeth:.0f} | {t['kv'][i]:.3f} | {loss} | {near} |"
             )
     return lines + [""]
 
@@ -105,6 +127,7 @@ def build_summary(
     teeth: int = 56,
     poincare: list[str] | None = None,
     sensitivity: dict[str, str] | None = None,
+    periodic: str | Path | None = None,
 ) -> str:
     """Markdown text of the summary table; sections whose input is missing say so."""
     pub = yaml.safe_load(Path(published).read_text())
@@ -233,8 +256,19 @@ def build_summary(
                 f"| {label} | {t['kv'][i]:.3f} | {t['mesh_frequency_Hz'][i]:.0f} | "
                 f"{100 * np.nanmax(t['contact_loss']):.1f} |"
             )
+        if periodic and Path(periodic).exists():
+            t = read_periodic(periodic)
+            kept = np.where(t["contact_loss"] > 0, np.nan, t["kv"])
+            if np.any(np.isfinite(kept)):
+                i = int(np.nanargmax(kept))
+                lost = int(np.sum(t["contact_loss"] > 0))
+                lines.append(
+                    f"| linear, steady state (harmonic balance, in contact) | {t['kv'][i]:.3f} | "
+                    f"{t['mesh_frequency_Hz'][i]:.0f} | contact lost at {lost} of "
+                    f"{len(kept)} speeds |"
+                )
         lines.append("")
-        lines += dangerous_speeds(kv, campbell, teeth)
+        lines += dangerous_speeds(kv, campbell, teeth, periodic)
     if sensitivity:
         lines += [
             "## Sensitivity of the survey peak K_V",

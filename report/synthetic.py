@@ -14,7 +14,7 @@ import numpy as np
 from scipy import signal
 
 from pipeline.atomic import write_json
-from report.io import Run, write_run, write_table
+from report.io import Run, read_table, write_run, write_table
 from report.kv import windowed_kv
 
 PUBLISHED_MODES_HZ = [
@@ -177,6 +177,19 @@ def write_tree(out: str | Path, survey_duration_s: float = 1.0, fs_Hz: float = 5
         )
         write_run(dyn / f"survey_{case}.h5", run)
         write_kv_csv(dyn / f"kv_{case}.csv", run)
+        if case == "linear":  # the steady-state curve (dynamics periodic) of the same model
+            kv = read_table(dyn / "kv_linear.csv", ("mesh_frequency_Hz", "kv"))
+            n = len(kv["kv"])
+            write_table(
+                dyn / "kv_periodic_linear.csv",
+                {
+                    "mesh_frequency_Hz": kv["mesh_frequency_Hz"],
+                    "kv": kv["kv"],
+                    "te_peak_to_peak_um": np.zeros(n),
+                    "min_compression_um": np.ones(n),
+                    "contact_kept": np.ones(n, dtype=int),
+                },
+            )
     steady = make_run(6533.3, 6533.3, 0.05, fs_Hz)
     write_run(dyn / "steady_6533.3Hz.h5", steady)
     write_json(dyn / "steady_6533.3Hz.json", {"mesh_frequency_Hz": 6533.3})

@@ -75,9 +75,33 @@ rule dynamics_steady:
         " --out-json {output.json} --out-h5 {output.h5} > {log} 2>&1"
 
 
+rule dynamics_periodic:
+    input:
+        ltca=_DYN_LTCA,
+        geometry=f"{RESULTS}/geometry/pair.json",
+        rig=_DYN["rig_file"],
+        src=src("dynamics"),
+    output:
+        f"{RESULTS}/dynamics/kv_periodic_linear.csv",
+    params:
+        p=lambda wc: as_json(config["dynamics"]),
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    log:
+        f"{RESULTS}/logs/dynamics/periodic.log",
+    shell:
+        "OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1"
+        " {PY} -m dynamics periodic --params {params.p:q} --ltca {input.ltca}"
+        " --geometry {input.geometry} --rig {input.rig} --out-csv {output} --no-progress"
+        " > {log} 2>&1"
+
+
 rule dynamics_kv_figure:
     input:
         kv=expand(f"{RESULTS}/dynamics/kv_{{c}}.csv", c=_DYN["cases"]),
+        periodic=f"{RESULTS}/dynamics/kv_periodic_linear.csv",
         steady=expand(f"{RESULTS}/dynamics/steady_{{f}}Hz.json", f=_DYN_STEADY),
         published="data/published_results.yaml",
         src=src("dynamics"),
@@ -95,11 +119,11 @@ rule dynamics_kv_figure:
         f"{RESULTS}/logs/dynamics/kv_figure.log",
     shell:
         "{PY} -m dynamics kv-figure --kv {input.kv} --steady {input.steady}"
-        " --published {input.published} --out {output} > {log} 2>&1"
+        " --periodic {input.periodic} --published {input.published} --out {output} > {log} 2>&1"
 
 
 ALL_TARGETS.extend(
     expand(f"{RESULTS}/dynamics/survey_{{c}}.h5", c=_DYN["cases"])
     + expand(f"{RESULTS}/dynamics/steady_{{f}}Hz.json", f=_DYN_STEADY)
-    + [f"{RESULTS}/dynamics/kv_survey.png"]
+    + [f"{RESULTS}/dynamics/kv_survey.png", f"{RESULTS}/dynamics/kv_periodic_linear.csv"]
 )

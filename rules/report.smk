@@ -413,6 +413,7 @@ rule report_summary:
         sens=[f"{_rp_OUT}/sensitivity/{p}.csv" for p in _rp_SENS_ON],
         kv=expand(f"{_rp_DYN}/kv_{{case}}.csv", case=_rp_CASES),
         modes=expand(f"{_rp_OUT}/frf/modes_{{case}}.csv", case=_rp_CASES),
+        periodic=f"{_rp_DYN}/kv_periodic_linear.csv",
     output:
         md=f"{RESULTS}/summary.md",
     params:
@@ -431,7 +432,8 @@ rule report_summary:
         " --fem-summary {input.fem:q} --gauges {input.gauges:q} --steady-kv {input.steady:q}"
         " --iso {input.iso:q} --campbell {input.campbell:q} --pair {input.pair:q}"
         " --poincare {params.poincare} --sensitivity {params.sens}"
-        " --kv {params.kv} --frf-modes {params.modes} --out {output.md:q} > {log:q} 2>&1"
+        " --kv {params.kv} --frf-modes {params.modes} --periodic {input.periodic:q}"
+        " --out {output.md:q} > {log:q} 2>&1"
 
 
 REPORT_TARGETS = (

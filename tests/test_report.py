@@ -163,10 +163,16 @@ def test_cli_on_a_synthetic_results_tree(tmp_path):
         str(res / "fem" / "summary.json"),
         "--gauges",
         str(out / "g.json"),
+        "--kv",
+        f"linear={d / 'kv_linear.csv'}",
+        "--periodic",
+        str(d / "kv_periodic_linear.csv"),
         "--out",
         str(out / "summary.md"),
     )
     text = (out / "summary.md").read_text()
+    assert "| linear, steady state (harmonic balance, in contact) |" in text
+    assert "| linear, steady state (harmonic balance) |" in text  # a dangerous-speed row
     assert "| 17 | 4369.3 | 4326 | +1.0 % |" in text
     assert "| midrange mesh stiffness at 150 N m, MN/m | 31 | 30.8 |" in text
     for name in ("kv.png", "frf.png", "stab.png", "g.png"):

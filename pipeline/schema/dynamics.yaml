@@ -137,6 +137,24 @@ properties:
         minimum: 1000
         maximum: 10000000
         default: 100000
+  periodic:
+    type: object
+    description: "steady-state K_V curve of the linear model by harmonic balance (no time integration; permanent contact only) over the survey's mesh-frequency range"
+    additionalProperties: false
+    default: {}
+    properties:
+      resolution_Hz:
+        type: number
+        description: "mesh-frequency step of the curve (Hz)"
+        minimum: 0.1
+        maximum: 1000
+        default: 5.0
+      n_harmonics:
+        type: integer
+        description: "mesh harmonics kept in the periodic response (-)"
+        minimum: 8
+        maximum: 1000
+        default: 100
   modal:
     type: object
     description: "undamped free-free modal analysis of the rig and its Campbell diagram"

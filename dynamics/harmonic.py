@@ -1,0 +1,153 @@
+"""Periodic steady state of the linear mesh model by harmonic balance (Hill's method).
+
+At constant speed and in permanent contact, the linear law ``F = k(xi) (a - e(xi))
++ c a'`` makes the rig a linear system with periodic coefficients:
+
+    M q'' + (C + c v v^T) q' + (K + k(tau) v v^T) q = load + v k(tau) e(tau),
+
+``tau = xi0 + f t`` the rigid mesh phase (cycles). Its periodic solution
+``q = sum_n Q_n exp(i n w t)`` is found directly, without integrating through
+the transient. With ``D_n = -(n w)^2 M + i n w (C + c v v^T) + K + k_mean v v^T``
+(nonsingular for both servo laws, the mean mesh stiffness holds the branch the
+torque servo frees) the stiffness ripple ``kappa = k - k_mean`` couples the
+harmonics only through the scalar approach ``A_n = v . Q_n`` (a rank-one mesh),
+
+    A_n + h_n sum_m kappa_(n-m) A_m = v . D_n^-1 b_n,    h_n = v . D_n^-1 v,
+
+a ``(2H + 1)``-square system; ``Q_n = D_n^-1 (b_n - v sum_m kappa_(n-m) A_m)``.
+
+This is an independent reference for the time integration at a steady speed
+(tests/test_harmonic.py): no time stepping, no error control, no events. It
+neglects the feedback of gear 11's vibration on the mesh phase (the integrator's
+``pgain``), so compare it with a model whose ``system.pgain`` is 0. Truncation:
+``n_harmonics`` response harmonics and the stiffness and excitation splines
+sampled at ``n_fft`` phases.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from dynamics.equations import RigModel
+
+
+@dataclass(frozen=True)
+class PeriodicResponse:
+    """The periodic solution: harmonics ``Q_n`` of the free coordinates (SI units)."""
+
+    f_mesh_Hz: float
+    xi0: float
+    harmonics: np.ndarray  # n = -H..H
+    Q: np.ndarray  # (2H + 1, n_free) complex, rad
+    stiffness: object  # k(xi) (PeriodicSpline)
+    excitation: object  # e(xi)
+    v: np.ndarray  # coupling vector (m)
+    c_mesh: float
+
+    def state(self, t: np.ndarray | float) -> np.ndarray:
+        """``(q, q')`` at times ``t``: shape ``(len(t), 2 n_free)``."""
+        t = np.atleast_1d(np.asarray(t, float))
+        w = 2.0 * math.pi * self.f_mesh_Hz
+        ph = np.exp(1j * w * np.outer(t, self.harmonics))  # (nt, 2H + 1)
+        q = (ph @ self.Q).real
+        qd = (ph @ (1j * w * self.harmonics[:, None] * self.Q)).real
+        return np.hstack([q, qd])
+
+    def approach(self, t: np.ndarray | float) -> np.ndarray:
+        """Approach ``a = v . q`` (m)."""
+        n = len(self.v)
+        return self.state(t)[:, :n] @ self.v
+
+    def one_period(self, n_points: int = 1024) -> tuple[np.ndarray, ...]:
+        """``(t, a, F)`` on ``n_points`` uniform times over one mesh period, by FFT."""
+        if n_points <= 2 * len(self.harmonics):
+            raise ValueError(f"n_points = {n_points} must exceed 2 (2H + 1)")
+        w = 2.0 * math.pi * self.f_mesh_Hz
+        A = self.Q @ self.v
+        spec = np.zeros(n_points, complex)
+        spec[self.harmonics % n_points] = A
+        a = np.fft.ifft(spec).real * n_points
+        spec[self.harmonics % n_points] = 1j * w * self.harmonics * A
+        ad = np.fft.ifft(spec).real * n_points
+        t = np.arange(n_points) / (n_points * self.f_mesh_Hz)
+        xi = self.xi0 + self.f_mesh_Hz * t
+        F = self.stiffness(xi) * (a - self.excitation(xi)) + self.c_mesh * ad
+        return t, a, F
+
+    def mesh_force(self, t: np.ndarray | float) -> np.ndarray:
+        """Mesh force ``k(xi) (a - e(xi)) + c a'`` (N) at the rigid phase."""
+        y = self.state(t)
+        n = len(self.v)
+        xi = self.xi0 + self.f_mesh_Hz * np.atleast_1d(np.asarray(t, float))
+        a, ad = y[:, :n] @ self.v, y[:, n:] @ self.v
+        return self.stiffness(xi) * (a - self.excitation(xi)) + self.c_mesh * ad
+
+
+def periodic_response(
+    model: RigModel, f_mesh_Hz: float, n_harmonics: int = 100, n_fft: int = 4096
+) -> PeriodicResponse:
+    """Periodic steady state of ``model`` (linear law, constant speed) at ``f_mesh_Hz``.
+
+    Parameters
+    ----------
+    model
+        A constant-speed model (``system.alpha == 0``) with the linear mesh law.
+    f_mesh_Hz
+        Mesh frequency (Hz).
+    n_harmonics
+        ``H``: mesh harmonics of the response kept (``-H..H``).
+    n_fft
+        Phases at which ``k`` and ``k e`` are sampled (``> 4 H``).
+    """
+    P = model.system
+    if model.law.model != "linear":
+        raise ValueError("harmonic balance needs the linear mesh law")
+    if P.alpha != 0.0:
+        raise ValueError("harmonic balance needs a constant speed (alpha = 0)")
+    if n_fft <= 4 * n_harmonics:
+        raise ValueError(f"n_fft = {n_fft} must exceed 4 n_harmonics = {4 * n_harmonics}")
+    if not f_mesh_Hz > 0.0:
+        raise ValueError(f"f_mesh_Hz must be > 0, got {f_mesh_Hz}")
+    n = P.n
+    v = np.zeros(n)
+    for d, r in zip(P.mi, P.mr, strict=True):
+        v[int(d)] += float(r)
+    k_of, e_of = model.law.stiffness, model.law.excitation
+    tau = P.xi0 + np.arange(n_fft) / n_fft
+    kk = np.fft.fft(k_of(tau)) / n_fft
+    gg = np.fft.fft(k_of(tau) * e_of(tau)) / n_fft
+    # phases measured from xi0: the harmonic m of f(xi0 + f t) is c_m exp(i m w t)
+    H = int(n_harmonics)
+    harm = np.arange(-H, H + 1)
+    k_mean = kk[0].real
+    w = 2.0 * math.pi * f_mesh_Hz
+    Cm = model.C + P.c_mesh * np.outer(v, v)
+    Km = model.K + k_mean * np.outer(v, v)
+    hw = (harm * w)[:, None, None]
+    D = -(hw**2) * np.diag(model.M)[None] + 1j * hw * Cm[None] + Km[None]  # (2H + 1, n, n)
+    Dinv_v = np.linalg.solve(D, np.broadcast_to(v.astype(complex), (2 * H + 1, n))[..., None])[
+        ..., 0
+    ]
+    Dinv_load = np.linalg.solve(D[H], np.asarray(P.load, float).astype(complex))
+    hn = Dinv_v @ v
+    g = gg[harm % n_fft]
+    r = hn * g
+    r[H] += v @ Dinv_load
+    T = kk[(harm[:, None] - harm[None, :]) % n_fft]  # kappa_(n - m): the ripple, no mean
+    np.fill_diagonal(T, 0.0)
+    A = np.linalg.solve(np.eye(2 * H + 1) + hn[:, None] * T, r)
+    Q = Dinv_v * (g - T @ A)[:, None]
+    Q[H] += Dinv_load
+    return PeriodicResponse(
+        f_mesh_Hz=float(f_mesh_Hz),
+        xi0=float(P.xi0),
+        harmonics=harm,
+        Q=Q,
+        stiffness=k_of,
+        excitation=e_of,
+        v=v,
+        c_mesh=float(P.c_mesh),
+    )
