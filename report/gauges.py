@@ -80,8 +80,11 @@ def read_measured_csv(
         raise MeasuredFileError(f"{path}: no gauge column beside '{time_column}'")
     if len(set(header)) != len(header) or "" in header:
         raise MeasuredFileError(f"{path}: empty or duplicate column names in {header}")
+    rows = [ln for ln in lines[1:] if ln.strip()]
+    if len(rows) < min_samples:
+        raise MeasuredFileError(f"{path}: only {len(rows)} samples (need >= {min_samples})")
     try:
-        data = np.loadtxt(lines[1:], delimiter=",", ndmin=2, dtype=float)
+        data = np.loadtxt(rows, delimiter=",", ndmin=2, dtype=float)
     except ValueError as exc:
         raise MeasuredFileError(f"{path}: non-numeric or missing value ({exc})") from None
     if data.shape[0] < min_samples:

@@ -169,8 +169,9 @@ def test_quasi_static_limit_on_fe_table(inputs, preload, f_mesh):
     receptance) gives max |F / F0 - 1| = 0.02 % at 1 Hz, 2.6 % at 4 Hz and
     6.6 % at 140 Hz (fundamental above the 100 Hz mode 4.9 %, 6th-8th harmonics
     on the 878 Hz mode 1.2-1.3 % each; 9th-11th < 0.3 %). The simulation gives
-    0.04 % / 0.03 % (force / TE) at 1 Hz and ~9 % / ~6.7 % at 140 Hz
-    (time-varying stiffness on top). Smoothing the finite-difference jitter of
+    0.04 % / 0.03 % (force / TE) at 1 Hz and ~9 % / ~6.7 % at 140 Hz; the
+    periodic solution itself gives 6.7 % / 5.0 % (tests/test_harmonic.py): the
+    rest is the 100 Hz mode (zeta 0.08 %) still ringing after the 1 s transient. Smoothing the finite-difference jitter of
     k_tangent changes the 140 Hz figures by < 0.1 %: the deviation is the
     model's physics, not numerics. So 140 Hz is *not* quasi-static for this
     model with the FE TE; the 2 % requirement is asserted at 1 Hz, and at 140 Hz
