@@ -173,8 +173,8 @@ def test_quasi_static_limit_on_fe_table(inputs, preload, f_mesh):
     periodic solution itself gives 6.7 % / 5.0 % (tests/test_harmonic.py): the
     rest is the 100 Hz mode (zeta 0.08 %) still ringing after the 1 s
     transient. Smoothing the finite-difference jitter of k_tangent changes the
-    140 Hz figures by < 0.1 %: the deviation is the model's physics, not numerics. So 140 Hz is *not* quasi-static for this
-    model with the FE TE; the 2 % requirement is asserted at 1 Hz, and at 140 Hz
+    140 Hz figures by < 0.1 %: the deviation is the model's physics, not
+    numerics. So 140 Hz is *not* quasi-static for this model with the FE TE; the 2 % requirement is asserted at 1 Hz, and at 140 Hz
     the deviation is bounded (12 % / 9 %) and the time-mean force must still be
     M / r_b (momentum balance of the branch the test mesh holds). The default
     position-controlled servo (twist, the closed loop of the published modes)
