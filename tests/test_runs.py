@@ -162,25 +162,25 @@ def test_torque_preload_statics_exact_at_every_phase_on_fe_table(inputs):
 def test_quasi_static_limit_on_fe_table(inputs, preload, f_mesh):
     """The FE table: quasi-static at 1 Hz; at 140 Hz a documented dynamic deviation.
 
-    With the torque servo the loop cut at the slave shaft has a 100 Hz mode
-    (zeta 0.08 %, 16 % test-mesh strain energy; the 878 Hz mode carries 62 %).
-    The sharp FE TE (19 um p-p, kinks at pair engagement) excites both: a
-    frequency-domain estimate (mean stiffness, lste harmonics through the rig's
-    receptance) gives max |F / F0 - 1| = 0.02 % at 1 Hz, 2.6 % at 4 Hz and
-    6.6 % at 140 Hz (fundamental above the 100 Hz mode 4.9 %, 6th-8th harmonics
-    on the 878 Hz mode 1.2-1.3 % each; 9th-11th < 0.3 %). The simulation gives
-    0.04 % / 0.03 % (force / TE) at 1 Hz and ~9 % / ~6.7 % at 140 Hz; the
-    periodic solution itself gives 6.7 % / 5.0 % (tests/test_harmonic.py): the
-    rest is the 100 Hz mode (zeta 0.08 %) still ringing after the 1 s
-    transient. Smoothing the finite-difference jitter of k_tangent changes the
-    140 Hz figures by < 0.1 %: the deviation is the model's physics, not
-    numerics. So 140 Hz is *not* quasi-static for this model with the FE TE; the 2 % requirement is asserted at 1 Hz, and at 140 Hz
-    the deviation is bounded (12 % / 9 %) and the time-mean force must still be
-    M / r_b (momentum balance of the branch the test mesh holds). The default
-    position-controlled servo (twist, the closed loop of the published modes)
-    gives ~5 % / ~4.3 % at 140 Hz (frequency-domain estimate 5.65 % in force):
-    ~2.5 % of it is static (the loop compliance lets the force follow the TE),
-    the rest the 6th-8th harmonics on the ~900 Hz mesh mode.
+    With the torque servo the loop cut at the slave shaft has a 100 Hz mode (zeta
+    0.08 %, 16 % test-mesh strain energy; the 878 Hz mode carries 62 %). The sharp
+    FE TE (19 um p-p, kinks at pair engagement) excites both: a frequency-domain
+    estimate (mean stiffness, lste harmonics through the rig's receptance) gives max
+    |F / F0 - 1| = 0.02 % at 1 Hz, 2.6 % at 4 Hz and 6.6 % at 140 Hz (fundamental
+    above the 100 Hz mode 4.9 %, 6th-8th harmonics on the 878 Hz mode 1.2-1.3 %
+    each; 9th-11th < 0.3 %). The simulation gives 0.04 % / 0.03 % (force / TE) at 1
+    Hz and ~9 % / ~6.7 % at 140 Hz; the periodic solution itself gives 6.7 % / 5.0 %
+    (tests/test_harmonic.py): the rest is the 100 Hz mode (zeta 0.08 %) still
+    ringing after the 1 s transient. Smoothing the finite-difference jitter of
+    k_tangent changes the 140 Hz figures by < 0.1 %: the deviation is the model's
+    physics, not numerics. So 140 Hz is *not* quasi-static for this model with the
+    FE TE; the 2 % requirement is asserted at 1 Hz, and at 140 Hz the deviation is
+    bounded (12 % / 9 %) and the time-mean force must still be M / r_b (momentum
+    balance of the branch the test mesh holds). The default position-controlled
+    servo (twist, the closed loop of the published modes) gives ~5 % / ~4.3 % at 140
+    Hz (frequency-domain estimate 5.65 % in force): ~2.5 % of it is static (the loop
+    compliance lets the force follow the TE), the rest the 6th-8th harmonics on the
+    ~900 Hz mesh mode.
     """
     record = 1.0 if f_mesh < 10 else 0.05
     transient = 0.0 if f_mesh < 10 else 1.0
