@@ -194,7 +194,9 @@ def make_system(
 #
 # The compiled code gets the system as five arrays ``Q = (fv, iv, sp, tab, kc)``:
 # passing a namedtuple of ~20 arrays costs a reference-count update per array
-# per call, which dominated the right-hand side. Offsets into ``fv``/``iv``:
+# per call, which dominated the right-hand side (the non-inlined kernels below are
+# also compiled with ``_nrt=False``, which drops those updates altogether; see
+# dynamics/integrator.py). Offsets into ``fv``/``iv``:
 
 #: Reassociation and FMA contraction only (vectorised sums); NaN/inf semantics kept so
 #: that a blow-up is still detected.
@@ -438,7 +440,7 @@ def _row_force(i, y, fv, iv, kc):
     return fv[iv[I_LOAD] + i] - acc
 
 
-@njit(cache=True, fastmath=_FAST)
+@njit(cache=True, fastmath=_FAST, _nrt=False)
 def acceleration(y, i, F, fv, iv, sp, tab, kc):
     """Vibratory acceleration of free coordinate ``i`` given the mesh force ``F``."""
     acc = _row_force(i, y, fv, iv, kc)
@@ -449,7 +451,7 @@ def acceleration(y, i, F, fv, iv, sp, tab, kc):
     return acc * fv[iv[I_MINV] + i]
 
 
-@njit(cache=True, fastmath=_FAST)
+@njit(cache=True, fastmath=_FAST, _nrt=False)
 def rhs(t, y, mode, fv, iv, sp, tab, kc, dy):
     """Write ``dy/dt`` into ``dy``; return the mesh force (N)."""
     n = iv[I_N]
@@ -465,7 +467,7 @@ def rhs(t, y, mode, fv, iv, sp, tab, kc, dy):
     return F
 
 
-@njit(cache=True, fastmath=_FAST)
+@njit(cache=True, fastmath=_FAST, _nrt=False)
 def rhs_row(t, y, mode, fv, iv, sp, tab, kc, out, r):
     """:func:`rhs` into row ``r`` of ``out`` (no array view per call)."""
     n = iv[I_N]

@@ -123,9 +123,13 @@ class IntegrationError(RuntimeError):
 
 
 # --------------------------------------------------------------------------- kernels
+# Every kernel that allocates nothing is compiled with ``_nrt=False`` (no numba runtime):
+# with it, each call updated the reference counts of its array arguments atomically, and
+# `perf` put half of the integrator's samples in NRT_incref/NRT_decref (1.5x faster
+# without, benchmarks/integrator.py). Only integrate_chunk and initial_step allocate.
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _norm_scaled(x, y, atol, rtol):
     acc = 0.0
     for i in range(x.shape[0]):
@@ -157,7 +161,7 @@ def initial_step(t, y, f, mode, fv, iv, sp, tab, kc, rtol, atol, h_max, yref):
     return min(100 * h0, h1, h_max)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _dense_coefficients(t, y, ynew, f, fnew, h, mode, fv, iv, sp, tab, kc, K, Fd, ytmp):
     """The 7 dense-output coefficient rows (3 extra stages)."""
     ny = y.shape[0]
@@ -185,7 +189,7 @@ def _dense_coefficients(t, y, ynew, f, fnew, h, mode, fv, iv, sp, tab, kc, K, Fd
                     Fd[3 + r, i] += d * K[j, i]
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _dense_component(Fd, y, i, x):
     v = 0.0
     for r in range(6, -1, -1):
@@ -197,7 +201,7 @@ def _dense_component(Fd, y, i, x):
     return v + y[i]
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _dense_state(Fd, y, x, out):
     ny = y.shape[0]
     for i in range(ny):
@@ -210,7 +214,7 @@ def _dense_state(Fd, y, x, out):
         out[i] += y[i]
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _switch_value(t, y, fv, iv, sp, tab, kc, which):
     """Switching function: ``s`` (drive flank) or ``s + 2 b`` (back flank)."""
     s = mesh_eval(t, y, 0, fv, iv, sp, tab, kc)[1]
@@ -219,7 +223,7 @@ def _switch_value(t, y, fv, iv, sp, tab, kc, which):
     return s + 2.0 * half_backlash(fv)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _g_dense(Fd, y, t0, h, x, fv, iv, sp, tab, kc, which, ytmp):
     # Only the mesh and phase coordinates are needed for the switching function.
     n = n_free(iv)
@@ -229,7 +233,7 @@ def _g_dense(Fd, y, t0, h, x, fv, iv, sp, tab, kc, which, ytmp):
     return _switch_value(t0 + x * h, ytmp, fv, iv, sp, tab, kc, which)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _hermite(g0, g1, d0, d1, h, x):
     x2 = x * x
     x3 = x2 * x
@@ -241,9 +245,28 @@ def _hermite(g0, g1, d0, d1, h, x):
     )
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _find_event(
-    t, y, ynew, f, fnew, h, mode, fv, iv, sp, tab, kc, Fd, ytmp, dense_ready, K, ytmp2, gcache
+    t,
+    y,
+    ynew,
+    f,
+    fnew,
+    h,
+    mode,
+    fv,
+    iv,
+    sp,
+    tab,
+    kc,
+    Fd,
+    ytmp,
+    dense_ready,
+    K,
+    ytmp2,
+    gcache,
+    gnext,
+    needed,
 ):
     """Earliest switching event in the step: ``(x in (0,1], new mode)`` or ``(2, mode)``.
 
@@ -256,8 +279,8 @@ def _find_event(
         return 2.0, mode
     best_x = 2.0
     best_mode = mode
-    gnext = np.empty(4)
-    needed = np.zeros(2, np.bool_)
+    needed[0] = False
+    needed[1] = False
     for which in range(2):
         # sign: +1 when the function must stay positive in this mode.
         if mode == 1:
@@ -330,7 +353,7 @@ def _find_event(
     return best_x, best_mode
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _sample(
     t,
     y,
@@ -412,6 +435,8 @@ def integrate_chunk(
     yd = np.empty(ny)
     dense_ready = np.zeros(1, np.bool_)
     gcache = np.zeros(5)  # switching functions at the step start (see _find_event)
+    gnext = np.empty(4)
+    needed = np.zeros(2, np.bool_)
     nout = out_a.shape[0]
     t = st[0]
     h = st[1]
@@ -550,6 +575,8 @@ def integrate_chunk(
             K,
             ytmp2,
             gcache,
+            gnext,
+            needed,
         )
         t_valid = t + h_try if x_ev > 1.0 else t + x_ev * h_try
         # output samples inside (t, t_valid]
