@@ -386,8 +386,8 @@ def _sample(
             out_y[k, i] = y[i]
 
 
-@njit(cache=True)
-def integrate_chunk(
+@njit(cache=True, _nrt=False)
+def _advance(
     st,
     y,
     f,
@@ -417,26 +417,21 @@ def integrate_chunk(
     max_steps,
     yref,
     need,
+    K,
+    Fd,
+    ytmp,
+    ytmp2,
+    ynew,
+    err5,
+    err3,
+    yd,
+    gcache,
+    gnext,
+    dense_ready,
+    needed,
 ):
-    """Advance ``(st[0]=t, y, f)`` to ``t_end``; fill output samples; return a status.
-
-    ``st = [t, h_suggested, mode]``, ``kcur[0]`` the next output sample index
-    (``t_k = ts0 + k dt``, ``k < len(out_a)``). ``f`` is ``rhs`` at ``(t, y)``.
-    The error is measured relative to ``|y - yref|``.
-    """
+    """The step loop of :func:`integrate_chunk` on its work arrays."""
     ny = y.shape[0]
-    K = np.empty((_NS + 4, ny))
-    ytmp = np.empty(ny)
-    ytmp2 = np.empty(ny)
-    ynew = np.empty(ny)
-    Fd = np.empty((7, ny))
-    err5 = np.empty(ny)
-    err3 = np.empty(ny)
-    yd = np.empty(ny)
-    dense_ready = np.zeros(1, np.bool_)
-    gcache = np.zeros(5)  # switching functions at the step start (see _find_event)
-    gnext = np.empty(4)
-    needed = np.zeros(2, np.bool_)
     nout = out_a.shape[0]
     t = st[0]
     h = st[1]
@@ -646,6 +641,138 @@ def integrate_chunk(
                 stalls = 0
     st[0], st[1], st[2] = t, h, mode
     return OK
+
+
+#: Doubles between consecutive arrays of the work block (see integrate_chunk).
+_GAP = 40
+
+
+@njit(cache=True)
+def integrate_chunk(
+    st,
+    y,
+    f,
+    t_end,
+    fv,
+    iv,
+    sp,
+    tab,
+    kc,
+    rtol,
+    atol,
+    h_max,
+    ts0,
+    dt,
+    kcur,
+    out_a,
+    out_e,
+    out_F,
+    out_state,
+    out_acc0,
+    out_acc1,
+    out_y,
+    out_xi,
+    ev_t,
+    ev_mode,
+    stats,
+    max_steps,
+    yref,
+    need,
+):
+    """Advance ``(st[0]=t, y, f)`` to ``t_end``; fill output samples; return a status.
+
+    ``st = [t, h_suggested, mode]``, ``kcur[0]`` the next output sample index
+    (``t_k = ts0 + k dt``, ``k < len(out_a)``). ``f`` is ``rhs`` at ``(t, y)``.
+    The error is measured relative to ``|y - yref|``.
+
+    Everything the step loop touches at every stage (state, stages, ``[K | C]``,
+    tolerances) is copied into one block, each array followed by a gap of
+    :data:`_GAP` doubles, so that their relative addresses are fixed and not
+    multiples of 4 KiB: with separate allocations the run time varied by up to
+    1.5x from one run to the next (4K aliasing of the stage loads and stores).
+    """
+    ny = y.shape[0]
+    nk = kc.size
+    sizes = (ny, ny, ny, ny, (_NS + 4) * ny, ny, ny, ny, ny, nk, 7 * ny, ny, ny, 16)
+    total = 0
+    for z in sizes:
+        total += z + _GAP
+    buf = np.zeros(total)
+    offs = np.empty(len(sizes), np.int64)
+    o = 0
+    for k in range(len(sizes)):
+        offs[k] = o
+        o += sizes[k] + _GAP
+    yb = buf[offs[0] : offs[0] + ny]
+    fb = buf[offs[1] : offs[1] + ny]
+    atb = buf[offs[2] : offs[2] + ny]
+    yrb = buf[offs[3] : offs[3] + ny]
+    K = buf[offs[4] : offs[4] + sizes[4]].reshape((_NS + 4, ny))
+    ytmp = buf[offs[5] : offs[5] + ny]
+    ytmp2 = buf[offs[6] : offs[6] + ny]
+    ynew = buf[offs[7] : offs[7] + ny]
+    err5 = buf[offs[8] : offs[8] + ny]
+    kcb = buf[offs[9] : offs[9] + nk].reshape(kc.shape)
+    Fd = buf[offs[10] : offs[10] + sizes[10]].reshape((7, ny))
+    err3 = buf[offs[11] : offs[11] + ny]
+    yd = buf[offs[12] : offs[12] + ny]
+    small = buf[offs[13] : offs[13] + 16]
+    gcache = small[0:5]  # switching functions at the step start (see _find_event)
+    gnext = small[5:9]
+    flags = np.zeros(3, np.bool_)
+    dense_ready = flags[0:1]
+    needed = flags[1:3]
+    yb[:] = y
+    fb[:] = f
+    atb[:] = atol
+    yrb[:] = yref
+    kcb[:, :] = kc
+    status = _advance(
+        st,
+        yb,
+        fb,
+        t_end,
+        fv,
+        iv,
+        sp,
+        tab,
+        kcb,
+        rtol,
+        atb,
+        h_max,
+        ts0,
+        dt,
+        kcur,
+        out_a,
+        out_e,
+        out_F,
+        out_state,
+        out_acc0,
+        out_acc1,
+        out_y,
+        out_xi,
+        ev_t,
+        ev_mode,
+        stats,
+        max_steps,
+        yrb,
+        need,
+        K,
+        Fd,
+        ytmp,
+        ytmp2,
+        ynew,
+        err5,
+        err3,
+        yd,
+        gcache,
+        gnext,
+        dense_ready,
+        needed,
+    )
+    y[:] = yb
+    f[:] = fb
+    return status
 
 
 # --------------------------------------------------------------------------- driver
