@@ -454,22 +454,12 @@ def acceleration(y, i, F, fv, iv, sp, tab, kc):
 @njit(cache=True, fastmath=_FAST, _nrt=False)
 def rhs(t, y, mode, fv, iv, sp, tab, kc, dy):
     """Write ``dy/dt`` into ``dy``; return the mesh force (N)."""
-    n = iv[I_N]
-    F = mesh_eval(t, y, mode, fv, iv, sp, tab, kc)[0]
-    ominv = iv[I_MINV]
-    for i in range(n):
-        dy[n + i] = _row_force(i, y, fv, iv, kc) * fv[ominv + i]
-    m0, m1 = iv[I_MI0], iv[I_MI1]
-    dy[n + m0] -= fv[F_MR0] * F * fv[ominv + m0]
-    dy[n + m1] -= fv[F_MR1] * F * fv[ominv + m1]
-    for i in range(n):
-        dy[i] = y[n + i]
-    return F
+    return rhs_row(t, y, mode, fv, iv, sp, tab, kc, dy.reshape((1, dy.shape[0])), 0)
 
 
 @njit(cache=True, fastmath=_FAST, _nrt=False)
 def rhs_row(t, y, mode, fv, iv, sp, tab, kc, out, r):
-    """:func:`rhs` into row ``r`` of ``out`` (no array view per call)."""
+    """``dy/dt`` into row ``r`` of ``out`` (the integrator's stage array); the mesh force."""
     n = iv[I_N]
     F = mesh_eval(t, y, mode, fv, iv, sp, tab, kc)[0]
     ominv = iv[I_MINV]
