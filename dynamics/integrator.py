@@ -3,8 +3,8 @@
 The scheme is the explicit Runge-Kutta pair of Dormand and Prince of order 8
 with the 5th/3rd-order combined error estimate and the 7th-order dense output
 (Hairer, Norsett, Wanner, *Solving ODEs I*, section II.10), the method of
-``scipy.integrate.solve_ivp(method="DOP853")``; its tableau is taken from
-SciPy's tabulated coefficients so that the two agree to the last digit. The
+``scipy.integrate.solve_ivp(method="DOP853")``; its tableau
+(:mod:`dynamics.dop853_tableau`) holds the same coefficients to the last bit. The
 step loop, the error control, the dense output and the event handling are
 compiled with numba for the rig's right-hand side :func:`dynamics.equations.rhs`.
 
@@ -43,8 +43,8 @@ from pathlib import Path
 
 import numpy as np
 from numba import njit
-from scipy.integrate._ivp import dop853_coefficients as _dc
 
+from dynamics.dop853_tableau import N_STAGES, tableau
 from dynamics.equations import (
     System,
     acceleration,
@@ -60,7 +60,7 @@ from dynamics.equations import (
     rhs_row,
 )
 
-_NS = _dc.N_STAGES  # 12
+_NS = N_STAGES  # 12
 
 
 def _drop_stale_kernel_cache() -> None:
@@ -95,12 +95,13 @@ def _drop_stale_kernel_cache() -> None:
 
 _drop_stale_kernel_cache()
 
-_A = np.ascontiguousarray(_dc.A, dtype=np.float64)  # (16, 16), rows 13..15: dense-output stages
-_B = np.ascontiguousarray(_dc.B, dtype=np.float64)
-_C = np.ascontiguousarray(_dc.C, dtype=np.float64)
-_E3 = np.ascontiguousarray(_dc.E3, dtype=np.float64)
-_E5 = np.ascontiguousarray(_dc.E5, dtype=np.float64)
-_D = np.ascontiguousarray(_dc.D, dtype=np.float64)  # (4, 16)
+_TABLEAU = tableau()
+_A = _TABLEAU["A"]  # (16, 16), rows 13..15: dense-output stages
+_B = _TABLEAU["B"]
+_C = _TABLEAU["C"]
+_E3 = _TABLEAU["E3"]
+_E5 = _TABLEAU["E5"]
+_D = _TABLEAU["D"]  # (4, 16)
 
 # Step-size controller: a safety factor of 0.8 and growth <= 4x per step (instead of the
 # usual 0.9 / 10x): on the FE tables, whose stiffness jumps where tooth pairs enter or
