@@ -75,7 +75,10 @@ def _drop_stale_kernel_cache() -> None:
         return
     here = Path(__file__).resolve().parent
     digest = hashlib.sha1(
-        b"".join((here / name).read_bytes() for name in ("equations.py", "integrator.py"))
+        b"".join(
+            (here / name).read_bytes()
+            for name in ("equations.py", "integrator.py", "dop853_tableau.py")
+        )
     ).hexdigest()
     cache = here / "__pycache__"
     stamp = cache / "numba_kernels.sha1"
