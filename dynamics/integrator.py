@@ -30,6 +30,36 @@ progress bar can be updated; the state carries over exactly.
 Failures (step-size underflow, a non-finite state, endless event chattering)
 return a status code that :func:`integrate` turns into :class:`IntegrationError`
 naming the run and the time.
+
+Kernels
+-------
+The compiled functions take their arrays in a few named groups:
+
+- ``y``, ``f``: the state ``[q_free (n), q_free' (n)]`` (vibratory angles of the
+  free coordinates and their rates, rad and rad/s) and its derivative, float64
+  of length ``2 n``; ``st = [t, h, mode]`` carries time, suggested step and
+  contact mode (1 drive contact, 0 separated, -1 back-side contact) across calls;
+- ``model = (fv, iv, sp, tab, kc)``: the packed rig of
+  :func:`dynamics.equations.pack` (float and integer scalars with the matrices'
+  sparse parts, the periodic splines of ``e`` and ``k``, the force-approach
+  table and the dense row-major ``[K | C]``), read-only;
+- ``ctrl`` (:data:`Control`): tolerances (``rtol``, ``atol`` per component,
+  ``h_max``), the output grid (``sample_start + k sample_dt``), the reference
+  state ``y_ref`` the error is measured from, the step budget and ``need``, the
+  state entries an output sample reads;
+- ``out`` (:data:`Outputs`): one entry per output sample (approach, excitation,
+  mesh force, contact state, the two test gears' vibratory accelerations,
+  optionally the whole state, actual mesh phase), the event log, the counters
+  ``stats = [accepted, rejected, rhs evaluations, events, events logged]`` and
+  ``cursor[0]``, the next sample to write;
+- ``work`` (:data:`Work`): scratch of the step loop, all views into one block:
+  ``stages`` (16 x 2n, rows 0..12 the stage derivatives, 13..15 the dense-output
+  stages), ``dense`` (7 x 2n, the dense-output polynomial), stage and trial
+  states, error vectors and the cached switching functions.
+
+Each kernel has a plain-NumPy counterpart for testing: the right-hand side is
+mirrored by :class:`dynamics.equations.NumpyRHS`, the whole scheme by
+``scipy.integrate.solve_ivp(method="DOP853")`` (tests/test_integrator.py).
 """
 
 from __future__ import annotations
@@ -38,6 +68,7 @@ import hashlib
 import math
 import os
 import time
+from collections import namedtuple
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -69,7 +100,7 @@ def _drop_stale_kernel_cache() -> None:
     ``cache=True`` keys a compiled function on its own file only, but the kernels
     here inline :mod:`dynamics.equations`' right-hand side: after an edit there
     they would silently run the old machine code (seen: NaNs after a change of
-    the packed K/C layout). A hash of both sources guards the cache files.
+    the packed K/C layout). A hash of the sources guards the cache files.
     """
     if os.environ.get("NUMBA_CACHE_DIR") or os.environ.get("NUMBA_DISABLE_JIT"):
         return
@@ -121,6 +152,48 @@ _STATUS = {
 # stats[]: accepted, rejected, rhs evaluations, events, events stored
 N_STATS = 5
 
+#: Step control and output grid of one run (see the module docstring, "Kernels").
+Control = namedtuple(
+    "Control",
+    ["rtol", "atol", "h_max", "sample_start", "sample_dt", "max_steps", "y_ref", "need"],
+)
+#: Output arrays of one run, filled sample by sample (``cursor[0]`` = next sample).
+Outputs = namedtuple(
+    "Outputs",
+    [
+        "approach",
+        "excitation",
+        "force",
+        "state",
+        "acc11",
+        "acc12",
+        "states",
+        "phase",
+        "event_time",
+        "event_mode",
+        "stats",
+        "cursor",
+    ],
+)
+#: Scratch arrays of the step loop, all views into one block (see integrate_chunk).
+Work = namedtuple(
+    "Work",
+    [
+        "stages",
+        "dense",
+        "y_stage",
+        "y_dense_stage",
+        "y_new",
+        "err5",
+        "err3",
+        "y_dense",
+        "g_cache",
+        "g_next",
+        "dense_ready",
+        "needed",
+    ],
+)
+
 
 class IntegrationError(RuntimeError):
     """The integration failed numerically; the message names the run and the time."""
@@ -143,10 +216,11 @@ def _norm_scaled(x, y, atol, rtol):
 
 
 @njit(cache=True)
-def initial_step(t, y, f, mode, fv, iv, sp, tab, kc, rtol, atol, h_max, yref):
+def initial_step(t, y, f, mode, model, rtol, atol, h_max, y_ref):
     """Hairer's starting step estimate for an 8th-order method."""
+    fv, iv, sp, tab, kc = model
     ny = y.shape[0]
-    u = y - yref
+    u = y - y_ref
     d0 = _norm_scaled(u, u, atol, rtol)
     d1 = _norm_scaled(f, u, atol, rtol)
     if d0 < 1e-5 or d1 < 1e-5:
@@ -166,23 +240,28 @@ def initial_step(t, y, f, mode, fv, iv, sp, tab, kc, rtol, atol, h_max, yref):
 
 
 @njit(cache=True, _nrt=False)
-def _dense_coefficients(t, y, ynew, f, fnew, h, mode, fv, iv, sp, tab, kc, K, Fd, ytmp):
-    """The 7 dense-output coefficient rows (3 extra stages)."""
+def _dense_coefficients(t, y, y_new, f, f_new, h, mode, model, work):
+    """The 7 dense-output rows of the step ``(t, y) -> (t + h, y_new)`` into ``work.dense``.
+
+    Evaluates the 3 extra stages (rows 13..15 of ``work.stages``).
+    """
+    fv, iv, sp, tab, kc = model
     ny = y.shape[0]
+    K, Fd, y_stage = work.stages, work.dense, work.y_dense_stage
     for s in range(_NS + 1, _NS + 4):
         for i in range(ny):
-            ytmp[i] = y[i]
+            y_stage[i] = y[i]
         for j in range(s):
             a = h * _A[s, j]
             if a != 0.0:
                 for i in range(ny):
-                    ytmp[i] += a * K[j, i]
-        rhs_row(t + _C[s] * h, ytmp, mode, fv, iv, sp, tab, kc, K, s)
+                    y_stage[i] += a * K[j, i]
+        rhs_row(t + _C[s] * h, y_stage, mode, fv, iv, sp, tab, kc, K, s)
     for i in range(ny):
-        dy = ynew[i] - y[i]
+        dy = y_new[i] - y[i]
         Fd[0, i] = dy
         Fd[1, i] = h * f[i] - dy
-        Fd[2, i] = 2.0 * dy - h * (fnew[i] + f[i])
+        Fd[2, i] = 2.0 * dy - h * (f_new[i] + f[i])
     for r in range(4):
         for i in range(ny):
             Fd[3 + r, i] = 0.0
@@ -195,6 +274,7 @@ def _dense_coefficients(t, y, ynew, f, fnew, h, mode, fv, iv, sp, tab, kc, K, Fd
 
 @njit(cache=True, _nrt=False)
 def _dense_component(Fd, y, i, x):
+    """Component ``i`` of the dense output at the step fraction ``x``."""
     v = 0.0
     for r in range(6, -1, -1):
         v += Fd[r, i]
@@ -207,6 +287,7 @@ def _dense_component(Fd, y, i, x):
 
 @njit(cache=True, _nrt=False)
 def _dense_state(Fd, y, x, out):
+    """The whole dense-output state at the step fraction ``x`` into ``out``."""
     ny = y.shape[0]
     for i in range(ny):
         out[i] = 0.0
@@ -219,8 +300,9 @@ def _dense_state(Fd, y, x, out):
 
 
 @njit(cache=True, _nrt=False)
-def _switch_value(t, y, fv, iv, sp, tab, kc, which):
-    """Switching function: ``s`` (drive flank) or ``s + 2 b`` (back flank)."""
+def _switch_value(t, y, model, which):
+    """Switching function: ``s`` (drive flank, ``which = 0``) or ``s + 2 b`` (back flank)."""
+    fv, iv, sp, tab, kc = model
     s = mesh_eval(t, y, 0, fv, iv, sp, tab, kc)[1]
     if which == 0:
         return s
@@ -228,13 +310,16 @@ def _switch_value(t, y, fv, iv, sp, tab, kc, which):
 
 
 @njit(cache=True, _nrt=False)
-def _g_dense(Fd, y, t0, h, x, fv, iv, sp, tab, kc, which, ytmp):
+def _g_dense(y, t0, h, x, model, work, which):
+    """The switching function on the dense output at the step fraction ``x``."""
     # Only the mesh and phase coordinates are needed for the switching function.
+    iv = model[1]
     n = n_free(iv)
+    y_x = work.y_dense
     for d in (mesh_dof(iv, 0), mesh_dof(iv, 1), phase_dof(iv)):
-        ytmp[d] = _dense_component(Fd, y, d, x)
-        ytmp[n + d] = 0.0
-    return _switch_value(t0 + x * h, ytmp, fv, iv, sp, tab, kc, which)
+        y_x[d] = _dense_component(work.dense, y, d, x)
+        y_x[n + d] = 0.0
+    return _switch_value(t0 + x * h, y_x, model, which)
 
 
 @njit(cache=True, _nrt=False)
@@ -250,37 +335,18 @@ def _hermite(g0, g1, d0, d1, h, x):
 
 
 @njit(cache=True, _nrt=False)
-def _find_event(
-    t,
-    y,
-    ynew,
-    f,
-    fnew,
-    h,
-    mode,
-    fv,
-    iv,
-    sp,
-    tab,
-    kc,
-    Fd,
-    ytmp,
-    dense_ready,
-    K,
-    ytmp2,
-    gcache,
-    gnext,
-    needed,
-):
+def _find_event(t, y, y_new, f, f_new, h, mode, model, work):
     """Earliest switching event in the step: ``(x in (0,1], new mode)`` or ``(2, mode)``.
 
-    ``dense_ready[0]`` tells whether ``Fd`` already holds this step's dense output.
-    ``gcache = [valid, g_0, g'_0, g_1, g'_1]``: the switching functions and rates at
-    the step start (those of the previous step's end; ``valid = 0`` after an event);
-    on return it holds them at the step end.
+    ``work.dense_ready[0]`` tells whether ``work.dense`` already holds this step's
+    dense output. ``work.g_cache = [valid, g_0, g'_0, g_1, g'_1]``: the switching
+    functions and rates at the step start (those of the previous step's end;
+    ``valid = 0`` after an event); on return it holds them at the step end.
     """
+    fv, iv, sp, tab, kc = model
     if contact_law(iv) == 0:
         return 2.0, mode
+    gcache, gnext, needed = work.g_cache, work.g_next, work.needed
     best_x = 2.0
     best_mode = mode
     needed[0] = False
@@ -305,10 +371,10 @@ def _find_event(
         if gcache[0] != 0.0:
             g0, d0 = sign * gcache[1 + 2 * which], sign * gcache[2 + 2 * which]
         else:
-            g0 = sign * _switch_value(t, y, fv, iv, sp, tab, kc, which)
+            g0 = sign * _switch_value(t, y, model, which)
             d0 = sign * compression_rate(t, y, f, fv, iv, sp, tab, kc)
-        g1u = _switch_value(t + h, ynew, fv, iv, sp, tab, kc, which)
-        d1u = compression_rate(t + h, ynew, fnew, fv, iv, sp, tab, kc)
+        g1u = _switch_value(t + h, y_new, model, which)
+        d1u = compression_rate(t + h, y_new, f_new, fv, iv, sp, tab, kc)
         gnext[2 * which] = g1u
         gnext[1 + 2 * which] = d1u
         g1, d1 = sign * g1u, sign * d1u
@@ -325,21 +391,18 @@ def _find_event(
                     break
         if x_hi < 0.0:
             continue
-        if not dense_ready[0]:
-            _dense_coefficients(t, y, ynew, f, fnew, h, mode, fv, iv, sp, tab, kc, K, Fd, ytmp2)
-            dense_ready[0] = True
+        if not work.dense_ready[0]:
+            _dense_coefficients(t, y, y_new, f, f_new, h, mode, model, work)
+            work.dense_ready[0] = True
         if x_hi < 1.0:
             # A suspected dip inside the step: confirm it on the dense output.
-            if sign * _g_dense(Fd, y, t, h, x_hi, fv, iv, sp, tab, kc, which, ytmp) >= 0.0:
+            if sign * _g_dense(y, t, h, x_hi, model, work, which) >= 0.0:
                 continue
-        if (
-            x_lo > 0.0
-            and sign * _g_dense(Fd, y, t, h, x_lo, fv, iv, sp, tab, kc, which, ytmp) < 0.0
-        ):
+        if x_lo > 0.0 and sign * _g_dense(y, t, h, x_lo, model, work, which) < 0.0:
             x_lo = 0.0
         for _ in range(60):
             xm = 0.5 * (x_lo + x_hi)
-            if sign * _g_dense(Fd, y, t, h, xm, fv, iv, sp, tab, kc, which, ytmp) < 0.0:
+            if sign * _g_dense(y, t, h, xm, model, work, which) < 0.0:
                 x_hi = xm
             else:
                 x_lo = xm
@@ -358,85 +421,35 @@ def _find_event(
 
 
 @njit(cache=True, _nrt=False)
-def _sample(
-    t,
-    y,
-    mode,
-    fv,
-    iv,
-    sp,
-    tab,
-    kc,
-    k,
-    out_a,
-    out_e,
-    out_F,
-    out_state,
-    out_acc0,
-    out_acc1,
-    out_y,
-    out_xi,
-):
+def _sample(t, y, mode, model, out):
+    """Write output sample ``out.cursor[0]`` of the state ``(t, y)``."""
+    fv, iv, sp, tab, kc = model
+    k = out.cursor[0]
     F, s, e, xi = mesh_eval(t, y, mode, fv, iv, sp, tab, kc)
-    out_xi[k] = xi - math.floor(xi)
-    out_a[k] = s + e
-    out_e[k] = e
-    out_F[k] = F
-    out_state[k] = 1 if contact_law(iv) == 0 else mode
-    out_acc0[k] = acceleration(y, mesh_dof(iv, 0), F, fv, iv, sp, tab, kc)
-    out_acc1[k] = acceleration(y, mesh_dof(iv, 1), F, fv, iv, sp, tab, kc)
-    if out_y.shape[0] > 0:
+    out.phase[k] = xi - math.floor(xi)
+    out.approach[k] = s + e
+    out.excitation[k] = e
+    out.force[k] = F
+    out.state[k] = 1 if contact_law(iv) == 0 else mode
+    out.acc11[k] = acceleration(y, mesh_dof(iv, 0), F, fv, iv, sp, tab, kc)
+    out.acc12[k] = acceleration(y, mesh_dof(iv, 1), F, fv, iv, sp, tab, kc)
+    if out.states.shape[0] > 0:
         for i in range(y.shape[0]):
-            out_y[k, i] = y[i]
+            out.states[k, i] = y[i]
 
 
 @njit(cache=True, _nrt=False)
-def _advance(
-    st,
-    y,
-    f,
-    t_end,
-    fv,
-    iv,
-    sp,
-    tab,
-    kc,
-    rtol,
-    atol,
-    h_max,
-    ts0,
-    dt,
-    kcur,
-    out_a,
-    out_e,
-    out_F,
-    out_state,
-    out_acc0,
-    out_acc1,
-    out_y,
-    out_xi,
-    ev_t,
-    ev_mode,
-    stats,
-    max_steps,
-    yref,
-    need,
-    K,
-    Fd,
-    ytmp,
-    ytmp2,
-    ynew,
-    err5,
-    err3,
-    yd,
-    gcache,
-    gnext,
-    dense_ready,
-    needed,
-):
+def _advance(st, y, f, t_end, model, ctrl, out, work):
     """The step loop of :func:`integrate_chunk` on its work arrays."""
+    fv, iv, sp, tab, kc = model
     ny = y.shape[0]
-    nout = out_a.shape[0]
+    n_out = out.approach.shape[0]
+    K = work.stages
+    y_stage, y_new, y_dense = work.y_stage, work.y_new, work.y_dense
+    err5, err3 = work.err5, work.err3
+    atol, rtol, y_ref = ctrl.atol, ctrl.rtol, ctrl.y_ref
+    ts0, dt = ctrl.sample_start, ctrl.sample_dt
+    cursor, stats = out.cursor, out.stats
     t = st[0]
     h = st[1]
     mode = int(st[2])
@@ -446,35 +459,17 @@ def _advance(
     saw_nan = False
     rejected = False
     # samples exactly at the start
-    while kcur[0] < nout and ts0 + kcur[0] * dt <= t:
-        if ts0 + kcur[0] * dt >= t - 1e-12 * dt:
-            _sample(
-                t,
-                y,
-                mode,
-                fv,
-                iv,
-                sp,
-                tab,
-                kc,
-                kcur[0],
-                out_a,
-                out_e,
-                out_F,
-                out_state,
-                out_acc0,
-                out_acc1,
-                out_y,
-                out_xi,
-            )
-        kcur[0] += 1
+    while cursor[0] < n_out and ts0 + cursor[0] * dt <= t:
+        if ts0 + cursor[0] * dt >= t - 1e-12 * dt:
+            _sample(t, y, mode, model, out)
+        cursor[0] += 1
     while t < t_end:
         steps += 1
-        if steps > max_steps:
+        if steps > ctrl.max_steps:
             st[0], st[1], st[2] = t, h, mode
             return TOO_MANY_STEPS
         min_step = 10.0 * abs(np.nextafter(t, np.inf) - t)
-        h = min(h, h_max)
+        h = min(h, ctrl.h_max)
         last = False
         if t + h >= t_end:
             h_try = t_end - t
@@ -489,21 +484,21 @@ def _advance(
             K[0, i] = f[i]
         for s in range(1, _NS):
             for i in range(ny):
-                ytmp[i] = y[i]
+                y_stage[i] = y[i]
             for j in range(s):
                 a = h_try * _A[s, j]
                 if a != 0.0:
                     for i in range(ny):
-                        ytmp[i] += a * K[j, i]
-            rhs_row(t + _C[s] * h_try, ytmp, mode, fv, iv, sp, tab, kc, K, s)
+                        y_stage[i] += a * K[j, i]
+            rhs_row(t + _C[s] * h_try, y_stage, mode, fv, iv, sp, tab, kc, K, s)
         for i in range(ny):
-            ynew[i] = y[i]
+            y_new[i] = y[i]
         for j in range(_NS):
             b = h_try * _B[j]
             if b != 0.0:
                 for i in range(ny):
-                    ynew[i] += b * K[j, i]
-        rhs_row(t + h_try, ynew, mode, fv, iv, sp, tab, kc, K, _NS)
+                    y_new[i] += b * K[j, i]
+        rhs_row(t + h_try, y_new, mode, fv, iv, sp, tab, kc, K, _NS)
         stats[2] += _NS
         # error estimate (5th and 3rd order combination, as in DOP853)
         for i in range(ny):
@@ -518,7 +513,7 @@ def _advance(
         e5 = 0.0
         e3 = 0.0
         for i in range(ny):
-            sc = atol[i] + rtol * max(abs(y[i] - yref[i]), abs(ynew[i] - yref[i]))
+            sc = atol[i] + rtol * max(abs(y[i] - y_ref[i]), abs(y_new[i] - y_ref[i]))
             e5 += (err5[i] / sc) ** 2
             e3 += (err3[i] / sc) ** 2
         if e5 == 0.0 and e3 == 0.0:
@@ -553,86 +548,45 @@ def _advance(
             factor = min(1.0, factor)
             rejected = False
         h_next = h_try * factor if not last else max(h, h_try * factor)
-        dense_ready[0] = False
-        fnew = K[_NS]
-        x_ev, new_mode = _find_event(
-            t,
-            y,
-            ynew,
-            f,
-            fnew,
-            h_try,
-            mode,
-            fv,
-            iv,
-            sp,
-            tab,
-            kc,
-            Fd,
-            yd,
-            dense_ready,
-            K,
-            ytmp2,
-            gcache,
-            gnext,
-            needed,
-        )
+        work.dense_ready[0] = False
+        f_new = K[_NS]
+        x_ev, new_mode = _find_event(t, y, y_new, f, f_new, h_try, mode, model, work)
         t_valid = t + h_try if x_ev > 1.0 else t + x_ev * h_try
         # output samples inside (t, t_valid]
         # (a sample a hair beyond the step end, from round-off in k dt, is taken here)
-        while kcur[0] < nout and ts0 + kcur[0] * dt <= t_valid + 1e-9 * dt:
-            tk = ts0 + kcur[0] * dt
-            if not dense_ready[0]:
-                _dense_coefficients(
-                    t, y, ynew, f, fnew, h_try, mode, fv, iv, sp, tab, kc, K, Fd, ytmp2
-                )
-                dense_ready[0] = True
-            if out_y.shape[0] > 0:
-                _dense_state(Fd, y, (tk - t) / h_try, yd)
+        while cursor[0] < n_out and ts0 + cursor[0] * dt <= t_valid + 1e-9 * dt:
+            tk = ts0 + cursor[0] * dt
+            if not work.dense_ready[0]:
+                _dense_coefficients(t, y, y_new, f, f_new, h_try, mode, model, work)
+                work.dense_ready[0] = True
+            xk = (tk - t) / h_try
+            if out.states.shape[0] > 0:
+                _dense_state(work.dense, y, xk, y_dense)
             else:
                 # only the coordinates the outputs read (mesh, phase, their neighbours)
-                xk = (tk - t) / h_try
-                for c in need:
-                    yd[c] = _dense_component(Fd, y, c, xk)
-            _sample(
-                tk,
-                yd,
-                mode,
-                fv,
-                iv,
-                sp,
-                tab,
-                kc,
-                kcur[0],
-                out_a,
-                out_e,
-                out_F,
-                out_state,
-                out_acc0,
-                out_acc1,
-                out_y,
-                out_xi,
-            )
-            kcur[0] += 1
+                for c in ctrl.need:
+                    y_dense[c] = _dense_component(work.dense, y, c, xk)
+            _sample(tk, y_dense, mode, model, out)
+            cursor[0] += 1
         if x_ev > 1.0:
             t = t + h_try if not last else t_end
             for i in range(ny):
-                y[i] = ynew[i]
-                f[i] = fnew[i]
+                y[i] = y_new[i]
+                f[i] = f_new[i]
             h = h_next
             stalls = 0
         else:
-            _dense_state(Fd, y, x_ev, yd)
+            _dense_state(work.dense, y, x_ev, y_dense)
             for i in range(ny):
-                y[i] = yd[i]
+                y[i] = y_dense[i]
             t = t_valid
             mode = new_mode
             rhs(t, y, mode, fv, iv, sp, tab, kc, f)
             stats[2] += 1
             k = stats[3]
-            if k < ev_t.shape[0]:
-                ev_t[k] = t
-                ev_mode[k] = mode
+            if k < out.event_time.shape[0]:
+                out.event_time[k] = t
+                out.event_mode[k] = mode
                 stats[4] = k + 1
             stats[3] += 1
             h = min(h_next, h_try)
@@ -652,42 +606,13 @@ _GAP = 40
 
 
 @njit(cache=True)
-def integrate_chunk(
-    st,
-    y,
-    f,
-    t_end,
-    fv,
-    iv,
-    sp,
-    tab,
-    kc,
-    rtol,
-    atol,
-    h_max,
-    ts0,
-    dt,
-    kcur,
-    out_a,
-    out_e,
-    out_F,
-    out_state,
-    out_acc0,
-    out_acc1,
-    out_y,
-    out_xi,
-    ev_t,
-    ev_mode,
-    stats,
-    max_steps,
-    yref,
-    need,
-):
-    """Advance ``(st[0]=t, y, f)`` to ``t_end``; fill output samples; return a status.
+def integrate_chunk(st, y, f, t_end, model, ctrl, out):
+    """Advance ``(st[0] = t, y, f)`` to ``t_end``; fill output samples; return a status.
 
-    ``st = [t, h_suggested, mode]``, ``kcur[0]`` the next output sample index
-    (``t_k = ts0 + k dt``, ``k < len(out_a)``). ``f`` is ``rhs`` at ``(t, y)``.
-    The error is measured relative to ``|y - yref|``.
+    ``st = [t, h_suggested, mode]``; ``out.cursor[0]`` is the next output sample
+    (``t_k = ctrl.sample_start + k ctrl.sample_dt``, ``k < len(out.approach)``);
+    ``f`` is ``rhs`` at ``(t, y)``. The error is measured relative to
+    ``|y - ctrl.y_ref|``.
 
     Everything the step loop touches at every stage (state, stages, ``[K | C]``,
     tolerances) is copied into one block, each array followed by a gap of
@@ -695,6 +620,7 @@ def integrate_chunk(
     multiples of 4 KiB: with separate allocations the run time varied by up to
     1.5x from one run to the next (4K aliasing of the stage loads and stores).
     """
+    fv, iv, sp, tab, kc = model
     ny = y.shape[0]
     nk = kc.size
     sizes = (ny, ny, ny, ny, (_NS + 4) * ny, ny, ny, ny, ny, nk, 7 * ny, ny, ny, 16)
@@ -711,69 +637,39 @@ def integrate_chunk(
     fb = buf[offs[1] : offs[1] + ny]
     atb = buf[offs[2] : offs[2] + ny]
     yrb = buf[offs[3] : offs[3] + ny]
-    K = buf[offs[4] : offs[4] + sizes[4]].reshape((_NS + 4, ny))
-    ytmp = buf[offs[5] : offs[5] + ny]
-    ytmp2 = buf[offs[6] : offs[6] + ny]
-    ynew = buf[offs[7] : offs[7] + ny]
-    err5 = buf[offs[8] : offs[8] + ny]
     kcb = buf[offs[9] : offs[9] + nk].reshape(kc.shape)
-    Fd = buf[offs[10] : offs[10] + sizes[10]].reshape((7, ny))
-    err3 = buf[offs[11] : offs[11] + ny]
-    yd = buf[offs[12] : offs[12] + ny]
     small = buf[offs[13] : offs[13] + 16]
-    gcache = small[0:5]  # switching functions at the step start (see _find_event)
-    gnext = small[5:9]
     flags = np.zeros(3, np.bool_)
-    dense_ready = flags[0:1]
-    needed = flags[1:3]
+    work = Work(
+        stages=buf[offs[4] : offs[4] + sizes[4]].reshape((_NS + 4, ny)),
+        dense=buf[offs[10] : offs[10] + sizes[10]].reshape((7, ny)),
+        y_stage=buf[offs[5] : offs[5] + ny],
+        y_dense_stage=buf[offs[6] : offs[6] + ny],
+        y_new=buf[offs[7] : offs[7] + ny],
+        err5=buf[offs[8] : offs[8] + ny],
+        err3=buf[offs[11] : offs[11] + ny],
+        y_dense=buf[offs[12] : offs[12] + ny],
+        g_cache=small[0:5],
+        g_next=small[5:9],
+        dense_ready=flags[0:1],
+        needed=flags[1:3],
+    )
     yb[:] = y
     fb[:] = f
-    atb[:] = atol
-    yrb[:] = yref
+    atb[:] = ctrl.atol
+    yrb[:] = ctrl.y_ref
     kcb[:, :] = kc
-    status = _advance(
-        st,
-        yb,
-        fb,
-        t_end,
-        fv,
-        iv,
-        sp,
-        tab,
-        kcb,
-        rtol,
-        atb,
-        h_max,
-        ts0,
-        dt,
-        kcur,
-        out_a,
-        out_e,
-        out_F,
-        out_state,
-        out_acc0,
-        out_acc1,
-        out_y,
-        out_xi,
-        ev_t,
-        ev_mode,
-        stats,
-        max_steps,
-        yrb,
-        need,
-        K,
-        Fd,
-        ytmp,
-        ytmp2,
-        ynew,
-        err5,
-        err3,
-        yd,
-        gcache,
-        gnext,
-        dense_ready,
-        needed,
+    block_ctrl = Control(
+        rtol=ctrl.rtol,
+        atol=atb,
+        h_max=ctrl.h_max,
+        sample_start=ctrl.sample_start,
+        sample_dt=ctrl.sample_dt,
+        max_steps=ctrl.max_steps,
+        y_ref=yrb,
+        need=ctrl.need,
     )
+    status = _advance(st, yb, fb, t_end, (fv, iv, sp, tab, kcb), block_ctrl, out, work)
     y[:] = yb
     f[:] = fb
     return status
@@ -866,23 +762,35 @@ def integrate(
     if n_samples is None:
         n_samples = int(math.floor((t1 - sample_start) / sample_dt * (1 + 1e-12))) + 1
     n_samples = max(int(n_samples), 0)
-    out_a = np.zeros(n_samples)
-    out_e = np.zeros(n_samples)
-    out_F = np.zeros(n_samples)
-    out_s = np.zeros(n_samples, np.int8)
-    acc0 = np.zeros(n_samples)
-    acc1 = np.zeros(n_samples)
-    out_y = np.zeros((n_samples if keep_state else 0, ny))
-    out_xi = np.zeros(n_samples)
-    ev_t = np.zeros(max_events_logged)
-    ev_m = np.zeros(max_events_logged, np.int8)
-    stats = np.zeros(N_STATS, np.int64)
+    out = Outputs(
+        approach=np.zeros(n_samples),
+        excitation=np.zeros(n_samples),
+        force=np.zeros(n_samples),
+        state=np.zeros(n_samples, np.int8),
+        acc11=np.zeros(n_samples),
+        acc12=np.zeros(n_samples),
+        states=np.zeros((n_samples if keep_state else 0, ny)),
+        phase=np.zeros(n_samples),
+        event_time=np.zeros(max_events_logged),
+        event_mode=np.zeros(max_events_logged, np.int8),
+        stats=np.zeros(N_STATS, np.int64),
+        cursor=np.zeros(1, np.int64),
+    )
     f = np.empty(ny)
     rhs(t0, y, mode0, *Q, f)
     if h0 is None:
-        h0 = initial_step(t0, y, f, mode0, *Q, rtol, atol, min(h_max, t1 - t0), yref)
+        h0 = initial_step(t0, y, f, mode0, Q, rtol, atol, min(h_max, t1 - t0), yref)
     st = np.array([t0, h0, float(mode0)])
-    kcur = np.zeros(1, np.int64)
+    ctrl = Control(
+        rtol=float(rtol),
+        atol=atol,
+        h_max=float(h_max),
+        sample_start=float(sample_start),
+        sample_dt=float(sample_dt),
+        max_steps=200_000_000,
+        y_ref=yref,
+        need=need,
+    )
     edges = np.linspace(t0, t1, max(1, n_chunks) + 1)
     bar = None
     if progress:
@@ -897,33 +805,7 @@ def integrate(
     start = time.perf_counter()
     try:
         for t_end in edges[1:]:
-            status = integrate_chunk(
-                st,
-                y,
-                f,
-                float(t_end),
-                *Q,
-                float(rtol),
-                atol,
-                float(h_max),
-                float(sample_start),
-                float(sample_dt),
-                kcur,
-                out_a,
-                out_e,
-                out_F,
-                out_s,
-                acc0,
-                acc1,
-                out_y,
-                out_xi,
-                ev_t,
-                ev_m,
-                stats,
-                200_000_000,
-                yref,
-                need,
-            )
+            status = integrate_chunk(st, y, f, float(t_end), Q, ctrl, out)
             if status != OK:
                 raise IntegrationError(
                     f"{label}: integration failed at t = {st[0]:.9g} s "
@@ -937,22 +819,23 @@ def integrate(
         if bar is not None:
             bar.close()
     wall = time.perf_counter() - start
-    filled = int(kcur[0])
-    n_logged = int(stats[4])
+    filled = int(out.cursor[0])
+    n_logged = int(out.stats[4])
+    stats = out.stats
     return Solution(
         time_s=sample_start + np.arange(filled) * sample_dt,
-        approach_m=out_a[:filled],
-        excitation_m=out_e[:filled],
-        mesh_force_N=out_F[:filled],
-        contact_state=out_s[:filled],
-        mesh_phase=out_xi[:filled],
-        acc_mesh=np.column_stack([acc0[:filled], acc1[:filled]]),
-        y=out_y[:filled] if keep_state else None,
+        approach_m=out.approach[:filled],
+        excitation_m=out.excitation[:filled],
+        mesh_force_N=out.force[:filled],
+        contact_state=out.state[:filled],
+        mesh_phase=out.phase[:filled],
+        acc_mesh=np.column_stack([out.acc11[:filled], out.acc12[:filled]]),
+        y=out.states[:filled] if keep_state else None,
         y_end=y,
         t_end=float(st[0]),
         mode_end=int(st[2]),
-        event_time_s=ev_t[:n_logged],
-        event_mode=ev_m[:n_logged],
+        event_time_s=out.event_time[:n_logged],
+        event_mode=out.event_mode[:n_logged],
         n_steps=int(stats[0]),
         n_rejected=int(stats[1]),
         n_rhs=int(stats[2]),
