@@ -118,6 +118,35 @@ def mesh_stiffness(c_prime: float, eps_alpha: float) -> float:
     return c_prime * (0.75 * eps_alpha + 0.25)
 
 
+def pair_stiffness(pair, torque_Nm: float, k_a: float = 1.0) -> dict[str, float]:
+    """ISO 6336-1 Method B stiffness of the geometry pair (solid blanks, ``C_R = 1``).
+
+    ``torque_Nm`` on gear a sets the line load ``F_t K_A / b`` at the reference
+    circle. Returns per unit face width, N/(mm um): ``c_th``, ``c_prime``,
+    ``c_gamma_alpha`` (and the factors of :func:`single_stiffness`), and times
+    the face width, MN/m: ``c_th_b_MN_per_m``, ``c_prime_b_MN_per_m``,
+    ``c_gamma_alpha_b_MN_per_m``.
+    """
+    a, b = pair.a, pair.b
+    width_mm = a.face_width_m * 1e3
+    w = torque_Nm / a.pitch_radius_m * k_a / width_mm
+    out = single_stiffness(
+        a.teeth,
+        b.teeth,
+        a.profile_shift_coef,
+        b.profile_shift_coef,
+        0.5 * (a.dedendum_coef + b.dedendum_coef),
+        math.degrees(a.pressure_angle_rad),
+        w,
+    )
+    out["line_load_N_per_mm"] = w
+    out["eps_alpha"] = pair.transverse_contact_ratio
+    out["c_gamma_alpha"] = mesh_stiffness(out["c_prime"], pair.transverse_contact_ratio)
+    for key in ("c_th", "c_prime", "c_gamma_alpha"):
+        out[f"{key}_b_MN_per_m"] = out[key] * width_mm  # N/(mm um) x mm = 1e6 N/m
+    return out
+
+
 def reduced_mass_per_width(j1_per_b: float, j2_per_b: float, rb1_mm: float, rb2_mm: float) -> float:
     """Reduced mass of the pair per unit face width, kg/mm (eq. 30).
 
