@@ -100,7 +100,7 @@ class Elastic:
 
     @classmethod
     def from_fem(cls, fem: dict) -> Elastic:
-        """From a default-filled ``fem`` section (generalized plane strain counts as plane strain)."""
+        """From a default-filled ``fem`` section (generalized plane strain = plane strain)."""
         mat = fem["material"]
         return cls(mat["E_GPa"] * 1e9, mat["nu"], fem["analysis"] != "plane_stress")
 
@@ -445,3 +445,27 @@ def cycle_table(cyc: MeshCycle) -> str:
         ] + [f"{s:.6f}" for s in cyc.share[i]]
         lines.append(",".join(row))
     return "\n".join(lines) + "\n"
+
+
+def preview_text(summary: dict) -> str:
+    """Human-readable lines of :func:`preview` (MN/m)."""
+    iso = summary["iso6336"]
+    c = summary["compliance_pitch_m_per_N"]
+    lines = [
+        f"Analytic mesh stiffness at {summary['torque_Nm']:g} N m on gear b "
+        f"(potential energy + Sainsot foundation, contact {summary['contact_model']}):",
+        f"  single pair at the pitch point  {summary['k_single_pitch_MN_per_m']:8.2f} MN/m",
+        f"  mean over the mesh cycle        {summary['k_mean_MN_per_m']:8.2f} MN/m",
+        f"  min / max (secant)              {summary['k_min_MN_per_m']:8.2f} / "
+        f"{summary['k_max_MN_per_m']:.2f} MN/m",
+        f"  midrange                        {summary['k_midrange_MN_per_m']:8.2f} MN/m",
+        f"  loaded TE peak-to-peak          {summary['lste_pp_um']:8.2f} um",
+        "  compliance at the pitch point, 1e-9 m/N: "
+        + ", ".join(f"{k} {v * 1e9:.3f}" for k, v in c.items()),
+        "ISO 6336-1 Method B (solid blanks, C_R = 1):",
+        f"  c'_th b {iso['c_th_b_MN_per_m']:.2f}, c' b {iso['c_prime_b_MN_per_m']:.2f}, "
+        f"c_gamma_alpha b {iso['c_gamma_alpha_b_MN_per_m']:.2f} MN/m "
+        f"(c' {iso['c_prime']:.3f}, c_gamma_alpha {iso['c_gamma_alpha']:.3f} N/(mm um), "
+        f"eps_alpha {iso['eps_alpha']:.4f})",
+    ]
+    return "\n".join(lines)

@@ -132,7 +132,30 @@ def cmd_figures(a) -> None:
 
     fem = parse_params(a.params, "fem")
     pair = _pair(a.pair)
-    all_figures(fem, pair, a.model, a.ltca, a.gauges, a.out_dir)
+    all_figures(fem, pair, a.model, a.ltca, a.gauges, a.out_dir, a.reference)
+
+
+def cmd_preview(a) -> None:
+    from fem.analytic import CONTACT_MODELS, cycle_table, preview, preview_text
+    from geometry.gear import pair_from_params
+    from pipeline.atomic import write_json, write_text
+    from pipeline.config import ConfigError
+
+    fem = parse_params(a.params, "fem")
+    pair = _pair(a.pair) if a.pair else pair_from_params(parse_params(a.geometry, "geometry"))
+    torque = fem["nominal_torque_Nm"] if a.torque is None else a.torque
+    if not torque > 0:
+        raise ConfigError(f"--torque = {torque!r} N m is not allowed: must be > 0")
+    if a.phases < 2:
+        raise ConfigError(f"--phases = {a.phases} is not allowed: must be >= 2")
+    if a.contact not in CONTACT_MODELS:
+        raise ConfigError(f"--contact = {a.contact!r}: must be one of {CONTACT_MODELS}")
+    summary, cyc = preview(pair, fem, float(torque), a.phases, a.contact)
+    print(preview_text(summary))
+    if a.out_csv:
+        write_text(a.out_csv, cycle_table(cyc))
+    if a.out_json:
+        write_json(a.out_json, summary)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -189,6 +212,27 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--ltca", nargs="+", required=True)
     s.add_argument("--gauges", nargs="+", required=True)
     s.add_argument("--out-dir", required=True)
+    s.add_argument("--reference", default=None, help="analytic mesh cycle CSV of 'preview'")
+    s = sub.add_parser(
+        "preview",
+        help="seconds-fast analytic mesh stiffness (potential energy) and ISO 6336-1",
+        description="Analytic mesh stiffness over the mesh cycle (potential energy with the "
+        "Sainsot fillet foundation, static load sharing with the tip relief) and ISO 6336-1 "
+        "Method B c', c_gamma_alpha; no FE.",
+    )
+    add_params_argument(s, "fem")
+    s.add_argument("--pair", default=None, help="results/geometry/pair.json (else --geometry)")
+    s.add_argument(
+        "--geometry",
+        default=None,
+        help="the 'geometry' config section as JSON text or @FILE, when no --pair is given",
+    )
+    s.set_defaults(func=cmd_preview)
+    s.add_argument("--torque", type=float, default=None, help="N m on gear b; default nominal")
+    s.add_argument("--phases", type=int, default=128, help="mesh phases over one cycle")
+    s.add_argument("--contact", default="yang_sun", help="yang_sun (default) or weber")
+    s.add_argument("--out-csv", default=None, help="mesh cycle table (optional)")
+    s.add_argument("--out-json", default=None, help="summary JSON (optional)")
     return p
 
 

@@ -18,7 +18,7 @@ def _load(p):
     return {k: z[k] for k in z.files}
 
 
-def all_figures(fem, pair, model_path, ltca, gauges, out_dir):
+def all_figures(fem, pair, model_path, ltca, gauges, out_dir, reference=None):
     out = Path(out_dir)
     dpi = fem["figures"]["dpi"]
     z = _load(model_path)
@@ -83,6 +83,11 @@ def all_figures(fem, pair, model_path, ltca, gauges, out_dir):
         )
         axes[1].plot(r["xi"], rb * r["q"] * 1e6, color=line.get_color(), label=f"lste {M:g} N m")
     axes[1].plot(res[0]["xi"], res[0]["e0"] * 1e6, "k--", label="e0 (unloaded)")
+    if reference:  # the analytic (potential-energy) cycle of `python -m fem preview`
+        ref = np.genfromtxt(reference, delimiter=",", names=True)
+        lab = f"analytic {nominal:g} N m"
+        axes[0].plot(ref["mesh_phase"], ref["k_secant_N_per_m"] / 1e6, "k-.", lw=1, label=lab)
+        axes[1].plot(ref["mesh_phase"], ref["lste_um"], "k-.", lw=1, label=lab)
     axes[0].axhline(fem["calibration"]["target_k_midrange_MN_per_m"], color="gray", lw=0.8)
     axes[0].set_ylabel("mesh stiffness (MN/m)")
     axes[1].set_ylabel("transmission error (um)")

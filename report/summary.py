@@ -114,6 +114,37 @@ def dangerous_speeds(
     return lines + [""]
 
 
+def stiffness_references(fem: dict, reference: str | Path | None) -> list[str]:
+    """FE, potential-energy and ISO 6336-1 mesh stiffness side by side (``fem preview`` JSON)."""
+    if not reference or not Path(reference).exists():
+        return []
+    ref = read_json(reference)
+    iso = ref["iso6336"]
+    fe = fem.get(f"{float(ref['torque_Nm']):g}", {})
+    rows = [
+        ("single pair at the pitch point", None, ref["k_single_pitch_MN_per_m"],
+         f"c' b = {iso['c_prime_b_MN_per_m']:.1f}"),
+        ("mean over the mesh cycle", fe.get("k_mean_MN_per_m"), ref["k_mean_MN_per_m"],
+         f"c_gamma_alpha b = {iso['c_gamma_alpha_b_MN_per_m']:.1f}"),
+        ("midrange", fe.get("k_midrange_MN_per_m"), ref["k_midrange_MN_per_m"], "-"),
+        ("min", fe.get("k_min_MN_per_m"), ref["k_min_MN_per_m"], "-"),
+        ("max", fe.get("k_max_MN_per_m"), ref["k_max_MN_per_m"], "-"),
+    ]  # fmt: skip
+    lines = [
+        f"## Mesh stiffness at {float(ref['torque_Nm']):g} N m: FE, analytic, ISO 6336-1",
+        "",
+        "Secant stiffness M/(r_b^2 dtheta), tip relief as configured. Analytic: potential "
+        "energy (bending, shear, axial, Hertz) with the Sainsot et al. (2004) fillet "
+        "foundation, independent teeth (`python -m fem preview`); ISO 6336-1 Method B "
+        "for solid blanks (no relief).",
+        "",
+        "| quantity, MN/m | FE | potential energy | ISO 6336-1 Method B |",
+        "|---|---|---|---|",
+    ]
+    lines += [f"| {q} | {_num(f)} | {_num(a)} | {i} |" for q, f, a, i in rows]
+    return lines + [""]
+
+
 def build_summary(
     published: str | Path,
     modal: str | Path | None = None,
@@ -128,6 +159,7 @@ def build_summary(
     poincare: list[str] | None = None,
     sensitivity: dict[str, str] | None = None,
     periodic: str | Path | None = None,
+    stiffness_reference: str | Path | None = None,
 ) -> str:
     """Markdown text of the summary table; sections whose input is missing say so."""
     pub = yaml.safe_load(Path(published).read_text())
@@ -202,6 +234,7 @@ def build_summary(
     elif iso:
         lines.append("| ISO 6336-1 Method B K_V | n/a (report/iso6336.py absent) | | | |")
     lines.append("")
+    lines += stiffness_references(fem, stiffness_reference)
     # natural frequencies
     modes_ref = pub["natural_frequencies_computed_Hz"]["modes"]
     sens = set(pub["natural_frequencies_computed_Hz"].get("mesh_sensitive_modes", []))

@@ -170,6 +170,18 @@ def write_tree(out: str | Path, survey_duration_s: float = 1.0, fs_Hz: float = 5
             "measured": {},
         },
     )
+    write_json(
+        out / "fem" / "stiffness_reference.json",
+        {
+            "torque_Nm": 150.0,
+            "k_single_pitch_MN_per_m": 55.4,
+            "k_mean_MN_per_m": 44.9,
+            "k_min_MN_per_m": 36.5,
+            "k_max_MN_per_m": 55.4,
+            "k_midrange_MN_per_m": 46.0,
+            "iso6336": {"c_prime_b_MN_per_m": 47.1, "c_gamma_alpha_b_MN_per_m": 66.5},
+        },
+    )
     dyn = out / "dynamics"
     for case, zeta in (("linear", 0.05), ("nonlinear", 0.04)):
         run = make_run(

@@ -172,6 +172,26 @@ rule fem_summary:
         "--unloaded-te {input.te} --out {output} > {log} 2>&1"
 
 
+rule fem_stiffness_reference:
+    input:
+        pair=FEM_PAIR,
+        src=src("fem"),
+    output:
+        csv="results/fem/stiffness_reference.csv",
+        json="results/fem/stiffness_reference.json",
+    params:
+        p=lambda wc: as_json(config["fem"]),
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+    log:
+        "results/logs/fem/stiffness_reference.log",
+    shell:
+        "{PY} -m fem preview --params {params.p:q} --pair {input.pair} "
+        "--out-csv {output.csv} --out-json {output.json} > {log} 2>&1"
+
+
 FEM_FIGURES = ["fem_meshes", "fem_pressure", "fem_stiffness_te", "fem_load_share", "fem_gauges"]
 
 
@@ -181,6 +201,7 @@ rule fem_figures:
         model="results/fem/compliance.npz",
         ltca=expand("results/fem/ltca_{torque}Nm.npz", torque=FEM_TORQUES),
         gauges=expand("results/fem/gauges_{torque}Nm.csv", torque=FEM_TORQUES),
+        reference="results/fem/stiffness_reference.csv",
         src=src("fem"),
     output:
         [
@@ -201,13 +222,15 @@ rule fem_figures:
         "results/logs/fem/figures.log",
     shell:
         "{PY} -m fem figures --params {params.p:q} --pair {input.pair} --model {input.model} "
-        "--ltca {input.ltca} --gauges {input.gauges} --out-dir results/fem/figures > {log} 2>&1"
+        "--ltca {input.ltca} --gauges {input.gauges} --reference {input.reference} "
+        "--out-dir results/fem/figures > {log} 2>&1"
 
 
 ALL_TARGETS += [
     "results/fem/summary.json",
     "results/fem/force_approach.csv",
     "results/fem/calibration.json",
+    "results/fem/stiffness_reference.json",
     *expand("results/fem/ltca_{torque}Nm.csv", torque=FEM_TORQUES),
     *[f"results/fem/figures/{name}.png" for name in FEM_FIGURES],
 ]

@@ -199,17 +199,53 @@ def test_fe_single_pair_at_the_pitch_point_against_potential_energy(analytic, fe
 
 
 def test_fe_mean_mesh_stiffness_against_potential_energy(analytic, fe_positions):
-    """Mean over 16 phases: FE 72.1 vs potential energy 75.9 MN/m (-5 %).
+    """Mean over 16 phases: FE 70.9 vs potential energy 75.9 MN/m (-7 %).
 
-    Double contact differs most: the FE reads up to 79.7 MN/m, the analytic sum
-    of two independent pairs up to 93.7 MN/m (FE about 15 % lower): two loaded
-    adjacent teeth deform the same rim, which the independent-teeth model (one
-    Sainsot foundation per tooth) leaves out. The FE's double contact lasts
-    longer (deflected teeth touch outside the geometric path), which narrows
-    the difference of the means.
+    Double contact differs most: over the geometric double-contact phases the
+    FE reads 78.2 MN/m on average, the analytic sum of two independent pairs
+    92.4 MN/m (FE 15 % lower): two loaded adjacent teeth deform the same rim,
+    which the independent-teeth model (one Sainsot foundation per tooth) leaves
+    out. In single contact the FE reads higher on average (61.6 vs 54.8) because
+    its double contact lasts longer (deflected unrelieved teeth touch outside the
+    geometric path), which narrows the difference of the means.
     """
     xis, k = fe_positions
     cyc = analytic.mesh_cycle(TORQUE, xis[1:])
     assert k[1:].mean() == pytest.approx(cyc.k_secant.mean(), rel=0.15)
     double = cyc.pairs_loaded == 2
     assert k[1:][double].max() < cyc.k_secant[double].max()
+
+
+# ------------------------------------------------------------- preview and report
+
+
+def test_preview_command_line_and_summary_table(tmp_path, capsys):
+    """`python -m fem preview`: printed values, the cycle CSV, the JSON, the summary's table."""
+    import json
+
+    from fem.cli import main
+    from report.summary import stiffness_references
+
+    geo = json.dumps(NO_RELIEF)
+    out_csv, out_json = tmp_path / "cycle.csv", tmp_path / "ref.json"
+    args = ["preview", "--geometry", geo, "--torque", "150", "--phases", "32"]
+    assert main([*args, "--out-csv", str(out_csv), "--out-json", str(out_json)]) == 0
+    text = capsys.readouterr().out
+    ref = json.loads(out_json.read_text())
+    assert f"{ref['k_single_pitch_MN_per_m']:8.2f} MN/m" in text
+    assert "c' b 47.13" in text and "c_gamma_alpha b 66.49" in text
+    table = np.genfromtxt(out_csv, delimiter=",", names=True)
+    assert table.size == 32
+    assert np.mean(table["k_secant_N_per_m"]) / 1e6 == pytest.approx(ref["k_mean_MN_per_m"])
+    # secant = W / TE with W = M / r_b
+    rb = default_pair(NO_RELIEF).b.base_radius_m
+    assert table["k_secant_N_per_m"] * table["lste_um"] * 1e-6 == pytest.approx(
+        np.full(32, 150.0 / rb), rel=1e-5
+    )
+    fe = {"150": {"k_mean_MN_per_m": 70.9, "k_midrange_MN_per_m": 68.0}}
+    lines = stiffness_references(fe, out_json)
+    assert any(ln.startswith("| mean over the mesh cycle | 70.9 |") for ln in lines)
+    assert any("c' b = 47.1" in ln for ln in lines)
+    # bad input names the option and the allowed range, before any work
+    assert main(["preview", "--torque", "0"]) == 2
+    assert "--torque = 0.0 N m is not allowed: must be > 0" in capsys.readouterr().err
