@@ -24,7 +24,7 @@ along the force, ``a`` the Hertz half width).
 
 Load sharing: at a torque ``M`` on gear b the total normal force is
 ``W = M / r_b``; pair ``j`` in the path of contact has compliance ``c_j`` and the
-unloaded gap ``g_j`` of the tip reliefs along the line of action. The loaded
+unloaded gap ``g_j`` of the tip reliefs (:func:`relief_gap`). The loaded
 transmission error ``delta`` (along the line of action, from the perfect-involute
 conjugate position, as in the FE tables) solves
 ``sum_j max(delta - g_j, 0) / c_j = W``; the secant stiffness is
@@ -269,6 +269,38 @@ def hertz_compliance(
     raise ValueError(f"contact model must be one of {CONTACT_MODELS}, got {model!r}")
 
 
+# ------------------------------------------------------------------------ relief gap
+
+
+def relief_gap(pair: GearPair, s_m: np.ndarray, n: int = 401) -> np.ndarray:
+    """Rigid gap (m, along the line of action) of tooth pairs touching at ``s`` if unrelieved.
+
+    At the conjugate position the two relieved flanks are apart by
+    ``v_a + v_b`` on the line of action; a distance ``t`` (arc length) along
+    the common tangent the gap is ``v_a(u_a + t/rho_a) + v_b(u_b - t/rho_b) +
+    (1/rho_a + 1/rho_b) t^2 / 2`` (involutes of radii of curvature ``rho = r_b u``,
+    to second order in ``t``). Its minimum over ``t`` within both flanks (so tip
+    corners are included) is where the relieved teeth first touch; taking the
+    value on the line of action instead overestimates the gap, by up to
+    30 % near the tips for a parabolic relief.
+    """
+    a, b = pair.a, pair.b
+    s = np.atleast_1d(np.asarray(s_m, dtype=float))
+    ua, ub = s / a.base_radius_m, (pair.line_of_action_length_m - s) / b.base_radius_m
+    ra, rb = a.base_radius_m * ua, b.base_radius_m * ub
+    lo = np.maximum((max(a.form_roll_rad, 0.0) - ua) * ra, (ub - tip_corner_roll(b)) * rb)
+    hi = np.minimum((tip_corner_roll(a) - ua) * ra, (ub - max(b.form_roll_rad, 0.0)) * rb)
+    hi = np.maximum(hi, lo)
+    t = lo[:, None] + (hi - lo)[:, None] * np.linspace(0.0, 1.0, n)[None, :]
+    t = np.column_stack([t, np.clip(0.0, lo, hi)])  # the line of action itself
+    gap = (
+        a.relief.amount(ua[:, None] + t / ra[:, None])
+        + b.relief.amount(ub[:, None] - t / rb[:, None])
+        + 0.5 * (1 / ra + 1 / rb)[:, None] * t**2
+    )
+    return gap.min(axis=1)
+
+
 # --------------------------------------------------------------------- load sharing
 
 
@@ -374,7 +406,7 @@ class PairModel:
         share = np.zeros((n, len(pairs)))
         for i in range(n):
             on = np.nonzero(st.in_path[:, i])[0]
-            g = st.gap_m[on, i]
+            g = relief_gap(p, st.s_m[on, i])
             force = np.full(on.size, W / on.size)
             for _ in range(1 if contact == "yang_sun" else 30):
                 c = np.array(

@@ -1,8 +1,9 @@
 """Independent references of the mesh stiffness: potential energy + Sainsot foundation, ISO 6336-1.
 
 The analytic parts are checked against closed forms and hand calculations; the
-FE is then compared with them on the unrelieved default pair at 150 N m,
-friction 0 (about 7 s: one FE build at 0.25 mm on the flanks, 17 positions).
+FE is then compared with them on the default pair at 150 N m, friction 0,
+unrelieved and with the default relief (about 12 s: two FE builds at 0.25 mm
+on the flanks, 33 positions).
 """
 
 from __future__ import annotations
@@ -36,15 +37,19 @@ def default_pair(geometry: dict | None = None, sector_teeth: int | None = None):
     return build_pair(strip_figure(full))
 
 
-def fe_comparison_model(h_contact_mm: float = 0.25):
-    """The FE body of the comparisons below: the unrelieved default pair, friction 0.
+def relief(v_max_um: float) -> dict:
+    return {g: {"relief": {"v_max_um": v_max_um}} for g in ("gear_a", "gear_b")}
+
+
+def fe_comparison_model(v_max_um: float = 0.0, h_contact_mm: float = 0.25):
+    """The FE body of the comparisons below: the default pair, friction 0.
 
     A half gear (z/2 teeth) built through the API, clamped at the bore.
     """
     from fem.gears import FemSettings, build_model
 
     z = cfg.validate({"geometry": {}})["geometry"]["gear_a"]["teeth"]
-    pair = default_pair(NO_RELIEF, sector_teeth=z // 2)
+    pair = default_pair(relief(v_max_um), sector_teeth=z // 2)
     return build_model(pair, FemSettings(h_contact_m=h_contact_mm * 1e-3, friction=0.0))
 
 
@@ -214,6 +219,37 @@ def test_fe_mean_mesh_stiffness_against_potential_energy(analytic, fe_positions)
     assert k[1:].mean() == pytest.approx(cyc.k_secant.mean(), rel=0.15)
     double = cyc.pairs_loaded == 2
     assert k[1:][double].max() < cyc.k_secant[double].max()
+
+
+def test_relief_gap_against_the_exact_unloaded_te():
+    """Default relief (91.5 um): the analytic e0 within 0.3 um of the geometry stage's exact
+    rigid first contact (the gap on the line of action alone is up to 9 um too large)."""
+    from geometry.kinematics import contact_state, unloaded_te
+
+    pair = default_pair(relief(91.5))
+    xi = np.arange(32) / 32
+    cyc = PairModel(pair, Elastic()).mesh_cycle(TORQUE, xi)
+    exact = unloaded_te(pair, xi)
+    assert np.max(np.abs(cyc.e0_m - exact)) < 0.3e-6
+    st = contact_state(pair, xi)
+    on_line = np.where(st.in_path, st.gap_m, np.inf).min(axis=0)
+    assert np.max(on_line - exact) > 5e-6
+
+
+def test_fe_relieved_cycle_against_potential_energy():
+    """Default relief 91.5 um, 150 N m, 16 phases: secant midrange FE 48.4 vs analytic
+    48.8 MN/m, mean 47.6 vs 47.8; loaded TE within 6 % at every phase."""
+    from fem.gears import setup_position, solve_position
+
+    model = fe_comparison_model(91.5)
+    xis = np.arange(16) / 16
+    q = np.array([solve_position(model, setup_position(model, float(x)), TORQUE).q for x in xis])
+    k_fe = TORQUE / (model.rb**2 * q)
+    cyc = PairModel(default_pair(relief(91.5)), Elastic()).mesh_cycle(TORQUE, xis)
+    mid = (cyc.k_secant.max() + cyc.k_secant.min()) / 2
+    assert (k_fe.max() + k_fe.min()) / 2 == pytest.approx(mid, rel=0.10)
+    assert k_fe.mean() == pytest.approx(cyc.k_secant.mean(), rel=0.15)
+    assert model.rb * q == pytest.approx(cyc.te_m, rel=0.10)
 
 
 # ------------------------------------------------------------- preview and report
