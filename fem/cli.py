@@ -141,6 +141,12 @@ def cmd_preview(a) -> None:
     from pipeline.atomic import write_json, write_text
     from pipeline.config import ConfigError
 
+    if a.config:  # a whole config file: its geometry and fem sections
+        import yaml
+
+        conf = yaml.safe_load(Path(a.config).read_text()) or {}
+        a.params = a.params or json.dumps(conf.get("fem") or {})
+        a.geometry = a.geometry or json.dumps(conf.get("geometry") or {})
     fem = parse_params(a.params, "fem")
     pair = _pair(a.pair) if a.pair else pair_from_params(parse_params(a.geometry, "geometry"))
     torque = fem["nominal_torque_Nm"] if a.torque is None else a.torque
@@ -227,6 +233,7 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         help="the 'geometry' config section as JSON text or @FILE, when no --pair is given",
     )
+    s.add_argument("--config", default=None, help="config.yaml: its geometry and fem sections")
     s.set_defaults(func=cmd_preview)
     s.add_argument("--torque", type=float, default=None, help="N m on gear b; default nominal")
     s.add_argument("--phases", type=int, default=128, help="mesh phases over one cycle")

@@ -176,6 +176,7 @@ rule fem_stiffness_reference:
     input:
         pair=FEM_PAIR,
         src=src("fem"),
+        iso="report/iso6336.py",
     output:
         csv="results/fem/stiffness_reference.csv",
         json="results/fem/stiffness_reference.json",
