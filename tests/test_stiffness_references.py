@@ -121,6 +121,21 @@ def test_hertz_yang_sun():
     assert 1 / c / 1e6 == pytest.approx(533.4, abs=0.1)
 
 
+def test_hertz_weber_grows_with_the_log_of_the_load():
+    """Weber: a ~ sqrt(F), so doubling F lowers each body's ln(2h/a) by ln(2)/2."""
+    el = Elastic(206e9, 0.3)
+    c1 = hertz_compliance(1000.0, 0.03, 0.03, 2e-3, 2e-3, el, 3e-3, "weber")
+    c2 = hertz_compliance(2000.0, 0.03, 0.03, 2e-3, 2e-3, el, 3e-3, "weber")
+    unit = 2 * 0.91 / (math.pi * 206e9 * 3e-3)
+    assert c1 - c2 == pytest.approx(2 * unit * math.log(2) / 2, rel=1e-12)
+    # Hertz half width a = sqrt(8 F R (1 - nu^2) / (pi E b)) for two equal bodies, R = 15 mm
+    a = math.sqrt(8 * 1000.0 / 3e-3 * 0.015 * 0.91 / (math.pi * 206e9))
+    expect = 2 * unit * (math.log(2 * 2e-3 / a) - 0.3 / (2 * 0.7))
+    assert c1 == pytest.approx(expect, rel=1e-12)
+    with pytest.raises(ValueError, match="contact model"):
+        hertz_compliance(1.0, 0.03, 0.03, 2e-3, 2e-3, el, 3e-3, "hertz")
+
+
 def test_load_sharing_of_two_springs_behind_gaps():
     """W = (d - g1)/c1 + (d - g2)/c2 once both touch; the far one stays open at low load."""
     c = np.array([2e-8, 1e-8])
