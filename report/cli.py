@@ -546,6 +546,8 @@ def cmd_summary(args) -> int:
         teeth=teeth_from_pair(args.pair) if args.pair else 56,
         periodic=args.periodic,
         stiffness_reference=args.stiffness_reference,
+        stiffness_fe_ltca=args.fe_ltca[0] if args.fe_ltca else None,
+        pair=args.pair,
     )
     from pipeline.atomic import write_text
 
@@ -670,6 +672,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     q.add_argument(
         "--stiffness-reference", default=None, help="results/fem/stiffness_reference.json"
+    )
+    q.add_argument(
+        "--fe-ltca", nargs="*", default=[], help="FE ltca_{T}Nm.csv at the reference's torque"
     )
     q.add_argument("--out", required=True)
     q.set_defaults(func=cmd_summary)

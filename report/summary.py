@@ -114,15 +114,38 @@ def dangerous_speeds(
     return lines + [""]
 
 
-def stiffness_references(fem: dict, reference: str | Path | None) -> list[str]:
-    """FE, potential-energy and ISO 6336-1 mesh stiffness side by side (``fem preview`` JSON)."""
+def fe_pitch_stiffness(ltca: str | Path, pair: str | Path) -> float:
+    """FE secant stiffness (MN/m) at the phase where one pair is at the pitch point."""
+    from geometry.gear import pair_from_json
+
+    g = pair_from_json(pair)
+    s_pitch = (
+        g.line_of_action_length_m * g.a.base_radius_m / (g.a.base_radius_m + g.b.base_radius_m)
+    )
+    xi = ((s_pitch - g.contact_start_m) / g.base_pitch_m) % 1.0
+    t = read_table(ltca, required=("mesh_phase", "k_secant_N_per_m"))
+    return float(np.interp(xi, t["mesh_phase"], t["k_secant_N_per_m"], period=1.0) / 1e6)
+
+
+def stiffness_references(
+    fem: dict,
+    reference: str | Path | None,
+    fe_ltca: str | Path | None = None,
+    pair: str | Path | None = None,
+) -> list[str]:
+    """FE, potential-energy and ISO 6336-1 mesh stiffness side by side (``fem preview`` JSON).
+
+    ``fe_ltca`` (the FE table at the reference's torque) and ``pair`` add the FE
+    single-pair value at the pitch point.
+    """
     if not reference or not Path(reference).exists():
         return []
     ref = read_json(reference)
     iso = ref["iso6336"]
     fe = fem.get(f"{float(ref['torque_Nm']):g}", {})
+    fe_pitch = fe_pitch_stiffness(fe_ltca, pair) if fe_ltca and pair else None
     rows = [
-        ("single pair at the pitch point", None, ref["k_single_pitch_MN_per_m"],
+        ("single pair at the pitch point", fe_pitch, ref["k_single_pitch_MN_per_m"],
          f"c' b = {iso['c_prime_b_MN_per_m']:.1f}"),
         ("mean over the mesh cycle", fe.get("k_mean_MN_per_m"), ref["k_mean_MN_per_m"],
          f"c_gamma_alpha b = {iso['c_gamma_alpha_b_MN_per_m']:.1f}"),
@@ -160,6 +183,8 @@ def build_summary(
     sensitivity: dict[str, str] | None = None,
     periodic: str | Path | None = None,
     stiffness_reference: str | Path | None = None,
+    stiffness_fe_ltca: str | Path | None = None,
+    pair: str | Path | None = None,
 ) -> str:
     """Markdown text of the summary table; sections whose input is missing say so."""
     pub = yaml.safe_load(Path(published).read_text())
@@ -234,7 +259,7 @@ def build_summary(
     elif iso:
         lines.append("| ISO 6336-1 Method B K_V | n/a (report/iso6336.py absent) | | | |")
     lines.append("")
-    lines += stiffness_references(fem, stiffness_reference)
+    lines += stiffness_references(fem, stiffness_reference, stiffness_fe_ltca, pair)
     # natural frequencies
     modes_ref = pub["natural_frequencies_computed_Hz"]["modes"]
     sens = set(pub["natural_frequencies_computed_Hz"].get("mesh_sensitive_modes", []))

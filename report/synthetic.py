@@ -170,6 +170,12 @@ def write_tree(out: str | Path, survey_duration_s: float = 1.0, fs_Hz: float = 5
             "measured": {},
         },
     )
+    xi = np.arange(64) / 64
+    k_fe = 31e6 + 4e6 * np.cos(2 * np.pi * xi)
+    write_table(
+        out / "fem" / "ltca_150Nm.csv",
+        {"mesh_phase": xi, "k_secant_N_per_m": k_fe, "lste_um": 150.0 / 0.0644566 / k_fe * 1e6},
+    )
     write_json(
         out / "fem" / "stiffness_reference.json",
         {

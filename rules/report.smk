@@ -415,6 +415,11 @@ rule report_summary:
         modes=expand(f"{_rp_OUT}/frf/modes_{{case}}.csv", case=_rp_CASES),
         periodic=f"{_rp_DYN}/kv_periodic_linear.csv",
         stiffness=f"{RESULTS}/fem/stiffness_reference.json",
+        stiffness_fe=[  # the FE table at the reference's (nominal) torque, if swept
+            f"{RESULTS}/fem/ltca_{_rp_num(t)}Nm.csv"
+            for t in config["fem"]["torques_Nm"]
+            if float(t) == float(config["fem"]["nominal_torque_Nm"])
+        ][:1],
     output:
         md=f"{RESULTS}/summary.md",
     params:
@@ -434,7 +439,8 @@ rule report_summary:
         " --iso {input.iso:q} --campbell {input.campbell:q} --pair {input.pair:q}"
         " --poincare {params.poincare} --sensitivity {params.sens}"
         " --kv {params.kv} --frf-modes {params.modes} --periodic {input.periodic:q}"
-        " --stiffness-reference {input.stiffness:q} --out {output.md:q} > {log:q} 2>&1"
+        " --stiffness-reference {input.stiffness:q} --fe-ltca {input.stiffness_fe}"
+        " --out {output.md:q} > {log:q} 2>&1"
 
 
 REPORT_TARGETS = (

@@ -275,6 +275,7 @@ def test_preview_command_line_and_summary_table(tmp_path, capsys):
     import json
 
     from fem.cli import main
+    from geometry.gear import pair_summary
     from report.summary import stiffness_references
 
     geo = json.dumps(NO_RELIEF)
@@ -294,7 +295,19 @@ def test_preview_command_line_and_summary_table(tmp_path, capsys):
         np.full(32, 150.0 / rb), rel=1e-5
     )
     fe = {"150": {"k_mean_MN_per_m": 70.9, "k_midrange_MN_per_m": 68.0}}
-    lines = stiffness_references(fe, out_json)
+    # an FE table linear in the phase: the pitch point (pair 0 at s = a_w sin(a_w)/2) is at
+    # xi = (30.05661 - 24.46016)/7.232015 = 0.773844 for the default pair
+    pair = default_pair(NO_RELIEF)
+    xi_pitch = (pair.line_of_action_length_m / 2 - pair.contact_start_m) / pair.base_pitch_m
+    assert xi_pitch == pytest.approx(0.773844, abs=2e-6)
+    ltca, pair_json = tmp_path / "ltca_150Nm.csv", tmp_path / "pair.json"
+    xi = np.arange(16) / 16
+    ltca.write_text(
+        "mesh_phase,k_secant_N_per_m\n" + "".join(f"{x},{(50 + 10 * x) * 1e6}\n" for x in xi)
+    )
+    pair_json.write_text(json.dumps(pair_summary(pair)))
+    lines = stiffness_references(fe, out_json, ltca, pair_json)
+    assert any(ln.startswith("| single pair at the pitch point | 57.74 |") for ln in lines)
     assert any(ln.startswith("| mean over the mesh cycle | 70.9 |") for ln in lines)
     assert any("c' b = 47.1" in ln for ln in lines)
     # bad input names the option and the allowed range, before any work
