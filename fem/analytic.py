@@ -35,7 +35,10 @@ Assumptions
 - Section geometry from the project's profile (geometry package): trochoidal
   fillet of the rack cutter, involute with tip relief; the half thickness at
   height ``y`` is the abscissa of the profile there (integrated numerically along
-  the centre line from the chord through the fillet/root-circle junctions).
+  the centre line from the root chord, the chord through the two points where
+  the fillets meet the root circle). ``theta_f`` is the half angle of that chord
+  at the gear centre, ``S_f`` its length, ``u_f`` measured from it, ``r_int`` the
+  bore radius. No undercut (the fillet meets the involute above the base circle).
 - Plane strain (the FE default): ``E' = E / (1 - nu^2)`` in bending, axial and
   foundation terms, ``G = E / (2 (1 + nu))`` in shear (shear factor 1.2 of a
   rectangle); plane stress uses ``E' = E``.
@@ -177,9 +180,13 @@ class ToothBeam:
     @classmethod
     def of(cls, gear: Gear, bore_radius_m: float, n: int = 600) -> ToothBeam:
         if gear.form_roll_rad <= 0:
-            raise ValueError(
-                f"gear {gear.name}: undercut tooth (form roll {gear.form_roll_rad:.4f} rad); the "
-                "potential-energy beam needs a fillet that meets the involute above the base circle"
+            from pipeline.config import ConfigError
+
+            raise ConfigError(
+                f"config key geometry.gear_{gear.name}.profile_shift_coef = "
+                f"{gear.profile_shift_coef:g} gives an undercut tooth, which the analytic "
+                "(potential-energy) stiffness does not cover: needs a generating shift >= "
+                f"{gear.min_shift_no_undercut:.4f} (backlash infeed included)"
             )
         if not 0 < bore_radius_m < gear.root_radius_m:
             raise ValueError(
@@ -431,7 +438,7 @@ class PairModel:
         parts = self.pair_compliance(s_pitch, W, contact)
         return MeshCycle(
             xi, torque_Nm, te, e0, ksec, ktan, nl, share, np.asarray(pairs),
-            1 / parts["total"], parts,
+            float(1 / parts["total"]), parts,
         )  # fmt: skip
 
 

@@ -44,7 +44,8 @@ def relief(v_max_um: float) -> dict:
 def fe_comparison_model(v_max_um: float = 0.0, h_contact_mm: float = 0.25):
     """The FE body of the comparisons below: the default pair, friction 0.
 
-    A half gear (z/2 teeth) built through the API, clamped at the bore.
+    A half gear (z/2 teeth) built through the API, clamped at the bore; with a
+    whole-gear default body, drop ``sector_teeth`` below (the one line to change).
     """
     from fem.gears import FemSettings, build_model
 
