@@ -8,7 +8,15 @@ value and what is allowed, before any rule runs.
 
 Stages may add cross-key checks (for example a tip relief larger than the tooth
 allows) by exposing ``check_config(section: dict) -> None`` in
-``<stage>/checks.py``; they raise :class:`ConfigError` too.
+``<stage>/checks.py``; they raise :class:`ConfigError` too. A stage may also
+expose ``check_files(section: dict) -> None`` for the input files its section
+names (read and checked only when ``check_files=True``: the workflow does this
+once before scheduling, a stage run by hand checks the files it is given).
+
+Numbers such as ``1e-6`` are text to YAML 1.1 (PyYAML, and so Snakemake's
+``configfile:``), which wants ``1.0e-6``. :func:`read_yaml` reads them as numbers
+(YAML 1.2), and :func:`validate` turns such a text into the number where the
+schema asks for one, with a note on stderr.
 """
 
 from __future__ import annotations
@@ -16,7 +24,10 @@ from __future__ import annotations
 import copy
 import functools
 import importlib
+import json
 import math
+import re
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -30,6 +41,78 @@ SECTIONS = ("geometry", "fem", "dynamics", "analysis", "report", "sweeps")
 
 class ConfigError(ValueError):
     """A config value is outside what the schema or a stage allows."""
+
+
+#: A number in exponent notation as YAML 1.2 reads it; YAML 1.1 needs a decimal
+#: point and a signed exponent (1.0e-6, 1.0e+6) and reads 1e-6 or 1e6 as text.
+_EXPONENT_NUMBER = re.compile(r"^[-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)[eE][-+]?[0-9]+$")
+
+
+class _Loader(yaml.SafeLoader):
+    """PyYAML's safe loader that also reads ``1e-6`` as a float (YAML 1.2)."""
+
+
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float", _EXPONENT_NUMBER, list("-+0123456789.")
+)
+
+
+def _yaml_error(where: str, exc: yaml.YAMLError) -> ConfigError:
+    """A YAML syntax error as one message with the file, line and column."""
+    mark = getattr(exc, "problem_mark", None)
+    at = f", line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
+    what = " ".join(
+        str(x) for x in (getattr(exc, "context", None), getattr(exc, "problem", None)) if x
+    )
+    return ConfigError(f"{where}{at}: not valid YAML: {what or exc}")
+
+
+def parse_yaml(text: str, where: str) -> Any:
+    """Parse YAML text (exponent numbers as floats); syntax errors name ``where``, line, column."""
+    try:
+        return yaml.load(text, Loader=_Loader)  # noqa: S506 (a SafeLoader subclass)
+    except yaml.YAMLError as exc:
+        raise _yaml_error(where, exc) from None
+
+
+def parse_json(text: str, where: str) -> Any:
+    """Parse JSON text; syntax errors name ``where``, line and column."""
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise ConfigError(
+            f"{where}, line {exc.lineno}, column {exc.colno}: not valid JSON: {exc.msg}"
+        ) from None
+
+
+def read_text(path: str | Path, what: str = "file") -> str:
+    """The text of ``path``; a missing or unreadable file is a :class:`ConfigError`."""
+    try:
+        return Path(path).read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ConfigError(f"{what} not found: {path}") from None
+    except IsADirectoryError:
+        raise ConfigError(f"{path}: is a directory, not a {what}") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ConfigError(f"{path}: cannot read the {what} as UTF-8 text ({exc})") from None
+
+
+def read_mapping(path: str | Path, what: str = "config file") -> dict[str, Any]:
+    """Read a YAML (or, for ``*.json``, JSON) file that must hold a non-empty mapping."""
+    text = read_text(path, what)
+    where = str(path)
+    data = parse_json(text, where) if Path(path).suffix.lower() == ".json" else parse_yaml(text, where)
+    if data is None:
+        raise ConfigError(
+            f"{path}: the {what} is empty; it must map section names to settings "
+            "(write {} to use every default)"
+        )
+    if not isinstance(data, dict):
+        raise ConfigError(
+            f"{path}: the {what} must be a mapping of names to settings, "
+            f"got {type(data).__name__} ({str(data)[:60]!r})"
+        )
+    return data
 
 
 def load_schema() -> dict[str, Any]:
@@ -117,14 +200,60 @@ def _non_finite(node: Any, path: tuple = ()):
             yield from _non_finite(v, (*path, i))
 
 
-def validate(config: dict[str, Any], run_stage_checks: bool = True) -> dict[str, Any]:
+def _wants_number(schema: Any) -> bool:
+    kinds = schema.get("type") if isinstance(schema, dict) else None
+    kinds = kinds if isinstance(kinds, list) else [kinds]
+    return "number" in kinds
+
+
+def _read_exponent_numbers(config: dict[str, Any]) -> None:
+    """Turn texts like ``'1e-6'`` into numbers where the schema wants a number (with a note)."""
+    for _ in range(1000):  # each pass fixes every such text the validator reports
+        fixed = False
+        for err in _Validator(_schema()).iter_errors(config):
+            value = err.instance
+            if not (
+                err.validator == "type"
+                and isinstance(value, str)
+                and _EXPONENT_NUMBER.match(value.strip())
+                and _wants_number(err.schema)
+                and err.absolute_path
+            ):
+                continue
+            *parents, leaf = err.absolute_path
+            node: Any = config
+            for p in parents:
+                node = node[p]
+            node[leaf] = float(value)
+            fixed = True
+            print(
+                f"note: config key {_key(err.absolute_path)} = {value!r} read as the number "
+                f"{float(value)!r} (YAML 1.1 reads it as text; write it with a decimal point "
+                "and a signed exponent, as 1.0e-6 or 1.0e+6, to avoid this note)",
+                file=sys.stderr,
+            )
+        if not fixed:
+            return
+
+
+def validate(
+    config: dict[str, Any], run_stage_checks: bool = True, check_files: bool = False
+) -> dict[str, Any]:
     """Fill defaults into ``config`` in place and check it; return it.
+
+    ``check_files`` also runs each stage's ``check_files`` on the input files its
+    section names (the workflow does so once, before any job).
 
     Raises
     ------
     ConfigError
         On the first offending key (all schema errors are listed in the message).
     """
+    if not isinstance(config, dict):
+        raise ConfigError(
+            f"the config must be a mapping of sections, got {type(config).__name__}"
+        )
+    _read_exponent_numbers(config)
     bad = list(_non_finite(config))
     if bad:
         raise ConfigError(
@@ -133,7 +262,9 @@ def validate(config: dict[str, Any], run_stage_checks: bool = True) -> dict[str,
                 f"config key {k} = {v!r} is not allowed: must be a finite number" for k, v in bad
             )
         )
-    errors = sorted(_Validator(_schema()).iter_errors(config), key=lambda e: list(e.absolute_path))
+    errors = sorted(
+        _Validator(_schema()).iter_errors(config), key=lambda e: [str(p) for p in e.absolute_path]
+    )
     if errors:
         raise ConfigError("invalid config:\n  " + "\n  ".join(_describe(e) for e in errors))
     if run_stage_checks:
@@ -145,15 +276,24 @@ def validate(config: dict[str, Any], run_stage_checks: bool = True) -> dict[str,
                     continue
                 raise
             checks.check_config(config.get(section, {}))
+            if check_files and hasattr(checks, "check_files"):
+                checks.check_files(config.get(section, {}))
     return config
 
 
-def load(path: str | Path, run_stage_checks: bool = True) -> dict[str, Any]:
-    """Read a YAML config file, fill defaults and validate it."""
-    data = yaml.safe_load(Path(path).read_text()) or {}
-    if not isinstance(data, dict):
-        raise ConfigError(f"{path}: the top level must be a mapping of sections")
-    return validate(data, run_stage_checks)
+def load(
+    path: str | Path, run_stage_checks: bool = True, check_files: bool = False
+) -> dict[str, Any]:
+    """Read a YAML (or JSON) config file, fill defaults and validate it.
+
+    An empty file, a YAML syntax error (with line and column) or a top level that
+    is not a mapping is a :class:`ConfigError` naming the file.
+    """
+    data = read_mapping(path, "config file")
+    try:
+        return validate(data, run_stage_checks, check_files)
+    except ConfigError as err:
+        raise ConfigError(f"{path}: {err}") from None
 
 
 def section_defaults(section: str) -> dict[str, Any]:
