@@ -12,11 +12,22 @@ from pathlib import Path
 
 from pipeline import config as _cfg
 
+# Read config.yaml with the project's reader first: Snakemake's own gives no line
+# or column for a YAML error. (--configfile may replace a missing config.yaml.)
+if os.path.exists("config.yaml"):
+    try:
+        _cfg.read_mapping("config.yaml")
+    except _cfg.ConfigError as _err:
+        raise SystemExit(str(_err))
+
+
 configfile: "config.yaml"
 
-# Validate (and fill defaults) before any job is scheduled.
+
+# Validate (and fill defaults) before any job is scheduled, and check the input
+# files the config names (the rig file), so a bad one stops the run here.
 try:
-    _cfg.validate(config)
+    _cfg.validate(config, check_files=True)
 except _cfg.ConfigError as _err:
     raise SystemExit(f"config.yaml: {_err}")
 

@@ -76,3 +76,16 @@ def check_config(section: dict[str, Any]) -> None:
         rec = sd.get("record_s")
         if rec is not None and not rec > 0:
             raise ConfigError(f"config key dynamics.steady.record_s = {rec!r}: must be > 0 s")
+
+
+def check_files(section: dict[str, Any]) -> None:
+    """The rig file named by ``dynamics.rig_file`` must load (run once by the workflow)."""
+    from dynamics.rig import RigError, load_rig
+
+    path = section.get("rig_file")
+    if path is None:
+        return
+    try:
+        load_rig(path)
+    except RigError as err:
+        raise ConfigError(f"config key dynamics.rig_file = {path!r}: {err}") from None

@@ -338,18 +338,66 @@ def _check_connected(
         )
 
 
+def check_closed_loop(rig: Rig, source: str = "rig") -> None:
+    """The test mesh must lie on a closed loop of connections (the re-circulating loop).
+
+    The servo locks the test torque into that loop; in an open chain there is no
+    loop to hold it (the static problem of the runs is singular). The ratios
+    around the loop must also close (:func:`loop_ratios`).
+
+    Raises
+    ------
+    RigError
+        Naming the file and the test mesh.
+    """
+    test = rig.test_mesh
+    neighbours: dict[int, set[int]] = {e.id: set() for e in rig.elements}
+    for c in rig.connections:
+        if c is not test:
+            neighbours[c.a].add(c.b)
+            neighbours[c.b].add(c.a)
+    reached, queue = {test.a}, deque([test.a])
+    while queue:
+        for nb in neighbours[queue.popleft()]:
+            if nb not in reached:
+                reached.add(nb)
+                queue.append(nb)
+    if test.b not in reached:
+        raise RigError(
+            f"{source}: the loop is open: no chain of connections joins the test mesh's "
+            f"elements {test.a} and {test.b} except {test.label} itself, so "
+            "no torque can be locked in (a re-circulating rig needs the closed loop, e.g. the "
+            "connection between the slave gear and the reaction gearbox)"
+        )
+    try:
+        loop_ratios(rig)
+    except RigError as err:
+        raise RigError(f"{source}: {err}") from None
+
+
 def load_rig(path: str | Path) -> Rig:
-    """Read a rig YAML file (table-4 units) and return the checked :class:`Rig` in SI."""
+    """Read a rig YAML file (table-4 units) and return the checked :class:`Rig` in SI.
+
+    Besides the checks of :func:`rig_from_dict`, the file must describe a
+    re-circulating rig: the test mesh on a closed loop whose ratios close
+    (:func:`check_closed_loop`).
+    """
     path = Path(path)
     try:
         data = yaml.safe_load(path.read_text())
     except FileNotFoundError:
         raise RigError(f"rig file not found: {path}") from None
+    except IsADirectoryError:
+        raise RigError(f"{path}: is a directory, not a rig file") from None
     except (OSError, UnicodeDecodeError) as exc:
         raise RigError(f"{path}: cannot read the rig file as text: {exc}") from None
     except yaml.YAMLError as exc:
-        raise RigError(f"{path}: not valid YAML: {exc}") from None
-    return rig_from_dict(data, source=str(path))
+        mark = getattr(exc, "problem_mark", None)
+        at = f", line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
+        raise RigError(f"{path}{at}: not valid YAML: {exc}") from None
+    rig = rig_from_dict(data, source=str(path))
+    check_closed_loop(rig, str(path))
+    return rig
 
 
 # --------------------------------------------------------------------------- assembly
