@@ -267,6 +267,13 @@ def _read_csv(path: Path, columns: tuple[str, ...]) -> dict[str, np.ndarray]:
         raise MeshTableError(f"{path}: not a readable CSV table ({exc})") from None
     if not rows:
         raise MeshTableError(f"{path}: no data rows")
+    with path.open("rb") as fh:  # a file cut mid-line may still parse (a shortened number)
+        fh.seek(-1, 2)
+        if fh.read(1) not in (b"\n", b"\r"):
+            raise MeshTableError(
+                f"{path}: the last line has no line end, so the file was cut short; delete it "
+                "and rerun the rule that writes it"
+            )
     out = {}
     for c in columns:
         vals = np.empty(len(rows))

@@ -160,22 +160,26 @@ def fe_cases(ltca_paths: Sequence[str | Path]) -> list[StiffnessCase]:
     ``fe_{torque}Nm_min``, ``fe_{torque}Nm_midrange`` and ``fe_{torque}Nm_max``;
     midrange = (max + min) / 2 as in the paper.
     """
+    from dynamics import meshtable
+
     cases = []
     for path in ltca_paths:
         path = Path(path)
         torque = path.stem.removeprefix("ltca_")
-        if not path.is_file():
-            raise TableError(f"FE mesh table not found: {path}")
-        with path.open(newline="") as fh:
-            reader = csv.DictReader(fh)
-            if reader.fieldnames is None or "k_secant_N_per_m" not in reader.fieldnames:
-                raise TableError(
-                    f"{path}: no column 'k_secant_N_per_m' (an LTCA table is expected)"
-                )
-            k = np.array([float(row["k_secant_N_per_m"]) for row in reader])
-        k = k[np.isfinite(k)]
-        if k.size == 0 or np.any(k <= 0):
-            raise TableError(f"{path}: k_secant_N_per_m must hold positive finite values")
+        try:
+            # The runs' validation of the same table (columns, numbers, a complete
+            # period of mesh phases, a complete last line), so that modal accepts
+            # exactly what the runs accept; then its k_secant column, read alike.
+            columns = (*meshtable.LTCA_COLUMNS, "k_secant_N_per_m")
+            k = meshtable._read_csv(path, columns)["k_secant_N_per_m"]
+            meshtable.load_ltca(path)
+        except meshtable.MeshTableError as err:
+            raise TableError(f"FE mesh table: {err}") from None
+        if np.any(k <= 0):
+            i = int(np.flatnonzero(k <= 0)[0])
+            raise TableError(
+                f"{path}: k_secant_N_per_m must be > 0, got {k[i]} at data row {i + 1}"
+            )
         kmin, kmax = float(k.min()), float(k.max())
         cases += [
             StiffnessCase(f"fe_{torque}_min", kmin),

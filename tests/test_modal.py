@@ -117,16 +117,18 @@ def test_summary_against_published(rig):
 
 
 def _write_ltca(path: Path, k_values) -> None:
+    """A complete LTCA table (the columns and phase grid the runs require too)."""
     with path.open("w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow(["mesh_phase", "lste_um", "k_secant_N_per_m", "k_tangent_N_per_m"])
+        w.writerow(["mesh_phase", "lste_um", "e0_um", "k_secant_N_per_m", "k_tangent_N_per_m"])
         for i, k in enumerate(k_values):
-            w.writerow([i / len(k_values), 10.0, k, k])
+            w.writerow([i / len(k_values), 10.0, 0.0, k, k])
 
 
 def test_fe_cases_and_rows(tmp_path, rig):
     path = tmp_path / "ltca_150Nm.csv"
-    _write_ltca(path, [22e6, 35e6, 39.6e6, 25e6])
+    # 16 phases of one mesh period, secant stiffness from 22 (phase 0) to 39.6 MN/m (0.5)
+    _write_ltca(path, 30.8e6 - 8.8e6 * np.cos(2 * np.pi * np.arange(16) / 16))
     cases = configured_cases([30.8e6]) + fe_cases([path])
     names = [c.name for c in cases]
     assert names == ["k_30.8MN_per_m", "fe_150Nm_min", "fe_150Nm_midrange", "fe_150Nm_max"]
@@ -197,7 +199,7 @@ def test_cli_bad_rig_is_a_clear_error(tmp_path):
 def test_cli_table_and_campbell(tmp_path, capsys):
     # In process (the subprocess tests above cover the entry point itself).
     ltca = tmp_path / "ltca_150Nm.csv"
-    _write_ltca(ltca, [22e6, 39.6e6])
+    _write_ltca(ltca, 30.8e6 - 8.8e6 * np.cos(2 * np.pi * np.arange(16) / 16))
     out = tmp_path / "modal.csv"
     rc = _main(
         "modal-table",
