@@ -52,9 +52,7 @@ class _Loader(yaml.SafeLoader):
     """PyYAML's safe loader that also reads ``1e-6`` as a float (YAML 1.2)."""
 
 
-_Loader.add_implicit_resolver(
-    "tag:yaml.org,2002:float", _EXPONENT_NUMBER, list("-+0123456789.")
-)
+_Loader.add_implicit_resolver("tag:yaml.org,2002:float", _EXPONENT_NUMBER, list("-+0123456789."))
 
 
 def _yaml_error(where: str, exc: yaml.YAMLError) -> ConfigError:
@@ -101,7 +99,9 @@ def read_mapping(path: str | Path, what: str = "config file") -> dict[str, Any]:
     """Read a YAML (or, for ``*.json``, JSON) file that must hold a non-empty mapping."""
     text = read_text(path, what)
     where = str(path)
-    data = parse_json(text, where) if Path(path).suffix.lower() == ".json" else parse_yaml(text, where)
+    data = (
+        parse_json(text, where) if Path(path).suffix.lower() == ".json" else parse_yaml(text, where)
+    )
     if data is None:
         raise ConfigError(
             f"{path}: the {what} is empty; it must map section names to settings "
@@ -250,9 +250,7 @@ def validate(
         On the first offending key (all schema errors are listed in the message).
     """
     if not isinstance(config, dict):
-        raise ConfigError(
-            f"the config must be a mapping of sections, got {type(config).__name__}"
-        )
+        raise ConfigError(f"the config must be a mapping of sections, got {type(config).__name__}")
     _read_exponent_numbers(config)
     bad = list(_non_finite(config))
     if bad:
