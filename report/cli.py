@@ -483,6 +483,7 @@ def cmd_gauges(args) -> int:
         out["dynamic"]["kv_measured"] = kvm["mean"]
         out["dynamic"]["kv_measured_per_gauge"] = kvm
         out["dynamic"]["measured_source"] = f"{args.measured_speed} / {args.measured_reference}"
+        out["dynamic"]["kv_measured_mesh_frequency_Hz"] = p["measured_mesh_frequency_Hz"]
         out["static"]["measured_pp_microstrain"] = turn_peak_to_peak(
             ref.time_s, ref.gauges[c0], turn_r
         )

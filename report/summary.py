@@ -12,6 +12,12 @@ from report.io import read_json, read_kv, read_modal, read_table
 #: Single-DOF resonance of the test pair quoted by the paper (ISO 6336 mesh stiffness, rig
 #: inertias), SPEC section 2; not in published_results.yaml.
 PAPER_SDOF_RESONANCE_HZ = 1307.0
+#: A run and a measurement closer than this in mesh frequency are at the same speed.
+SAME_SPEED_HZ = 5.0
+
+
+def _same_speed(f, f_ref) -> bool:
+    return f is not None and f_ref is not None and abs(float(f) - float(f_ref)) < SAME_SPEED_HZ
 
 
 def _rel(pred, ref) -> str:
@@ -165,16 +171,29 @@ def build_summary(
     d = g.get("dynamic", {})
     kv_meas = d.get("kv_measured", kv_ref["K_V"])
     src = d.get("measured_source", "measured (rig)")
-    lines.append(
-        f"| K_V at {kv_ref['mesh_frequency_Hz']} Hz from the gauge signal | "
-        f"{_num(d.get('kv_gauge_predicted'), '.3f')} | {_num(kv_meas, '.3f')} | {src} | "
-        f"{_rel(d.get('kv_gauge_predicted'), kv_meas)} |"
-    )
-    lines.append(
-        f"| K_V at {kv_ref['mesh_frequency_Hz']} Hz from the mesh force | "
-        f"{_num(d.get('kv_mesh_force'), '.3f')} | {_num(kv_meas, '.3f')} | {src} | "
-        f"{_rel(d.get('kv_mesh_force'), kv_meas)} |"
-    )
+    # The measured K_V belongs to its record's speed, the predicted one to the steady
+    # run's: label each by its own data and compare only at the same speed.
+    f_meas = d.get("kv_measured_mesh_frequency_Hz", kv_ref["mesh_frequency_Hz"])
+    f_run = d.get("mesh_frequency_Hz")
+    at_speed = _same_speed(f_run, f_meas)
+    ref, ref_src = (kv_meas, src) if at_speed else (None, "-")
+    if f_run is None:
+        lines.append(
+            f"| K_V at {f_meas:g} Hz from the gauge signal | n/a (no gauge analysis) | "
+            f"{_num(kv_meas, '.3f')} | {src} | n/a |"
+        )
+    else:
+        for what, key in (("gauge signal", "kv_gauge_predicted"), ("mesh force", "kv_mesh_force")):
+            lines.append(
+                f"| K_V at {float(f_run):.0f} Hz from the {what} | {_num(d.get(key), '.3f')} | "
+                f"{_num(ref, '.3f')} | {ref_src} | {_rel(d.get(key), ref)} |"
+            )
+        if not at_speed:
+            lines.append(
+                f"| K_V at {f_meas:g} Hz (the measured speed) | n/a: no steady run at "
+                f"{f_meas:g} Hz (dynamics.steady.mesh_frequencies_Hz; the gauge analysis used "
+                f"the run at {float(f_run):.0f} Hz) | {_num(kv_meas, '.3f')} | {src} | n/a |"
+            )
     if steady_kv and Path(steady_kv).exists():
         s = read_table(steady_kv)
         for f, k in zip(s.get("mesh_frequency_Hz", []), s.get("kv", []), strict=False):
