@@ -513,9 +513,11 @@ def _load(rig_arg: str | None, params: dict) -> Rig:
 
 
 def _cmd_modal(args: argparse.Namespace) -> int:
-    from pipeline.cli import parse_params
+    from pipeline.cli import check_arg, parse_params
 
     params = parse_params(args.params, "dynamics")
+    if args.k_mesh is not None:
+        check_arg(args.k_mesh, "dynamics.modal.k_mesh_cases_N_per_m", "--k-mesh")
     rig = _load(args.rig, params)
     res = modal_analysis(rig, args.k_mesh)
     rows = [
@@ -573,10 +575,12 @@ def _cmd_modal_table(args: argparse.Namespace) -> int:
 
 def _cmd_modal_frf(args: argparse.Namespace) -> int:
     from pipeline.atomic import savefig, write_text
-    from pipeline.cli import parse_params
+    from pipeline.cli import check_arg, parse_params
 
     params = parse_params(args.params, "dynamics")
     modal = params["modal"]
+    if args.k_mesh is not None:
+        check_arg(args.k_mesh, "dynamics.modal.k_mesh_cases_N_per_m", "--k-mesh")
     rig = _load(args.rig, params)
     k = float(modal["k_mesh_cases_N_per_m"][0]) if args.k_mesh is None else args.k_mesh
     if not args.f_max > args.f_min > 0:

@@ -778,8 +778,12 @@ def _cmd_survey(args: argparse.Namespace) -> int:
 
 def _cmd_steady(args: argparse.Namespace) -> int:
     from pipeline.atomic import write_json
+    from pipeline.cli import check_in_section
 
     params = _params(args)
+    check_in_section(  # the rules of a configured steady frequency (speed limit, sampling)
+        params, "dynamics", "steady.mesh_frequencies_Hz", args.frequency_Hz, "--frequency-Hz"
+    )
     res = steady(
         params,
         args.ltca,

@@ -7,17 +7,21 @@ import copy
 import json
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
-from pipeline.cli import add_params_argument, parse_params
+from pipeline.cli import add_params_argument, check_arg, check_chunk, parse_params
 
 
 def _pair(path: str, v_max_um: float | None = None):
     from geometry.gear import pair_from_params
+    from pipeline.cli import InputFileError
+    from pipeline.config import parse_json, read_text
 
-    params = copy.deepcopy(json.loads(Path(path).read_text())["params"])
+    doc = parse_json(read_text(path, "geometry pair file (--pair)"), str(path))
+    if not isinstance(doc, dict) or not isinstance(doc.get("params"), dict):
+        raise InputFileError(f"{path}: not a geometry pair.json (no 'params' mapping)")
+    params = copy.deepcopy(doc["params"])
     if v_max_um is not None:
         for g in ("gear_a", "gear_b"):
             params[g]["relief"]["v_max_um"] = float(v_max_um)
@@ -44,8 +48,9 @@ def _npz_save(path: str, data: dict) -> None:
 
 
 def _load_npz(path: str) -> dict:
-    z = np.load(path, allow_pickle=False)
-    return {k: z[k] for k in z.files}
+    from pipeline.cli import load_npz  # a truncated file: a message naming it, not a traceback
+
+    return load_npz(path)
 
 
 def cmd_condense(a) -> None:
@@ -66,6 +71,9 @@ def cmd_sweep(a) -> None:
     from fem.sweep import chunk_phases, run_positions
 
     fem = parse_params(a.params, "fem")
+    # The arguments a rule fills from the config pass the config's rules too.
+    check_arg(a.torque, "fem.torques_Nm", "--torque")
+    check_chunk(a.chunk, a.chunks)
     pair = _pair(a.pair)
     model = load_model(a.model, pair, _settings(fem))
     xis = chunk_phases(fem["positions_per_period"], a.chunks, a.chunk)

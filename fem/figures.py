@@ -14,8 +14,9 @@ from pipeline.atomic import savefig  # noqa: E402
 
 
 def _load(p):
-    z = np.load(p, allow_pickle=False)
-    return {k: z[k] for k in z.files}
+    from pipeline.cli import load_npz  # a truncated file: a message naming it
+
+    return load_npz(p)
 
 
 def all_figures(fem, pair, model_path, ltca, gauges, out_dir):

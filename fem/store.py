@@ -43,7 +43,9 @@ def save_model(model: GearModel, path: str | Path) -> None:
 
 
 def load_model(path: str | Path, pair: GearPair, settings: FemSettings) -> GearModel:
-    z = np.load(path, allow_pickle=False)
+    from pipeline.cli import load_npz  # a truncated file: a message naming it
+
+    z = load_npz(path)
     meta = json.loads(str(z["meta"]))
     comp, meshes = {}, {}
     for g in ("a", "b"):

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from fem.sweep import stiffness_stats
+from pipeline.cli import load_npz
 
 
 def make_summary(
@@ -22,8 +23,7 @@ def make_summary(
     rb = pair.b.base_radius_m
     out = {"torques": {}}
     for lp, gp in zip(ltca, gauges, strict=True):
-        z = np.load(lp)
-        res = {k: z[k] for k in z.files}
+        res = load_npz(lp)
         label = f"{float(res['torque_Nm']):g}"
         st = stiffness_stats(res, rb)
         g = np.genfromtxt(gp, delimiter=",", names=True)
@@ -53,7 +53,7 @@ def make_summary(
             t["k_midrange_MN_per_m"] / fem["calibration"]["target_k_midrange_MN_per_m"] - 1
         )
     out["measured"] = meas
-    z = np.load(model_path, allow_pickle=False)
+    z = load_npz(model_path)
     meta = json.loads(str(z["meta"]))
     out["model"] = {
         "timings": meta["timings"],
@@ -64,7 +64,7 @@ def make_summary(
     }
     if unloaded_te:
         geo = np.genfromtxt(unloaded_te, delimiter=",", names=True)
-        z0 = np.load(ltca[0])
+        z0 = load_npz(ltca[0])
         e0_geo = np.interp(z0["xi"], geo["mesh_phase"], geo["e0_um"], period=1.0)
         out["unloaded_te_check"] = {
             "max_abs_difference_um": float(np.max(np.abs(z0["e0"] * 1e6 - e0_geo))),

@@ -177,6 +177,11 @@ def load_npz(path: str | Path) -> dict[str, np.ndarray]:
     p = Path(path)
     if not p.is_file():
         raise InputFileError(f"intermediate file not found: {p}; {rerun_hint(p)}")
+    if p.suffix.lower() != ".npz":
+        raise InputFileError(
+            f"{p}: expected an .npz file written by the workflow, got a "
+            f"{p.suffix or 'suffix-less'} file (a wrong file given?)"
+        )
     try:
         z = np.load(p, allow_pickle=False)
         if not isinstance(z, np.lib.npyio.NpzFile):
@@ -184,7 +189,34 @@ def load_npz(path: str | Path) -> dict[str, np.ndarray]:
         with z:
             return {k: z[k] for k in z.files}
     except (zipfile.BadZipFile, zlib.error, EOFError, OSError, ValueError, KeyError) as exc:
-        kind = "truncated or corrupt" if p.suffix.lower() == ".npz" else "a wrong file type?"
         raise InputFileError(
-            f"{p}: not a complete .npz archive ({kind}: {exc}); {rerun_hint(p)}"
+            f"{p}: not a complete .npz archive (truncated or corrupt: {exc}); {rerun_hint(p)}"
         ) from None
+
+
+def check_in_section(params: dict[str, Any], section: str, key: str, value: Any, arg: str) -> None:
+    """Check ``value`` of ``arg`` as if it were config key ``section.key`` of ``params``.
+
+    The single-key rule first (:func:`check_arg`), then the whole section with the
+    value in place, through the stage's cross-key checks too (for example a mesh
+    frequency above the rig's speed limit). ``params`` is not changed.
+    """
+    import copy
+
+    full_key = f"{section}.{key}"
+    schema = cfg.load_schema()
+    node: dict[str, Any] = schema
+    for part in full_key.split("."):
+        node = node["properties"][part]
+    is_list = node.get("type") == "array"
+    check_arg(value, full_key, arg)
+    trial = copy.deepcopy(params)
+    target = trial
+    *parents, leaf = key.split(".")
+    for part in parents:
+        target = target.setdefault(part, {})
+    target[leaf] = [value] if is_list else value
+    try:
+        cfg.validate({section: trial})
+    except cfg.ConfigError as err:
+        raise cfg.ConfigError(f"argument {arg} = {value!r} is not allowed: {err}") from None

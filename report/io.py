@@ -71,17 +71,26 @@ def read_run(path: str | Path, datasets: tuple[str, ...] = SURVEY_DATASETS) -> R
     import h5py
 
     path = Path(path)
-    with h5py.File(path, "r") as h5:
-        missing = [d for d in datasets if d not in h5]
-        if missing:
-            raise ContractError(f"{path}: missing dataset(s) {', '.join(missing)}")
-        attrs = {k: _plain(v) for k, v in h5.attrs.items()}
-        miss_attrs = [a for a in SURVEY_ATTRS if a not in attrs]
-        if miss_attrs:
-            raise ContractError(f"{path}: missing attribute(s) {', '.join(miss_attrs)}")
-        data = {
-            d: (np.asarray(h5[d][()]) if d in datasets else np.empty(0)) for d in SURVEY_DATASETS
-        }
+    if not path.is_file():
+        raise ContractError(f"run file not found: {path}")
+    try:
+        with h5py.File(path, "r") as h5:
+            missing = [d for d in datasets if d not in h5]
+            if missing:
+                raise ContractError(f"{path}: missing dataset(s) {', '.join(missing)}")
+            attrs = {k: _plain(v) for k, v in h5.attrs.items()}
+            miss_attrs = [a for a in SURVEY_ATTRS if a not in attrs]
+            if miss_attrs:
+                raise ContractError(f"{path}: missing attribute(s) {', '.join(miss_attrs)}")
+            data = {
+                d: (np.asarray(h5[d][()]) if d in datasets else np.empty(0))
+                for d in SURVEY_DATASETS
+            }
+    except (OSError, KeyError, RuntimeError) as exc:  # truncated, corrupt or not HDF5
+        raise ContractError(
+            f"{path}: not a readable HDF5 run file ({exc}); delete it and rerun the rule "
+            "that writes it (snakemake --cores 2 re-creates a missing output)"
+        ) from None
     return Run(**data, attrs=attrs)
 
 
