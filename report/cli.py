@@ -93,6 +93,9 @@ def cmd_kv(args) -> int:
     from report.kv import separation_bands, separations
 
     p = _params(args)
+    from pipeline.cli import check_arg  # the rule passes dynamics.torque_Nm: the same rule
+
+    check_arg(args.torque_Nm, "dynamics.torque_Nm", "--torque-Nm")
     curves = {k: read_kv(v) for k, v in _labelled(args.kv).items()}
     bands, band_rows = (
         {},

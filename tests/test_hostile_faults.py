@@ -548,3 +548,12 @@ def test_stage_entry_point_prints_no_traceback_for_a_bad_argument(tmp_path):
     )
     assert proc.returncode == 2 and "--torque = -5.0" in proc.stderr, proc.stderr
     assert "Traceback" not in proc.stderr
+
+
+def test_report_torque_argument_passes_the_config_rule(tmp_path, capsys):
+    from report.cli import main
+
+    rc = main(["kv", "--kv", f"linear={tmp_path / 'kv.csv'}", "--torque-Nm", "-5",
+               "--out-fig", str(tmp_path / "kv.png")])  # fmt: skip
+    err = capsys.readouterr().err
+    assert rc == 2 and "--torque-Nm = -5.0 is not allowed: must be > 0" in err, err
