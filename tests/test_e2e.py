@@ -106,40 +106,6 @@ def test_html_report(built):
     assert "FE contact" in html and "Rig dynamics" in html
 
 
-@pytest.mark.slow
-def test_killed_job_leaves_no_result_and_rerun_recovers_the_same(built):
-    work = copy_project(built.parent / "kill", tiny_config())
-    _sync_results(built, work)
-    target = work / "results" / "dynamics" / "kv_linear.csv"
-    reference = target.read_text()
-    for name in ("kv_linear.csv", "survey_linear.h5"):
-        (work / "results" / "dynamics" / name).unlink()
-    log = work / "results" / "logs" / "dynamics" / "survey_linear.log"
-    log.unlink(missing_ok=True)
-    proc = subprocess.Popen(
-        [*SNAKEMAKE, "--cores", "1", "results/dynamics/kv_linear.csv"],
-        cwd=work,
-        env=dict(os.environ, PYTHONPATH=str(work)),
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-        start_new_session=True,
-    )
-    deadline = time.monotonic() + 300
-    while time.monotonic() < deadline and not (log.exists() and log.stat().st_size > 0):
-        time.sleep(0.2)
-    time.sleep(1.0)
-    assert proc.poll() is None, "the job finished before it could be killed"
-    os.killpg(proc.pid, signal.SIGKILL)
-    proc.wait()
-    # Killed like a power loss (Snakemake too): nothing that looks like a result is left.
-    assert not target.exists()
-    assert not (work / "results" / "dynamics" / "survey_linear.h5").exists()
-    # Snakemake's own lock survives a SIGKILL; --unlock is the documented recovery.
-    snakemake(work, "--unlock")
-    snakemake(work, "--cores", "1", "results/dynamics/kv_linear.csv", timeout=600)
-    assert target.read_text() == reference
-
-
 def _job_pids(work: Path, marker: str) -> list[int]:
     """Processes (started in ``work``) whose command line contains ``marker``."""
     pids = []
@@ -157,7 +123,7 @@ def _job_pids(work: Path, marker: str) -> list[int]:
 
 
 @pytest.mark.slow
-def test_kill_snakemake_and_one_job_while_a_sibling_runs_on_then_make_run_recovers(built):
+def test_killed_job_leaves_no_result_and_rerun_recovers_the_same(built):
     """kill -9 of Snakemake and of one of two parallel jobs; the other job finishes alone.
 
     Its output is complete but Snakemake's metadata marks it incomplete: without the
@@ -197,7 +163,9 @@ def test_kill_snakemake_and_one_job_while_a_sibling_runs_on_then_make_run_recove
     while time.monotonic() < deadline and _job_pids(work, "--case nonlinear"):
         time.sleep(0.5)
     assert (dyn / "kv_nonlinear.csv").exists(), "the sibling job should have run on to the end"
-    assert not (dyn / "kv_linear.csv").exists()
+    # Killed like a power loss: the killed job leaves nothing that looks like a result.
+    assert not (dyn / "kv_linear.csv").exists() and not (dyn / "survey_linear.h5").exists()
+    # Snakemake's own lock survives a SIGKILL; --unlock is the documented recovery.
     snakemake(work, "--unlock")
     # The fault this guards against: without the default profile the rerun refuses.
     plain = snakemake(work, "--workflow-profile", "none", "-n", "--cores", "2", check=False)
