@@ -394,7 +394,10 @@ def load_rig(path: str | Path) -> Rig:
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         at = f", line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
-        raise RigError(f"{path}{at}: not valid YAML: {exc}") from None
+        what = " ".join(
+            str(x) for x in (getattr(exc, "context", None), getattr(exc, "problem", None)) if x
+        )
+        raise RigError(f"{path}{at}: not valid YAML: {what or exc}") from None
     rig = rig_from_dict(data, source=str(path))
     check_closed_loop(rig, str(path))
     return rig
