@@ -147,12 +147,10 @@ def cmd_preview(a) -> None:
     from fem.analytic import CONTACT_MODELS, cycle_table, preview, preview_text
     from geometry.gear import pair_from_params
     from pipeline.atomic import write_json, write_text
-    from pipeline.config import ConfigError
+    from pipeline.config import ConfigError, read_mapping
 
     if a.config:  # a whole config file: its geometry and fem sections
-        import yaml
-
-        conf = yaml.safe_load(Path(a.config).read_text()) or {}
+        conf = read_mapping(a.config)
         a.params = a.params or json.dumps(conf.get("fem") or {})
         a.geometry = a.geometry or json.dumps(conf.get("geometry") or {})
     fem = parse_params(a.params, "fem")
