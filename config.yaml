@@ -37,8 +37,10 @@ dynamics:
   rig_file: data/rig_table4.yaml     # lumped 17-DOF rig (paper's table 4)
   torque_Nm: 150                     # torque locked into the loop by the servo
   preload: twist                     # servo: twist (closed loop, the paper's modes) | torque (README)
-  mesh_model: linear                 # law of the steady runs (surveys: one per case)
-  cases: [linear, nonlinear]         # one vibration survey per test-mesh law
+  mesh_model: linear                 # law of the steady runs without a case name
+  cases: [linear, nonlinear, paper]  # per law: survey, steady runs (+ harmonic balance: linear, paper)
+  paper_preload: pair                # the published loading: M on each test gear (README)
+  mesh_tables: {ltca: null, force_approach: null}   # null = the FE stage's tables
   mesh_damping_ratio: null           # null = the rig file's 0.05
   survey: {mesh_frequency_start_Hz: 1400, mesh_frequency_end_Hz: 9800, ramp_duration_s: 15, rtol: 1.0e-6}
   steady: {mesh_frequencies_Hz: [6533], rtol: 1.0e-6, transient_s: 1.0, record_s: 0.2}  # 1e-3 (paper): TE p-p off by ~0.7 um
@@ -56,6 +58,7 @@ analysis:
     initial_dte_um: [0.0, 20.0]
   sensitivity:                       # each value is its own survey job
     ramp_duration_s: 5.0             # shorter than the 15 s survey (paper: > 10 s changes little)
+    cases: [linear, paper]           # mesh models whose sensitivity surveys run
     mesh_damping_ratio: [0.005, 0.01, 0.015, 0.03, 0.05]
     te_amplitude_scale: [1.0, 1.5, 2.0, 2.5, 3.0]
     torque_Nm: [50.0, 100.0, 150.0]

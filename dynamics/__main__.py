@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from dynamics import campbell, modal, runs
+from dynamics import campbell, compare, modal, runs
 from dynamics.modal import TableError
 from dynamics.rig import RigError
 from pipeline.config import ConfigError
@@ -18,6 +18,7 @@ def build_parser() -> argparse.ArgumentParser:
     modal.register(sub)
     campbell.register(sub)
     runs.register(sub)
+    compare.register(sub)
     return parser
 
 

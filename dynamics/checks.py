@@ -3,7 +3,9 @@
 The schema bounds single keys; here the combinations: a ramp that ends where it
 starts, an output rate too low to resolve the mesh frequency, a schedule above
 the rig's shaft-speed limit (with the tooth count ``modal.teeth``; the runs
-check again with the geometry's tooth count and every shaft of the rig).
+check again with the geometry's tooth count and every shaft of the rig), and
+mesh tables from outside (``mesh_tables``): read and validated here, before any
+job, with the one reader every consumer uses.
 """
 
 from __future__ import annotations
@@ -35,8 +37,36 @@ def _speed(f_Hz: float, key: str, section: dict[str, Any]) -> None:
         )
 
 
+def check_mesh_tables(section: dict[str, Any]) -> None:
+    """``mesh_tables``: the files exist and validate; the cases have the tables they need."""
+    from dynamics.meshtable import MeshTableError, load_force_approach, read_ltca_table
+
+    mt = section.get("mesh_tables") or {}
+    ltca, fa = mt.get("ltca"), mt.get("force_approach")
+    for key, path, reader in (
+        ("ltca", ltca, read_ltca_table),
+        ("force_approach", fa, load_force_approach),
+    ):
+        if path is None:
+            continue
+        try:
+            reader(path)
+        except MeshTableError as err:
+            raise ConfigError(f"config key dynamics.mesh_tables.{key} = {path!r}: {err}") from None
+    if ltca is not None and fa is None:
+        models = list(section.get("cases") or []) + [section.get("mesh_model")]
+        if "nonlinear" in models:
+            raise ConfigError(
+                "config key dynamics.mesh_tables.force_approach = None with mesh_tables.ltca "
+                f"= {ltca!r}: the nonlinear mesh model (in dynamics.cases {section.get('cases')} "
+                f"or dynamics.mesh_model = {section.get('mesh_model')!r}) needs a force-approach "
+                "table; give one or drop nonlinear (allowed cases: linear, paper)"
+            )
+
+
 def check_config(section: dict[str, Any]) -> None:
     """Raise :class:`ConfigError` naming the key, value and allowed range."""
+    check_mesh_tables(section)
     sv = section.get("survey")
     if sv:
         f0 = sv.get("mesh_frequency_start_Hz")

@@ -19,7 +19,8 @@ Preload
 -------
 The servo locks the loop torque in at the common shaft of the two
 opposite-hand slave gears (the shaft connection whose ends are both non-test
-gears; elements 4-5 in table 4). Two servo laws, ``dynamics.preload``:
+gears; elements 4-5 in table 4). Two servo laws and the published pair,
+``dynamics.preload``:
 
 ``torque`` (default)
     A force-controlled servo: it holds the *torque* in the slave shaft, not
@@ -56,6 +57,25 @@ gears; elements 4-5 in table 4). Two servo laws, ``dynamics.preload``:
     by ~2.5 % with the FE tables. (A constant torque pair on 4/5 with the
     shaft kept elastic is the same model, ``eps = T / k_p``.)
 
+``pair``
+    The published loading (the paper's appendix A): the torque ``M`` applied on
+    each test gear (generalized force ``F0 v``, ``v = (r_b11, r_b12)``), the loop
+    closed and elastic (``K`` regular, the closed-loop modes). The pair does no
+    work on the rigid rotation (``v . rho = 0``), so in static equilibrium the
+    motor reacts nothing; the mesh and the loop share ``M`` as two springs in
+    parallel: with ``h = v . K^-1 v`` the loop's compliance seen by the mesh
+    (:func:`loop_compliance`; ~4.5 / 30.8 MN/m here), the approach is
+    ``a = h (F0 - F)``, the test mesh carries ``r_b F`` of ``M`` and the rest,
+    ``M - r_b F``, goes around the loop (every loop element carries it, scaled by
+    the gear ratios). With ``e = 0`` the mesh's share is ``k h / (1 + k h)``
+    (~82 %). The paper law (``e = lste = F0 / k_sec``) gives the static force
+    ``F = k_sec (h F0 - lste) / (1 + k_sec h)``, ``F0 (k h - 1) / (k h + 1)`` for
+    constant tables: its excitation's static offset takes ``lste`` of the approach
+    back, so only ~64 % of ``M`` passes through the test mesh and ~36 % around
+    the loop (tests/test_paper_model.py). The mean static force is
+    ``RigModel.mean_static_force_N`` (:func:`pair_mean_force`); K_V stays
+    peak / ``(M / r_b)``.
+
 Test mesh
 ---------
 ``a = r_11 q_11 + r_12 q_12`` is the approach (dynamic transmission error,
@@ -89,7 +109,7 @@ import numpy as np
 from numba import njit
 from scipy.optimize import brentq
 
-from dynamics.meshtable import MeshLaw
+from dynamics.meshtable import LINEAR_KERNEL, MeshLaw
 from dynamics.rig import Rig, assemble, equivalent_mass, loop_ratios
 
 #: Everything the compiled right-hand side needs (arrays and scalars, SI units).
@@ -153,7 +173,7 @@ def make_system(
     """Pack a (free-coordinate) model into a :data:`System` for the compiled RHS."""
     kp, ki, kd = _csr(np.asarray(K, float))
     cp, ci, cd = _csr(np.asarray(C, float))
-    if law.model == "linear":
+    if law.model in LINEAR_KERNEL:
         d = law.stiffness.coef.shape[1]
         model, fn, dn, hs = 0, np.zeros((1, 1, d)), np.zeros((1, 1, d)), 1.0
     else:
@@ -497,7 +517,7 @@ class NumpyRHS:
         self.mi = [int(d) for d in system.mi]
         self.mr = [float(r) for r in system.mr]
         self._e = law.excitation.coef.tolist()
-        self._k = law.stiffness.coef.tolist() if law.model == "linear" else None
+        self._k = law.stiffness.coef.tolist() if law.model in LINEAR_KERNEL else None
         self.x0 = float(law.excitation.x0)
         self.load = np.asarray(system.load, float)
         self.nfev = 0
@@ -569,9 +589,11 @@ class RigModel:
     y0: np.ndarray  # initial state at t = 0 (see rig_model's ``initial``)
     mode0: int
     y_ref: np.ndarray  # mean static state: the integrator's error reference
-    preload: str = "torque"  # servo law: "torque" (force-controlled) or "twist"
-    preload_torque_Nm: float = 0.0  # servo pair on gear a of preload_shaft (-it on gear b)
+    preload: str = "torque"  # servo law: "torque" (force-controlled), "twist" or "pair"
+    preload_torque_Nm: float = 0.0  # servo pair on gear a of preload_shaft (-it on gear b);
+    # "pair": the external torque on gear 11 (F0 r_b12 on gear 12)
     ramp_mesh_force_N: float = 0.0  # mean static test-mesh force during the speed ramp
+    mean_static_force_N: float = 0.0  # phase-mean static test-mesh force at rest (N)
 
     @property
     def n_state(self) -> int:
@@ -587,7 +609,7 @@ def preload_shaft(rig: Rig) -> tuple[int, int]:
     raise ValueError("the rig has no shaft between two slave gears to lock the preload into")
 
 
-PRELOADS = ("torque", "twist")
+PRELOADS = ("torque", "twist", "pair")
 
 
 def rig_model(
@@ -621,8 +643,9 @@ def rig_model(
         F0 at the mean loaded approach); ``"static"``: the exact static
         equilibrium at phase 0.
     preload
-        ``"torque"`` (force-controlled servo, default) or ``"twist"``
-        (position-controlled), see the module docstring.
+        ``"torque"`` (force-controlled servo, default), ``"twist"``
+        (position-controlled) or ``"pair"`` (the published external torques on
+        the test gears), see the module docstring.
     """
     if preload not in PRELOADS:
         raise ValueError(f"preload must be one of {PRELOADS}, got {preload!r}")
@@ -660,6 +683,7 @@ def rig_model(
     u[ia], u[ib] = 1.0, -1.0
     F0 = law.static_force_N
     a0 = mean_force_approach(law)
+    F_mean = F0  # mean static mesh force (the twist is sized, the torque servo exact)
     if preload == "twist":
         # An imposed twist eps in the slave shaft, sized at rest.
         tvec = kp * u
@@ -674,6 +698,19 @@ def rig_model(
         load = eps * tvec + inertia_load
         F_in = v @ np.linalg.solve(K + law.stiffness.mean() * np.outer(v, v), inertia_load)
         ramp_force = F0 - law.stiffness.mean() * float(F_in)
+    elif preload == "pair":
+        # The published loading: external torques on the test gears, the generalized
+        # force F0 v (M on each gear for equal base radii), the loop closed (K regular).
+        # The pair does no work on the rigid rotation (v . rho = 0), so the motor reacts
+        # nothing statically; the mesh and the loop share M as two springs in parallel.
+        eps = 0.0
+        pair = F0 * r11
+        h_loop = loop_compliance(K, v)
+        F_mean = pair_mean_force(law, h_loop)
+        q_mean = np.linalg.solve(K, v * (F0 - F_mean))
+        load = F0 * v + inertia_load
+        F_in = v @ np.linalg.solve(K + k_mean * np.outer(v, v), inertia_load)
+        ramp_force = F_mean - k_mean * float(F_in)
     else:
         # The servo holds the slave-shaft torque: the connection leaves K and C and a
         # constant pair T u acts instead. T from the statics of the branch the cut
@@ -747,7 +784,38 @@ def rig_model(
         preload=preload,
         preload_torque_Nm=float(pair),
         ramp_mesh_force_N=float(ramp_force),
+        mean_static_force_N=float(F_mean),
     )
+
+
+def loop_compliance(K: np.ndarray, v: np.ndarray) -> float:
+    """``h = v . K^-1 v`` (m/N): the approach per unit mesh force of the loop without the mesh."""
+    return float(v @ np.linalg.solve(K, v))
+
+
+def pair_mean_force(law: MeshLaw, h_loop: float, n_phase: int = 512) -> float:
+    """Phase-mean static mesh force under the ``pair`` preload (N).
+
+    The pair ``F0 v`` and the mesh force ``F`` on the closed loop give the approach
+    ``a = h (F0 - F)``; ``F`` solves ``F = mean_xi G(xi, a - e(xi))`` over the
+    contact part (the loop state the vibration is about at speed). For the paper
+    law with constant tables this is ``F0 (k h - 1) / (k h + 1)``, for a law with
+    ``e = 0`` ``F0 k h / (k h + 1)``.
+    """
+    xi = (np.arange(n_phase) + 0.5) / n_phase
+    e = law.excitation(xi)
+    F0 = law.static_force_N
+
+    def excess(F: float) -> float:
+        s = h_loop * (F0 - F) - e
+        return float(np.mean(np.where(s > 0, law.force(xi, np.maximum(s, 0.0)), 0.0))) - F
+
+    if excess(0.0) <= 0.0:
+        raise ValueError(
+            "preload pair: the torques on the test gears do not close the test mesh (the "
+            "loop is too stiff for the excitation's static offset)"
+        )
+    return brentq(excess, 0.0, F0, xtol=1e-12 * F0, rtol=1e-13)
 
 
 def branch_rigid_mode(K: np.ndarray, v: np.ndarray) -> np.ndarray:

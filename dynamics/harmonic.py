@@ -1,4 +1,4 @@
-"""Periodic steady state of the linear mesh model by harmonic balance (Hill's method).
+"""Periodic steady state of the linear and paper mesh models by harmonic balance (Hill's method).
 
 At constant speed and in permanent contact, the linear law ``F = k(xi) (a - e(xi))
 + c a'`` makes the rig a linear system with periodic coefficients:
@@ -16,6 +16,9 @@ harmonics only through the scalar approach ``A_n = v . Q_n`` (a rank-one mesh),
 
 a ``(2H + 1)``-square system; ``Q_n = D_n^-1 (b_n - v sum_m kappa_(n-m) A_m)``.
 
+The ``paper`` law is the same form (``k = k_secant``, ``e = lste``), so the method
+applies unchanged; with ``preload: pair`` the load is the pair ``F0 v``.
+
 This is an independent reference for the time integration at a steady speed
 (tests/test_harmonic.py): no time stepping, no error control, no events. It
 neglects the feedback of gear 11's vibration on the mesh phase (the integrator's
@@ -32,6 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from dynamics.equations import RigModel
+from dynamics.meshtable import LINEAR_KERNEL
 
 
 @dataclass(frozen=True)
@@ -103,8 +107,11 @@ def periodic_response(
         Phases at which ``k`` and ``k e`` are sampled (``> 4 H``).
     """
     P = model.system
-    if model.law.model != "linear":
-        raise ValueError("harmonic balance needs the linear mesh law")
+    if model.law.model not in LINEAR_KERNEL:
+        raise ValueError(
+            f"harmonic balance needs a law linear in the compression {LINEAR_KERNEL}, "
+            f"got {model.law.model!r}"
+        )
     if P.alpha != 0.0:
         raise ValueError("harmonic balance needs a constant speed (alpha = 0)")
     if n_fft <= 4 * n_harmonics:

@@ -1,6 +1,6 @@
-"""Test-mesh tables from the FE stage: loading, validation, periodic smooth interpolation.
+"""Test-mesh tables (from the FE stage or from outside): loading, validation, periodic smooth interpolation.
 
-Two dynamic mesh laws are built here (SPEC section 4), both as a force
+Three dynamic mesh laws are built here (SPEC section 4), both as a force
 ``G(xi, s) >= 0`` of the mesh phase ``xi`` and of the drive-flank compression
 ``s = a - e(xi)``, where ``a = r_b11 theta_11 + r_b12 theta_12`` is the approach
 of the teeth relative to the rigid, perfect-involute conjugate position (the FE
@@ -20,6 +20,20 @@ stage's ``lste`` convention) and ``e(xi)`` is the model's excitation:
     ``s`` grid (monotone PCHIP in the load direction at each phase), with the
     tangent ``dF/ds`` at the nodes, and evaluated as a cubic Hermite in ``s``;
     beyond the largest FE load it continues with the last tangent.
+
+``paper``
+    The law as published (the paper's appendix A): ``G = k_secant(xi) s`` with
+    ``e(xi) = lste(xi)``, both at the nominal torque. The FE deflection is then in
+    the spring *and* in the excitation; its static state is in
+    :mod:`dynamics.equations` (``preload: pair``, the published loading, by
+    default). Evaluated by the linear law's compiled kernel.
+
+Tables may come from outside the FE stage (another LTCA tool, a digitized curve):
+:func:`read_ltca_table` is the one validating reader of every consumer (minimal
+columns ``mesh_phase``, ``lste_um`` and ``k_secant_N_per_m`` or
+``k_tangent_N_per_m``; ``e0_um`` optional). A table with only one stiffness uses
+it for both laws' springs where the other is asked for: the linear law's tangent
+falls back to the secant, the paper law's secant to its definition ``F0 / lste``.
 
 Every function of the phase is a periodic interpolating spline (degree 5 by
 default, so C4) on a uniform grid (coefficients per segment,
@@ -43,11 +57,24 @@ from scipy.interpolate import CubicSpline, PchipInterpolator, PPoly, make_interp
 
 #: Columns of results/fem/ltca_{torque}Nm.csv that the dynamics stage needs.
 LTCA_COLUMNS = ("mesh_phase", "lste_um", "e0_um", "k_tangent_N_per_m")
+#: The least an LTCA table from outside the FE stage must have (README "Mesh tables
+#: from outside"): the phase, the loaded static TE and one of the two stiffnesses.
+LTCA_MINIMAL = ("mesh_phase", "lste_um")
+#: Stiffness columns, at least one of them required.
+LTCA_STIFFNESS = ("k_secant_N_per_m", "k_tangent_N_per_m")
+#: Optional columns read when present.
+LTCA_OPTIONAL = ("e0_um",)
+#: A table may close the period with a last row at mesh_phase 1 that repeats row 1.
+PERIOD_CLOSE_RTOL = 1e-6
 #: Columns of results/fem/force_approach.csv.
 FORCE_APPROACH_COLUMNS = ("mesh_phase", "mesh_force_N", "approach_um")
 #: A phase step larger than this multiple of the median step is a gap in the table.
 GAP_FACTOR = 1.6
 MIN_PHASES = 8
+
+
+#: Mesh models evaluated as ``k(xi) s`` (the compiled linear kernel).
+LINEAR_KERNEL = ("linear", "paper")
 
 
 class MeshTableError(ValueError):
@@ -154,9 +181,10 @@ class LtcaTable:
 
     phase: np.ndarray
     lste_m: np.ndarray
-    e0_m: np.ndarray
-    k_tangent_N_per_m: np.ndarray
+    e0_m: np.ndarray | None
+    k_tangent_N_per_m: np.ndarray | None
     source: str = "ltca"
+    k_secant_N_per_m: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
@@ -176,7 +204,8 @@ class MeshLaw:
     Attributes
     ----------
     model
-        ``"linear"`` or ``"nonlinear"``.
+        ``"linear"``, ``"nonlinear"`` or ``"paper"`` (the linear kernel ``k(xi) s``
+        with ``k = k_secant`` and ``e = lste``, :func:`paper_law`).
     excitation
         ``e(xi)`` (m): the drive flank touches when the approach exceeds it.
     stiffness
@@ -205,7 +234,7 @@ class MeshLaw:
         """``G(xi, s)`` (N), NumPy reference evaluation (extended smoothly to ``s < 0``)."""
         xi = np.asarray(xi, float)
         s = np.asarray(s, float)
-        if self.model == "linear":
+        if self.model in LINEAR_KERNEL:
             return self.stiffness(xi) * s
         return _table_force_numpy(self, xi, s)
 
@@ -251,7 +280,14 @@ def _hermite(f0, f1, d0, d1, u):
 # --------------------------------------------------------------------------- reading
 
 
-def _read_csv(path: Path, columns: tuple[str, ...]) -> dict[str, np.ndarray]:
+def _read_csv(
+    path: Path, columns: tuple[str, ...], optional: tuple[str, ...] = ()
+) -> dict[str, np.ndarray]:
+    """The numeric ``columns`` (all required) and ``optional`` ones present, by name.
+
+    Errors name the file, the column and the data row (1 = the first row under the
+    header; the file line is one more).
+    """
     if not path.exists():
         raise MeshTableError(f"mesh table not found: {path}")
     try:
@@ -262,20 +298,27 @@ def _read_csv(path: Path, columns: tuple[str, ...]) -> dict[str, np.ndarray]:
                 raise MeshTableError(
                     f"{path}: missing column(s) {missing}; found {reader.fieldnames}"
                 )
+            present = [c for c in optional if c in (reader.fieldnames or [])]
             rows = list(reader)
     except (UnicodeDecodeError, csv.Error) as exc:
         raise MeshTableError(f"{path}: not a readable CSV table ({exc})") from None
     if not rows:
         raise MeshTableError(f"{path}: no data rows")
     out = {}
-    for c in columns:
+    for c in (*columns, *present):
         vals = np.empty(len(rows))
         for i, r in enumerate(rows):
+            cell = r[c]
+            if cell is None or not str(cell).strip():
+                raise MeshTableError(
+                    f"{path}: column {c!r}, data row {i + 1} (line {i + 2}): empty cell (a gap "
+                    "in the table)"
+                )
             try:
-                vals[i] = float(r[c])
+                vals[i] = float(cell)
             except (TypeError, ValueError):
                 raise MeshTableError(
-                    f"{path}: column {c!r}, data row {i + 1}: not a number ({r[c]!r})"
+                    f"{path}: column {c!r}, data row {i + 1}: not a number ({cell!r})"
                 ) from None
         bad = np.flatnonzero(~np.isfinite(vals))
         if bad.size:
@@ -287,20 +330,33 @@ def _read_csv(path: Path, columns: tuple[str, ...]) -> dict[str, np.ndarray]:
 
 
 def check_phase_grid(phase: np.ndarray, where: str) -> None:
-    """Phases must lie in [0, 1), increase strictly, be enough and have no gap."""
+    """Phases must lie in [0, 1), increase strictly, be enough and have no gap.
+
+    ``mesh_phase`` is the fraction of one mesh period; the rows must cover exactly
+    one period (a missing stretch, also at the wrap-around from the last phase to
+    the first of the next period, is a gap).
+    """
     if len(phase) < MIN_PHASES:
         raise MeshTableError(f"{where}: needs at least {MIN_PHASES} mesh phases, got {len(phase)}")
     if phase.min() < 0.0 or phase.max() >= 1.0:
         raise MeshTableError(
-            f"{where}: mesh_phase must lie in [0, 1), got range [{phase.min()}, {phase.max()}]"
+            f"{where}: mesh_phase must lie in [0, 1) (one mesh period, as a fraction of it), "
+            f"got range [{phase.min()}, {phase.max()}]"
         )
     d = np.diff(phase)
-    bad = np.flatnonzero(d <= 0)
+    dup = np.flatnonzero(d == 0)
+    if dup.size:
+        i = dup[0]
+        raise MeshTableError(
+            f"{where}: column 'mesh_phase': duplicate phase {phase[i]} at data rows {i + 1} "
+            f"and {i + 2}; mesh_phase must increase strictly"
+        )
+    bad = np.flatnonzero(d < 0)
     if bad.size:
         i = bad[0]
         raise MeshTableError(
-            f"{where}: mesh_phase must increase strictly; row {i + 2} ({phase[i + 1]}) "
-            f"follows {phase[i]}"
+            f"{where}: column 'mesh_phase' not sorted: mesh_phase must increase strictly; "
+            f"row {i + 2} ({phase[i + 1]}) follows {phase[i]}"
         )
     steps = np.append(d, phase[0] + 1.0 - phase[-1])
     median = float(np.median(steps))
@@ -308,24 +364,88 @@ def check_phase_grid(phase: np.ndarray, where: str) -> None:
     if gaps.size:
         i = gaps[0]
         end = phase[i + 1] if i + 1 < len(phase) else phase[0] + 1.0
+        span = (
+            f"; the phases span [{phase[0]:.6g}, {phase[-1]:.6g}], not one full mesh period"
+            if i == len(phase) - 1
+            else ""
+        )
         raise MeshTableError(
-            f"{where}: gap in mesh_phase between {phase[i]:.6g} and {end:.6g} "
-            f"(step {steps[i]:.4g} > {GAP_FACTOR} x the median step {median:.4g}); "
-            "the FE table misses positions"
+            f"{where}: column 'mesh_phase': gap between {phase[i]:.6g} and {end:.6g} "
+            f"(data row {i + 1}; step {steps[i]:.4g} > {GAP_FACTOR} x the median step "
+            f"{median:.4g}){span}; the table misses positions"
         )
 
 
-def load_ltca(path: str | Path) -> LtcaTable:
-    """Read and validate ``results/fem/ltca_{torque}Nm.csv``."""
+def read_ltca_table(path: str | Path, required: tuple[str, ...] = LTCA_MINIMAL) -> LtcaTable:
+    """Read and validate an LTCA table: the one reader of every mesh-table consumer.
+
+    Parameters
+    ----------
+    path
+        CSV with a header row. Columns (README "Mesh tables from outside"):
+        ``mesh_phase`` (fraction of the mesh period, [0, 1), strictly increasing,
+        one period without gaps; a closing row at phase 1 equal to the first row
+        is dropped), ``lste_um`` (loaded static transmission error along the line
+        of action), ``k_secant_N_per_m`` and/or ``k_tangent_N_per_m`` (> 0) and
+        optionally ``e0_um`` (unloaded TE). Other columns are ignored.
+    required
+        Columns that must be present besides one stiffness column; the FE stage's
+        own tables are read with :data:`LTCA_COLUMNS`.
+
+    Returns
+    -------
+    LtcaTable
+        SI units; a stiffness or ``e0`` absent from the file is ``None``.
+
+    Raises
+    ------
+    MeshTableError
+        Naming the file, the column and the data row at fault.
+    """
     path = Path(path)
-    data = _read_csv(path, LTCA_COLUMNS)
+    names = tuple(dict.fromkeys((*LTCA_MINIMAL, *required)))
+    optional = tuple(c for c in (*LTCA_STIFFNESS, *LTCA_OPTIONAL) if c not in names)
+    data = _read_csv(path, names, optional)
+    if not any(c in data for c in LTCA_STIFFNESS):
+        raise MeshTableError(
+            f"{path}: needs a stiffness column, {LTCA_STIFFNESS[0]!r} or {LTCA_STIFFNESS[1]!r}"
+        )
     phase = data["mesh_phase"]
+    if len(phase) > 1 and phase[-1] == 1.0 and phase[0] == 0.0:
+        # a closed period (digitized curves often repeat the first point at phase 1)
+        same = all(
+            abs(v[-1] - v[0]) <= PERIOD_CLOSE_RTOL * max(np.abs(v).max(), 1e-300)
+            for c, v in data.items()
+            if c != "mesh_phase"
+        )
+        if not same:
+            raise MeshTableError(
+                f"{path}: column 'mesh_phase', data row {len(phase)}: phase 1 is phase 0 of the "
+                "next period, but this row's values differ from row 1's; drop it or make the "
+                "table periodic"
+            )
+        data = {c: v[:-1] for c, v in data.items()}
+        phase = data["mesh_phase"]
     check_phase_grid(phase, str(path))
-    k = data["k_tangent_N_per_m"]
-    if np.any(k <= 0):
-        i = int(np.flatnonzero(k <= 0)[0])
-        raise MeshTableError(f"{path}: k_tangent_N_per_m must be > 0, got {k[i]} at row {i + 1}")
-    return LtcaTable(phase, data["lste_um"] * 1e-6, data["e0_um"] * 1e-6, k, str(path))
+    for c in LTCA_STIFFNESS:
+        k = data.get(c)
+        if k is not None and np.any(k <= 0):
+            i = int(np.flatnonzero(k <= 0)[0])
+            raise MeshTableError(f"{path}: column {c!r} must be > 0, got {k[i]} at row {i + 1}")
+    e0 = data.get("e0_um")
+    return LtcaTable(
+        phase,
+        data["lste_um"] * 1e-6,
+        None if e0 is None else e0 * 1e-6,
+        data.get("k_tangent_N_per_m"),
+        str(path),
+        data.get("k_secant_N_per_m"),
+    )
+
+
+def load_ltca(path: str | Path) -> LtcaTable:
+    """Read and validate the FE stage's ``results/fem/ltca_{torque}Nm.csv`` (all columns)."""
+    return read_ltca_table(path, LTCA_COLUMNS)
 
 
 def load_force_approach(path: str | Path) -> ForceApproachTable:
@@ -378,7 +498,7 @@ def linear_law(ltca: LtcaTable, static_force_N: float, te_scale: float = 1.0) ->
     ~1 % that separately interpolated ``k`` and ``e`` give where the stiffness
     jumps as a tooth pair engages).
     """
-    k_tab = PeriodicSpline.fit(ltca.phase, ltca.k_tangent_N_per_m)
+    k_tab = PeriodicSpline.fit(ltca.phase, tangent_stiffness(ltca))
     lste_tab = PeriodicSpline.fit(ltca.phase, ltca.lste_m)
     n_fine = LINEAR_OVERSAMPLE * len(ltca.phase)
     x0 = float(ltca.phase[0])
@@ -393,6 +513,47 @@ def linear_law(ltca: LtcaTable, static_force_N: float, te_scale: float = 1.0) ->
         # The static approach follows the scaled excitation (same compliance).
         lste = PeriodicSpline.fit(grid, e(grid) + static_force_N / k_nodes)
     return MeshLaw("linear", e, k, static_force_N, lste)
+
+
+def tangent_stiffness(ltca: LtcaTable) -> np.ndarray:
+    """``k_tangent`` of the table; a table with only ``k_secant`` uses that (README)."""
+    if ltca.k_tangent_N_per_m is not None:
+        return ltca.k_tangent_N_per_m
+    return ltca.k_secant_N_per_m
+
+
+def secant_stiffness(ltca: LtcaTable, static_force_N: float) -> np.ndarray:
+    """``k_secant`` of the table, else its definition ``F0 / lste`` (needs ``lste > 0``)."""
+    if ltca.k_secant_N_per_m is not None:
+        return ltca.k_secant_N_per_m
+    if np.any(ltca.lste_m <= 0):
+        i = int(np.flatnonzero(ltca.lste_m <= 0)[0])
+        raise MeshTableError(
+            f"{ltca.source}: no column 'k_secant_N_per_m' and lste_um = {ltca.lste_m[i] * 1e6} "
+            f"at row {i + 1}: the secant stiffness F0 / lste needs lste > 0"
+        )
+    return static_force_N / ltca.lste_m
+
+
+def paper_law(ltca: LtcaTable, static_force_N: float, te_scale: float = 1.0) -> MeshLaw:
+    """The published law: ``G = k_sec(xi) s`` with ``e(xi) = lste(xi)`` itself.
+
+    The mesh spring is the FE secant stiffness ``k_sec = M / (r_b^2 dtheta)`` and the
+    excitation the FE loaded static TE, so the FE deflection is in the spring and in
+    the excitation: with ``F0`` through the mesh the static approach is
+    ``lste + F0 / k_sec = 2 lste`` (``MeshLaw.lste`` holds that). Same grid as
+    :func:`linear_law` (the tables refitted :data:`LINEAR_OVERSAMPLE` times finer);
+    ``te_scale`` scales ``e`` about its mean, the spring is kept.
+    """
+    k_tab = PeriodicSpline.fit(ltca.phase, secant_stiffness(ltca, static_force_N))
+    lste_tab = PeriodicSpline.fit(ltca.phase, ltca.lste_m)
+    n_fine = LINEAR_OVERSAMPLE * len(ltca.phase)
+    grid = float(ltca.phase[0]) + np.arange(n_fine) / n_fine
+    k_nodes = k_tab(grid)
+    k = PeriodicSpline.fit(grid, k_nodes)
+    e = _scaled_about_mean(PeriodicSpline.fit(grid, lste_tab(grid)), te_scale)
+    static = PeriodicSpline.fit(grid, e(grid) + static_force_N / k_nodes)
+    return MeshLaw("paper", e, k, static_force_N, static)
 
 
 def _scaled_about_mean(spline: PeriodicSpline, scale: float) -> PeriodicSpline:

@@ -63,13 +63,15 @@ from dynamics import checks
 from dynamics.equations import RigModel, rig_model
 from dynamics.integrator import IntegrationError, Solution, integrate
 from dynamics.meshtable import (
+    LINEAR_KERNEL,
     MeshLaw,
     MeshTableError,
     linear_from_force_approach,
     linear_law,
     load_force_approach,
-    load_ltca,
     nonlinear_law,
+    paper_law,
+    read_ltca_table,
 )
 from dynamics.rig import Rig, RigError, load_rig
 from pipeline.config import ConfigError
@@ -135,17 +137,34 @@ def _ltca_torque(path: str | Path) -> float | None:
 def build_law(
     params: dict[str, Any], ltca: str | None, force_approach: str | None, base_radius_m: float
 ) -> tuple[MeshLaw, str]:
-    """The test-mesh law of ``params`` and a note saying which tables it came from."""
+    """The test-mesh law of ``params`` and a note saying which tables it came from.
+
+    ``linear`` and ``paper`` take ``--ltca`` (the FE table or one from outside,
+    :func:`dynamics.meshtable.read_ltca_table`) when its file name states the
+    configured torque or none; otherwise ``lste`` and ``k_tangent`` at that torque
+    come from the force-approach law (the paper law's secant is then ``F0 / lste``).
+    """
     torque = float(params["torque_Nm"])
     F0 = torque / base_radius_m
     scale = float(params["te_amplitude_scale"])
-    if params["mesh_model"] == "nonlinear":
+    model = params["mesh_model"]
+    if model == "nonlinear":
         if not force_approach:
-            raise MeshTableError("mesh_model nonlinear needs --force-approach")
+            raise MeshTableError(
+                "mesh_model nonlinear needs --force-approach (with dynamics.mesh_tables.ltca "
+                "set, also dynamics.mesh_tables.force_approach)"
+            )
         fa = load_force_approach(force_approach)
         return nonlinear_law(fa, F0, scale), f"force-approach law {force_approach}"
+    make = paper_law if model == "paper" else linear_law
     if ltca and _ltca_torque(ltca) in (None, torque):
-        return linear_law(load_ltca(ltca), F0, scale), f"LTCA table {ltca}"
+        table = read_ltca_table(ltca)
+        note = f"LTCA table {ltca}"
+        if model == "paper" and table.k_secant_N_per_m is None:
+            note += " (k_secant = F0 / lste: no k_secant_N_per_m column)"
+        if model == "linear" and table.k_tangent_N_per_m is None:
+            note += " (k_tangent taken as k_secant: no k_tangent_N_per_m column)"
+        return make(table, F0, scale), note
     if not force_approach:
         raise MeshTableError(
             f"torque_Nm = {torque:g} has no LTCA table (got {ltca}); pass --force-approach "
@@ -153,7 +172,14 @@ def build_law(
         )
     fa = load_force_approach(force_approach)
     note = f"k_tangent and lste at {torque:g} N m from the force-approach law {force_approach}"
-    return linear_law(linear_from_force_approach(fa, F0), F0, scale), note
+    return make(linear_from_force_approach(fa, F0), F0, scale), note
+
+
+def case_preload(params: dict[str, Any]) -> str:
+    """Preload of a run: ``paper_preload`` (default ``pair``) for the paper law, else ``preload``."""
+    if params.get("mesh_model") == "paper":
+        return str(params.get("paper_preload") or "pair")
+    return str(params.get("preload", "torque"))
 
 
 def check_speed(rig: Rig, ratios: np.ndarray, teeth: int, f_max_Hz: float, max_rpm: float):
@@ -225,7 +251,7 @@ def prepare(
         f0_Hz,
         alpha_Hz_per_s,
         initial=initial,
-        preload=str(params.get("preload", "torque")),
+        preload=case_preload(params),
     )
     if model.ramp_mesh_force_N < RAMP_FORCE_WARN * model.static_force_N:
         # Not refused (short test ramps are legitimate), but the results are then far
@@ -321,6 +347,7 @@ def _run(
         "preload_twist_rad": float(m.preload_twist_rad),
         "preload_torque_Nm": float(m.preload_torque_Nm),
         "ramp_mesh_force_N": float(m.ramp_mesh_force_N),
+        "mean_static_mesh_force_N": float(m.mean_static_force_N),
         "preload_shaft": f"{m.preload_shaft[0]}-{m.preload_shaft[1]}",
         "mesh_law": setup.law_note,
         "n_steps": int(sol.n_steps),
@@ -435,7 +462,7 @@ def steady(
     return res
 
 
-#: Columns of results/dynamics/kv_periodic_linear.csv.
+#: Columns of results/dynamics/kv_periodic_{case}.csv (case linear or paper).
 PERIODIC_COLUMNS = (
     "mesh_frequency_Hz",
     "kv",
@@ -451,8 +478,9 @@ def periodic_kv(
     geometry: str,
     rig_path: str,
     progress: bool = True,
+    case: str = "linear",
 ) -> dict[str, np.ndarray]:
-    """Steady-state K_V of the linear model over the survey range, by harmonic balance.
+    """Steady-state K_V of the linear or paper model over the survey range, by harmonic balance.
 
     One periodic solution (:func:`dynamics.harmonic.periodic_response`) per
     ``periodic.resolution_Hz`` step from ``survey.mesh_frequency_start_Hz`` to
@@ -469,7 +497,11 @@ def periodic_kv(
     f_lo, f_hi = float(sv["mesh_frequency_start_Hz"]), float(sv["mesh_frequency_end_Hz"])
     step = float(pc["resolution_Hz"])
     freqs = np.arange(f_lo, f_hi + 0.5 * step, step)
-    p = {**params, "mesh_model": "linear"}
+    if case not in LINEAR_KERNEL:
+        raise ConfigError(
+            f"harmonic balance needs a law linear in the compression {LINEAR_KERNEL}, got {case!r}"
+        )
+    p = {**params, "mesh_model": case}
     setup = prepare(p, ltca, None, geometry, rig_path, f_lo, 0.0, f_hi, 1e-6)
     m = setup.model
     F0 = m.static_force_N
@@ -809,7 +841,7 @@ def _cmd_periodic(args: argparse.Namespace) -> int:
         raise ConfigError("periodic needs --ltca (the linear law's FE table)")
     params = _params(args)
     t = time.perf_counter()
-    table = periodic_kv(params, args.ltca, args.geometry, args.rig, not args.no_progress)
+    table = periodic_kv(params, args.ltca, args.geometry, args.rig, not args.no_progress, args.case)
     write_periodic_csv(args.out_csv, table)
     i = int(np.argmax(np.where(table["contact_kept"] > 0, table["kv"], -np.inf)))
     print(
@@ -856,12 +888,18 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
     h = subparsers.add_parser(
         "periodic",
-        help="steady-state K_V curve by harmonic balance -> kv_periodic_linear.csv",
-        description="Periodic steady state of the linear model at every dynamics.periodic."
+        help="steady-state K_V curve by harmonic balance -> kv_periodic_{case}.csv",
+        description="Periodic steady state of the linear or paper model at every dynamics.periodic."
         "resolution_Hz over the survey range (permanent contact; no time integration).",
     )
     _add_inputs(h)
     h.add_argument("--out-csv", required=True, help="output CSV (mesh_frequency_Hz, kv, ...)")
+    h.add_argument(
+        "--case",
+        default="linear",
+        choices=LINEAR_KERNEL,
+        help="mesh law (linear or paper; both linear in the compression)",
+    )
     h.set_defaults(func=_guard(_cmd_periodic))
 
     r = subparsers.add_parser("kv-figure", help="figure of K_V against mesh frequency")

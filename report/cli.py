@@ -545,6 +545,7 @@ def cmd_summary(args) -> int:
         sensitivity=_labelled(args.sensitivity),
         teeth=teeth_from_pair(args.pair) if args.pair else 56,
         periodic=args.periodic,
+        case_comparison=args.case_comparison,
     )
     from pipeline.atomic import write_text
 
@@ -666,6 +667,11 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--pair", default=None, help="results/geometry/pair.json (tooth count)")
     q.add_argument(
         "--periodic", default=None, help="results/dynamics/kv_periodic_linear.csv (steady state)"
+    )
+    q.add_argument(
+        "--case-comparison",
+        default=None,
+        help="results/dynamics/case_comparison.json (published model vs this model)",
     )
     q.add_argument("--out", required=True)
     q.set_defaults(func=cmd_summary)

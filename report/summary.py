@@ -128,6 +128,7 @@ def build_summary(
     poincare: list[str] | None = None,
     sensitivity: dict[str, str] | None = None,
     periodic: str | Path | None = None,
+    case_comparison: str | Path | None = None,
 ) -> str:
     """Markdown text of the summary table; sections whose input is missing say so."""
     pub = yaml.safe_load(Path(published).read_text())
@@ -330,4 +331,121 @@ def build_summary(
                 f"{'n/a' if not np.isfinite(r) else f'{100 * r:+.1f} %'} |"
             )
         lines.append("")
+    if case_comparison and Path(case_comparison).exists():
+        lines += published_vs_model(read_json(case_comparison))
     return "\n".join(lines) + "\n"
+
+
+def _pct(x) -> str:
+    return "n/a" if x is None or not np.isfinite(x) else f"{100 * x:.1f}"
+
+
+def published_vs_model(cmp: dict) -> list[str]:
+    """Section "published model vs this model": the mesh-model cases side by side.
+
+    ``cmp`` is ``results/dynamics/case_comparison.json`` (``python -m dynamics
+    compare``); ``paper`` is the published law, ``linear``/``nonlinear`` this model's.
+    """
+    cases = cmp.get("cases", {})
+    pub = cmp.get("published", {})
+    if not cases:
+        return []
+    names = list(cases)
+    kv_meas = pub.get("kv_measured", {})
+    modes_pub = pub.get("natural_frequencies_Hz", [])
+    lines = [
+        "## Published model vs this model",
+        "",
+        "`paper`: the law as published (secant stiffness, the FE loaded static TE as the "
+        "excitation, by default the torque M on each test gear, `dynamics.paper_preload`); "
+        "`linear`: tangent stiffness with the excitation that reproduces the FE TE, "
+        "`nonlinear`: the FE force-approach law (both with `dynamics.preload`). K_V = peak "
+        "mesh force / (M / r_b) for all. Published values from `data/published_results.yaml` "
+        'where it has them (README "Published model vs this model").',
+        "",
+        "| quantity | " + " | ".join(names) + " | published |",
+        "|---|" + "---|" * len(names) + "---|",
+    ]
+
+    def row(label: str, fn, ref: str = "-") -> None:
+        vals = []
+        for c in names:
+            try:
+                vals.append(fn(cases[c]))
+            except (KeyError, TypeError, ValueError):
+                vals.append("n/a")
+        lines.append(f"| {label} | " + " | ".join(vals) + f" | {ref} |")
+
+    row("preload", lambda d: str(d["preload"]))
+    row("strongest survey peak: K_V", lambda d: f"{d['peak_kv']:.3f}")
+    row("strongest survey peak: mesh frequency, Hz", lambda d: f"{d['peak_mesh_frequency_Hz']:.0f}")
+
+    def _mode(d) -> str:
+        pubf = d.get("nearest_mode_published_Hz")
+        return f"{d['nearest_mode']} ({d['nearest_mode_Hz']:.0f} Hz" + (
+            f"; published {pubf:.0f} Hz)" if pubf is not None else ")"
+        )
+
+    row(
+        f"nearest natural frequency (mode, case `{cmp.get('modal_case', '')}`)",
+        _mode,
+        f"{len(modes_pub)} published modes" if modes_pub else "-",
+    )
+    f_end = next(
+        (d.get("endurance_mesh_frequency_Hz") for d in cases.values() if "endurance_kv" in d),
+        None,
+    )
+    ref = next((v for f, v in kv_meas.items() if f_end and abs(float(f) - f_end) < 5), None)
+    row(
+        f"K_V at {f_end:.0f} Hz (steady run)" if f_end else "K_V at the endurance speed",
+        lambda d: f"{d['endurance_kv']:.3f}",
+        f"{ref} (measured, gauges)" if ref is not None else "-",
+    )
+    row("TE peak-to-peak at that speed, um", lambda d: f"{d['endurance_te_pp_um']:.2f}")
+    f_qs = next(
+        (d.get("quasi_static_mesh_frequency_Hz") for d in cases.values() if "quasi_static_kv" in d),
+        None,
+    )
+    qs_pub = pub.get("quasi_static_mesh_frequency_Hz")
+    row(
+        f"quasi-static check at {f_qs:.0f} Hz: K_V" if f_qs else "quasi-static check: K_V",
+        lambda d: f"{d['quasi_static_kv']:.3f}",
+        f"1 (dynamic effects negligible at {qs_pub} Hz)" if qs_pub else "-",
+    )
+    row(
+        "quasi-static: mean mesh force / (M / r_b)",
+        lambda d: f"{d['quasi_static_mean_force_share']:.3f}",
+        "1",
+    )
+    row(
+        "quasi-static: mesh force ripple (max - min) / (M / r_b)",
+        lambda d: f"{d['quasi_static_force_ripple']:.3f}",
+    )
+    zetas = sorted(
+        {z for d in cases.values() for z in d.get("contact_loss_vs_damping", {})}, key=float
+    )
+    for z in zetas:
+        row(
+            f"damping ratio {z}: max contact loss, % of window (windows with loss)",
+            lambda d, z=z: (
+                f"{_pct(d['contact_loss_vs_damping'][z]['max_contact_loss'])} "
+                f"({d['contact_loss_vs_damping'][z]['windows_with_loss']})"
+            ),
+            "paper: 0.05 meshes, 0.01 for the resonance search" if z in ("0.05", "0.01") else "-",
+        )
+    row(
+        "K_V gained per 0.5 x TE scale: survey peak",
+        lambda d: f"{d['kv_per_half_te_scale_peak']:+.3f}",
+    )
+    row(
+        f"K_V gained per 0.5 x TE scale: at {6533} Hz",
+        lambda d: f"{d['kv_per_half_te_scale_endurance']:+.3f}",
+    )
+    lines += [
+        "",
+        "n/a: the case has no such run (sensitivity surveys run for "
+        "`analysis.sensitivity.cases` only). The sensitivity surveys are 5 s ramps "
+        "(`analysis.sensitivity.ramp_duration_s`), so their peaks are slightly smeared.",
+        "",
+    ]
+    return lines

@@ -33,6 +33,10 @@ def _modal_fe_tables(wildcards):
     """The FE mesh tables whose min/midrange/max stiffness become extra modal cases."""
     if not _MODAL["use_fe_tables"]:
         return []
+    external = (config["dynamics"].get("mesh_tables") or {}).get("ltca")
+    if external:
+        # a table from outside replaces the FE stage's for the whole dynamics stage
+        return [external]
     return [f"{RESULTS}/fem/ltca_{_torque_label(t)}Nm.csv" for t in _MODAL_TORQUES]
 
 

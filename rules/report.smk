@@ -414,6 +414,7 @@ rule report_summary:
         kv=expand(f"{_rp_DYN}/kv_{{case}}.csv", case=_rp_CASES),
         modes=expand(f"{_rp_OUT}/frf/modes_{{case}}.csv", case=_rp_CASES),
         periodic=f"{_rp_DYN}/kv_periodic_linear.csv",
+        comparison=f"{_rp_DYN}/case_comparison.json",
     output:
         md=f"{RESULTS}/summary.md",
     params:
@@ -433,7 +434,7 @@ rule report_summary:
         " --iso {input.iso:q} --campbell {input.campbell:q} --pair {input.pair:q}"
         " --poincare {params.poincare} --sensitivity {params.sens}"
         " --kv {params.kv} --frf-modes {params.modes} --periodic {input.periodic:q}"
-        " --out {output.md:q} > {log:q} 2>&1"
+        " --case-comparison {input.comparison:q} --out {output.md:q} > {log:q} 2>&1"
 
 
 REPORT_TARGETS = (

@@ -95,8 +95,8 @@ properties:
     properties:
       mesh_model:
         type: string
-        description: "mesh model of the Poincare steady-state runs"
-        enum: [linear, nonlinear]
+        description: "mesh model of the Poincare steady-state runs (paper: with dynamics.paper_preload)"
+        enum: [linear, nonlinear, paper]
         default: linear
       rtol:
         type: number
@@ -195,9 +195,15 @@ properties:
         default: true
       mesh_model:
         type: string
-        description: "mesh model of the sensitivity surveys"
-        enum: [linear, nonlinear]
+        description: "mesh model of the sensitivity figures (its surveys always run)"
+        enum: [linear, nonlinear, paper]
         default: linear
+      cases:
+        type: array
+        description: "mesh models whose sensitivity surveys run (one 5 s ramp per value and case) for the case comparison of the summary (-)"
+        items: {type: string, enum: [linear, nonlinear, paper]}
+        uniqueItems: true
+        default: [linear, paper]
       ramp_duration_s:
         type: number
         description: "survey ramp duration of the sensitivity runs (s); shorter than the 15 s of the main survey to keep the workflow within budget (the paper: ramps > 10 s change results negligibly, so 5 s slightly smears the peaks; set 15 for the paper's protocol)"

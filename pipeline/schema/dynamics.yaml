@@ -11,14 +11,19 @@ properties:
   # --- time integration: surveys and steady runs (owned by dynamics/runs.py, integrator.py)
   mesh_model:
     type: string
-    description: "test-mesh law: linear (k_tangent(xi) and e(xi) = lste - F0/k_tangent at torque_Nm, the paper's) or nonlinear (FE force-approach law F(xi, approach) over loads) (-)"
-    enum: [linear, nonlinear]
+    description: "test-mesh law of the steady runs without a case in their name: linear (k_tangent(xi) and e(xi) = lste - F0/k_tangent at torque_Nm, the consistent reformulation), nonlinear (FE force-approach law F(xi, approach) over loads) or paper (the published law: k_secant(xi) with e(xi) = lste(xi), the FE deflection in the spring and in the excitation) (-)"
+    enum: [linear, nonlinear, paper]
     default: linear
   preload:
     type: string
     description: "servo law locking the torque into the loop at the 4-5 slave shaft (-): torque = force-controlled, a constant torque pair replaces that shaft's elasticity, so the static test-mesh force is M / r_b exactly at every phase (SPEC section 4); twist = position-controlled, a fixed imposed twist of that shaft (the static mesh force then follows the TE through the loop compliance, ~2.5 % with the FE tables). Default twist: it keeps the closed loop whose modes match the published ones, while torque frees the 5..11 branch (an extra ~100 Hz mode) and makes the test mesh alone accelerate it during a ramp"
-    enum: [torque, twist]
+    enum: [torque, twist, pair]
     default: twist
+  paper_preload:
+    type: string
+    description: "preload of the paper mesh model's runs (-): pair (default) = the published loading, the torque M on each test gear with the loop closed (the mesh and the loop share M as parallel springs: with the paper law ~50-64 % of M passes through the test mesh, the rest around the loop; the motor reacts nothing statically; README); torque or twist as for dynamics.preload"
+    enum: [torque, twist, pair]
+    default: pair
   torque_Nm:
     type: number
     description: "torque locked into the loop by the servo, on the test gears (N m); test-mesh static force M / r_b"
@@ -50,11 +55,31 @@ properties:
     default: 18000
   cases:
     type: array
-    description: "survey cases, one Snakemake job each: the mesh model of each (-)"
-    items: {type: string, enum: [linear, nonlinear]}
+    description: "mesh models run as cases (-): one survey each, steady runs at steady.mesh_frequencies_Hz and quasi_static_Hz each, and the harmonic-balance curve for linear and paper; the paper case uses paper_preload"
+    items: {type: string, enum: [linear, nonlinear, paper]}
     minItems: 1
     uniqueItems: true
-    default: [linear, nonlinear]
+    default: [linear, nonlinear, paper]
+  quasi_static_Hz:
+    type: number
+    description: "mesh frequency of each case's quasi-static check run (Hz); the rig's reference measurement is at 140 Hz"
+    exclusiveMinimum: 0
+    maximum: 10000
+    default: 140.0
+  mesh_tables:
+    type: object
+    description: "mesh tables from outside the FE stage (another LTCA tool, a digitized curve) for the dynamics; null = the FE stage's results/fem tables (README 'Mesh tables from outside')"
+    additionalProperties: false
+    default: {}
+    properties:
+      ltca:
+        type: [string, "null"]
+        description: "CSV replacing results/fem/ltca_{torque_Nm}Nm.csv for the linear and paper laws, taken as at torque_Nm (columns mesh_phase in [0, 1) over one mesh period, lste_um, k_secant_N_per_m and/or k_tangent_N_per_m; e0_um optional), relative to the repo root; null = the FE table"
+        default: null
+      force_approach:
+        type: [string, "null"]
+        description: "CSV replacing results/fem/force_approach.csv (columns mesh_phase, mesh_force_N, approach_um; loads from 0 N) for the nonlinear law and the preload sensitivity; null with ltca set = none (the nonlinear case is then refused)"
+        default: null
   survey:
     type: object
     description: "speed-ramp vibration survey (mesh frequency linear in time)"
@@ -139,7 +164,7 @@ properties:
         default: 100000
   periodic:
     type: object
-    description: "steady-state K_V curve of the linear model by harmonic balance (no time integration; permanent contact only) over the survey's mesh-frequency range"
+    description: "steady-state K_V curve of the linear and paper models (those in cases) by harmonic balance (no time integration; permanent contact only) over the survey's mesh-frequency range"
     additionalProperties: false
     default: {}
     properties:
