@@ -1,4 +1,4 @@
-"""Test-mesh tables (from the FE stage or from outside): loading, validation, periodic smooth interpolation.
+"""Test-mesh tables (FE stage or outside): loading, validation, periodic interpolation.
 
 Three dynamic mesh laws are built here (SPEC section 4), both as a force
 ``G(xi, s) >= 0`` of the mesh phase ``xi`` and of the drive-flank compression

@@ -176,7 +176,7 @@ def build_law(
 
 
 def case_preload(params: dict[str, Any]) -> str:
-    """Preload of a run: ``paper_preload`` (default ``pair``) for the paper law, else ``preload``."""
+    """The run's preload: ``paper_preload`` (default pair) for the paper law, else ``preload``."""
     if params.get("mesh_model") == "paper":
         return str(params.get("paper_preload") or "pair")
     return str(params.get("preload", "torque"))
