@@ -209,6 +209,81 @@ rule dynamics_sensitivity_case:
         " --out-h5 {output.h5} --out-kv {output.kv} > {log} 2>&1"
 
 
+# Poincare maps of the cases other than analysis.poincare.mesh_model (whose maps are the
+# report's, results/analysis/poincare/poincare_*.png): the same grid per case, in
+# results/analysis/poincare/{case}/.
+_DYN_PC = config["analysis"]["poincare"]
+_DYN_PC_CASES = [c for c in _DYN_CASES if c != _DYN_PC["mesh_model"]]
+_DYN_PC_FREQS = (["peak"] if _DYN_PC["include_peak"] else []) + [
+    f"{float(f):g}" for f in _DYN_PC["mesh_frequencies_Hz"]
+]
+_DYN_PC_MAPS = [
+    f"{RESULTS}/analysis/poincare/{c}/poincare_{f}Hz_zeta{float(z):g}_x{float(x):g}um.png"
+    for c in _DYN_PC_CASES
+    for f in _DYN_PC_FREQS
+    for z in _DYN_PC["mesh_damping_ratios"]
+    for x in _DYN_PC["initial_dte_um"]
+]
+
+
+rule dynamics_poincare_case_run:
+    input:
+        unpack(lambda wc: _dyn_tables(wc.dyncase)),
+        geometry=f"{RESULTS}/geometry/pair.json",
+        rig=_DYN["rig_file"],
+        src=src("dynamics"),
+        kv=lambda wc: [f"{RESULTS}/dynamics/kv_{wc.dyncase}.csv"] if wc.pfreq == "peak" else [],
+    output:
+        h5=f"{RESULTS}/analysis/poincare/{{dyncase}}/steady_{{pfreq}}Hz_zeta{{pzeta}}_x{{px0}}um.h5",
+        json=f"{RESULTS}/analysis/poincare/{{dyncase}}/steady_{{pfreq}}Hz_zeta{{pzeta}}_x{{px0}}um.json",
+    wildcard_constraints:
+        pfreq=r"peak|[0-9.]+",
+        pzeta=r"[0-9.eE+-]+",
+        px0=r"[0-9.eE+-]+",
+    params:
+        a=lambda wc: as_json({"poincare": dict(_DYN_PC, mesh_model=wc.dyncase)}),
+        d=lambda wc: as_json(dict(config["dynamics"], mesh_model=wc.dyncase)),
+        kv=lambda wc, input: f"--kv {input.kv[0]}" if input.kv else "",
+        tables=lambda wc, input: _dyn_table_args(input),
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=30,
+    log:
+        f"{RESULTS}/logs/analysis/poincare_run_{{dyncase}}_{{pfreq}}Hz_zeta{{pzeta}}_x{{px0}}um.log",
+    shell:
+        "{PY} -m report poincare-run --params {params.a:q} --dynamics-params {params.d:q}"
+        " --frequency {wildcards.pfreq} {params.kv} --zeta {wildcards.pzeta} --x0 {wildcards.px0}"
+        " --geometry {input.geometry} --rig {input.rig} {params.tables}"
+        " --out-h5 {output.h5} --out-json {output.json} > {log} 2>&1"
+
+
+rule dynamics_poincare_case_map:
+    input:
+        src=src("report"),
+        h5=f"{RESULTS}/analysis/poincare/{{dyncase}}/steady_{{pfreq}}Hz_zeta{{pzeta}}_x{{px0}}um.h5",
+    output:
+        fig=f"{RESULTS}/analysis/poincare/{{dyncase}}/poincare_{{pfreq}}Hz_zeta{{pzeta}}_x{{px0}}um.png",
+        csv=f"{RESULTS}/analysis/poincare/{{dyncase}}/poincare_{{pfreq}}Hz_zeta{{pzeta}}_x{{px0}}um.csv",
+        json=f"{RESULTS}/analysis/poincare/{{dyncase}}/poincare_{{pfreq}}Hz_zeta{{pzeta}}_x{{px0}}um.json",
+    wildcard_constraints:
+        pfreq=r"peak|[0-9.]+",
+        pzeta=r"[0-9.eE+-]+",
+        px0=r"[0-9.eE+-]+",
+    params:
+        p=lambda wc: as_json({"poincare": _DYN_PC}),
+    threads: 1
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    log:
+        f"{RESULTS}/logs/analysis/poincare_{{dyncase}}_{{pfreq}}Hz_zeta{{pzeta}}_x{{px0}}um.log",
+    shell:
+        "{PY} -m report poincare --params {params.p:q} --steady {input.h5}"
+        " --label '{wildcards.dyncase}, initial TE {wildcards.px0} um' --out-fig {output.fig}"
+        " --out-csv {output.csv} --out-json {output.json} > {log} 2>&1"
+
+
 def _dyn_compare_inputs(wc=None):
     d = {
         "kv": [f"{RESULTS}/dynamics/kv_{c}.csv" for c in _DYN_CASES],
@@ -297,4 +372,5 @@ ALL_TARGETS.extend(
     + [f"{RESULTS}/dynamics/kv_survey.png"]
     + expand(f"{RESULTS}/dynamics/kv_periodic_{{c}}.csv", c=_DYN_PERIODIC)
     + [f"{RESULTS}/dynamics/case_comparison.json"]
+    + _DYN_PC_MAPS
 )

@@ -53,7 +53,8 @@ def _rp_dynamics_run_inputs(wc=None):
     """Inputs of a `python -m dynamics survey|steady` run: the same as the dynamics rules use."""
     return {
         "rig": config["dynamics"]["rig_file"],
-        "ltca": f"{RESULTS}/fem/ltca_{_rp_num(config['dynamics']['torque_Nm'])}Nm.csv",
+        "ltca": (config["dynamics"].get("mesh_tables") or {}).get("ltca")
+        or f"{RESULTS}/fem/ltca_{_rp_num(config['dynamics']['torque_Nm'])}Nm.csv",
         "force_approach": f"{RESULTS}/fem/force_approach.csv",
         "pair": _rp_PAIR,
     }

@@ -156,3 +156,33 @@ def test_periodic_cli_writes_the_steady_state_kv_curve(pair, tmp_path):
     assert t["kv"][0] == pytest.approx(F.max() / m.static_force_N, rel=1e-5)
     # no --ltca: a clear error, exit status 2
     assert main(["periodic", "--params", params, *where[2:], "--out-csv", str(out)]) == 2
+
+
+def test_periodic_cli_paper_case_is_the_paper_law_under_the_pair(pair, tmp_path):
+    """``periodic --case paper``: the published law with its pair preload, point by point."""
+    from dynamics.__main__ import main
+    from dynamics.runs import read_periodic_csv
+
+    out = tmp_path / "kv_periodic_paper.csv"
+    params = json.dumps(
+        {
+            "survey": {"mesh_frequency_start_Hz": 6500, "mesh_frequency_end_Hz": 6540},
+            "periodic": {"resolution_Hz": 20, "n_harmonics": 60},
+        }
+    )
+    where = ["--ltca", FE_LTCA, "--geometry", pair, "--rig", RIG, "--no-progress"]
+    args = ["periodic", "--params", params, *where, "--out-csv", str(out), "--case", "paper"]
+    assert main(args) == 0
+    t = read_periodic_csv(out)
+    p = section_defaults("dynamics")
+    p["mesh_model"] = "paper"
+    setup = runs.prepare(p, FE_LTCA, None, pair, RIG, 6520.0, 0.0, 6520.0, 1e-6)
+    m = setup.model
+    assert m.preload == "pair" and m.law.model == "paper"
+    m.system = m.system._replace(pgain=0.0)
+    _, _, F = periodic_response(m, 6520.0, n_harmonics=60).one_period(1024)
+    assert t["kv"][1] == pytest.approx(F.max() / m.static_force_N, rel=1e-5)
+    # the linear curve at the same speed differs (another law, another preload)
+    lin = tmp_path / "kv_periodic_linear.csv"
+    assert main(["periodic", "--params", params, *where, "--out-csv", str(lin)]) == 0
+    assert abs(read_periodic_csv(lin)["kv"][1] - t["kv"][1]) > 1e-3
