@@ -125,6 +125,8 @@ def compare(
                 endurance_mesh_frequency_Hz=float(d["mesh_frequency_Hz"]),
                 endurance_kv=float(d["kv"]),
                 endurance_te_pp_um=float(d["te_pp_um"]),
+                # peak over the run's own mean force: the ripple, whatever the preload's share
+                endurance_peak_over_mean=float(d["mesh_force_max_N"] / d["mesh_force_mean_N"]),
                 endurance_contact_loss=float(d["contact_loss_fraction"]),
                 endurance_kv_measured=measured.get(
                     min(measured, key=lambda f: abs(f - d["mesh_frequency_Hz"]))

@@ -376,7 +376,7 @@ def published_vs_model(cmp: dict) -> list[str]:
                 vals.append("n/a")
         lines.append(f"| {label} | " + " | ".join(vals) + f" | {ref} |")
 
-    row("preload", lambda d: str(d["preload"]))
+    row("preload", lambda d: str(d["preload"]) if d.get("preload") else "n/a")
     row("strongest survey peak: K_V", lambda d: f"{d['peak_kv']:.3f}")
     row("strongest survey peak: mesh frequency, Hz", lambda d: f"{d['peak_mesh_frequency_Hz']:.0f}")
 
@@ -400,6 +400,11 @@ def published_vs_model(cmp: dict) -> list[str]:
         f"K_V at {f_end:.0f} Hz (steady run)" if f_end else "K_V at the endurance speed",
         lambda d: f"{d['endurance_kv']:.3f}",
         f"{ref} (measured, gauges)" if ref is not None else "-",
+    )
+    row(
+        "peak / the run's own mean mesh force at that speed",
+        lambda d: f"{d['endurance_peak_over_mean']:.3f}",
+        f"{ref} (measured K_V: gauge p-p ratio)" if ref is not None else "-",
     )
     row("TE peak-to-peak at that speed, um", lambda d: f"{d['endurance_te_pp_um']:.2f}")
     f_qs = next(

@@ -21,7 +21,7 @@ properties:
     default: twist
   paper_preload:
     type: string
-    description: "preload of the paper mesh model's runs (-): pair (default) = the published loading, the torque M on each test gear with the loop closed (the mesh and the loop share M as parallel springs: with the paper law ~50-64 % of M passes through the test mesh, the rest around the loop; the motor reacts nothing statically; README); torque or twist as for dynamics.preload"
+    description: "preload of the paper mesh model's runs (-): pair (default) = the published loading, the torque M on each test gear with the loop closed (the mesh and the loop share M as parallel springs: with the paper law and the FE tables ~64 % of M passes through the test mesh, the rest around the loop; the motor reacts nothing statically; README); torque or twist as for dynamics.preload"
     enum: [torque, twist, pair]
     default: pair
   torque_Nm:
