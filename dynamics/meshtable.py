@@ -370,8 +370,8 @@ def check_phase_grid(phase: np.ndarray, where: str) -> None:
             else ""
         )
         raise MeshTableError(
-            f"{where}: column 'mesh_phase': gap between {phase[i]:.6g} and {end:.6g} "
-            f"(data row {i + 1}; step {steps[i]:.4g} > {GAP_FACTOR} x the median step "
+            f"{where}: gap in mesh_phase between {phase[i]:.6g} and {end:.6g} "
+            f"(column 'mesh_phase', data row {i + 1}; step {steps[i]:.4g} > {GAP_FACTOR} x the median step "
             f"{median:.4g}){span}; the table misses positions"
         )
 

@@ -96,7 +96,7 @@ def _edit(kind: str, rows: list[list[str]]) -> list[list[str]]:
         ("negative_k", r"column 'k_tangent_N_per_m' must be > 0, got -3.*row 5"),
         ("half_period", r"not one full mesh period"),
         ("degrees", r"mesh_phase must lie in \[0, 1\)"),
-        ("missing_rows", r"'mesh_phase': gap between .*data row 5"),
+        ("missing_rows", r"gap in mesh_phase between .*'mesh_phase', data row 5"),
         ("no_stiffness", r"needs a stiffness column"),
         ("open_close", r"data row 17: phase 1 is phase 0 of the next period"),
     ],

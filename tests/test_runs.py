@@ -361,7 +361,8 @@ def _bad_table(inputs, tmp_path, edit):
         (lambda r: r[:10] + r[14:], "gap in mesh_phase"),
         (lambda r: r[:5] + [r[5].replace(r[5].split(",")[1], "nan", 1)] + r[6:], "non-finite"),
         (lambda r: r[:5] + [r[6], r[5]] + r[7:], "increase strictly"),
-        (lambda r: [r[0].replace("k_tangent_N_per_m", "k_t")] + r[1:], "missing column"),
+        # (k_tangent_N_per_m alone may be missing: the law then uses k_secant_N_per_m)
+        (lambda r: [r[0].replace("lste_um", "lste")] + r[1:], "missing column"),
     ],
     ids=["gap", "nan", "order", "column"],
 )
