@@ -371,8 +371,8 @@ def check_phase_grid(phase: np.ndarray, where: str) -> None:
         )
         raise MeshTableError(
             f"{where}: gap in mesh_phase between {phase[i]:.6g} and {end:.6g} "
-            f"(column 'mesh_phase', data row {i + 1}; step {steps[i]:.4g} > {GAP_FACTOR} x the median step "
-            f"{median:.4g}){span}; the table misses positions"
+            f"(column 'mesh_phase', data row {i + 1}; step {steps[i]:.4g} > {GAP_FACTOR} x "
+            f"the median step {median:.4g}){span}; the table misses positions"
         )
 
 
