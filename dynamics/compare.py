@@ -178,6 +178,11 @@ def compare(
                 if np.all(np.isfinite(end))
                 else None
             )
+        if "torque_Nm" in sens:
+            row["torque_peak_kv"] = {
+                f"{t:g}": float(np.max(_read_kv(p)["kv"]))
+                for t, p in sorted(sens["torque_Nm"].items())
+            }
         out["cases"][case] = row
     return out
 

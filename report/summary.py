@@ -446,6 +446,12 @@ def published_vs_model(cmp: dict) -> list[str]:
         f"K_V gained per 0.5 x TE scale: at {6533} Hz",
         lambda d: f"{d['kv_per_half_te_scale_endurance']:+.3f}",
     )
+    torques = sorted({t for d in cases.values() for t in d.get("torque_peak_kv", {})}, key=float)
+    for t in torques:
+        row(
+            f"survey peak K_V at a preload of {t} N m",
+            lambda d, t=t: f"{d['torque_peak_kv'][t]:.3f}",
+        )
     lines += [
         "",
         "n/a: the case has no such run (sensitivity surveys run for "

@@ -294,7 +294,7 @@ def _dyn_compare_inputs(wc=None):
         "src": src("dynamics"),
     }
     for c in _DYN_SENS_CASES:
-        for param in ("mesh_damping_ratio", "te_amplitude_scale"):
+        for param in _DYN_SENS_PARAMS:
             if _DYN_SENS[param]:
                 d[f"sens_{c}_{param}"] = _dyn_sens_kv(c, param)
     return d
@@ -303,7 +303,7 @@ def _dyn_compare_inputs(wc=None):
 def _dyn_compare_sens_args(input):
     args = []
     for c in _DYN_SENS_CASES:
-        for param in ("mesh_damping_ratio", "te_amplitude_scale"):
+        for param in _DYN_SENS_PARAMS:
             key = f"sens_{c}_{param}"
             if key in input.keys():
                 pairs = " ".join(

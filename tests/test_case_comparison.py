@@ -65,6 +65,9 @@ def inputs(tmp_path):
         sens["paper"]["te_amplitude_scale"][x] = _kv(
             tmp_path / f"te_{x:g}.csv", f, 0.8 + 0.2 * x + 0.5 * bump
         )
+    sens["paper"]["torque_Nm"] = {
+        t: _kv(tmp_path / f"t_{t:g}.csv", f, 1 + t / 100 * bump) for t in (50.0, 150.0)
+    }
     loss = np.where(np.abs(f - 2670.0) < 30.0, 0.25, 0.0)
     sens["paper"]["mesh_damping_ratio"][0.01] = _kv(tmp_path / "z1.csv", f, 1 + bump, loss)
     sens["paper"]["mesh_damping_ratio"][0.05] = _kv(tmp_path / "z5.csv", f, 1 + bump)
@@ -92,6 +95,7 @@ def test_comparison_numbers_by_construction(inputs):
     assert z["0.01"]["max_contact_loss"] == 0.25 and z["0.05"]["windows_with_loss"] == 0
     assert z["0.01"]["loss_band_Hz"] == [2650.0, 2690.0]
     assert "contact_loss_vs_damping" not in lin  # not in the sensitivity cases
+    assert p["torque_peak_kv"] == {"50": pytest.approx(1.5), "150": pytest.approx(2.5)}
     text = "\n".join(published_vs_model(out))
     assert "## Published model vs this model" in text
     assert "| K_V at 6533 Hz (steady run) | 1.166 | 0.880 | 1.36 (measured, gauges) |" in text
