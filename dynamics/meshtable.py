@@ -1,6 +1,6 @@
 """Test-mesh tables (FE stage or outside): loading, validation, periodic interpolation.
 
-Three dynamic mesh laws are built here (SPEC section 4), both as a force
+Three dynamic mesh laws are built here (README), each as a force
 ``G(xi, s) >= 0`` of the mesh phase ``xi`` and of the drive-flank compression
 ``s = a - e(xi)``, where ``a = r_b11 theta_11 + r_b12 theta_12`` is the approach
 of the teeth relative to the rigid, perfect-involute conjugate position (the FE
