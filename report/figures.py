@@ -12,6 +12,9 @@ from report.frf import Frf, IdentifiedMode, PoleTable  # noqa: E402
 from report.poincare import PoincareMap  # noqa: E402
 from report.waterfall import Waterfall  # noqa: E402
 
+#: Legend names of the mesh-model cases (the paper case is the published formulation).
+CASE_LABELS = {"paper": "paper mesh (published law and loading)"}
+
 
 def kv_figure(
     curves: dict[str, dict],
@@ -28,7 +31,8 @@ def kv_figure(
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for i, (label, t) in enumerate(curves.items()):
         c = colors[i % len(colors)]
-        ax.plot(t["mesh_frequency_Hz"], t["kv"], color=c, lw=1.0, label=f"survey, {label} mesh")
+        name = CASE_LABELS.get(label, f"{label} mesh")
+        ax.plot(t["mesh_frequency_Hz"], t["kv"], color=c, lw=1.0, label=f"survey, {name}")
         ax2.plot(t["mesh_frequency_Hz"], 100 * t["contact_loss"], color=c, lw=1.0, label=label)
         imp = np.asarray(t["back_side_impacts"]) > 0
         if imp.any():
