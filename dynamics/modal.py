@@ -167,19 +167,16 @@ def fe_cases(ltca_paths: Sequence[str | Path]) -> list[StiffnessCase]:
         path = Path(path)
         torque = path.stem.removeprefix("ltca_")
         try:
-            # The runs' validation of the same table (columns, numbers, a complete
-            # period of mesh phases, a complete last line), so that modal accepts
-            # exactly what the runs accept; then its k_secant column, read alike.
-            columns = (*meshtable.LTCA_COLUMNS, "k_secant_N_per_m")
-            k = meshtable._read_csv(path, columns)["k_secant_N_per_m"]
-            meshtable.load_ltca(path)
+            # the runs' reader of the same table, so that modal accepts exactly what
+            # the runs accept (columns, numbers, one complete period, a whole last line)
+            table = meshtable.read_ltca_table(path)
         except meshtable.MeshTableError as err:
             raise TableError(f"FE mesh table: {err}") from None
-        if np.any(k <= 0):
-            i = int(np.flatnonzero(k <= 0)[0])
-            raise TableError(
-                f"{path}: k_secant_N_per_m must be > 0, got {k[i]} at data row {i + 1}"
-            )
+        # the paper's modal stiffness is the secant one; a table from outside may
+        # carry only the tangent stiffness
+        k = table.k_secant_N_per_m
+        if k is None:
+            k = table.k_tangent_N_per_m
         kmin, kmax = float(k.min()), float(k.max())
         cases += [
             StiffnessCase(f"fe_{torque}_min", kmin),

@@ -552,6 +552,7 @@ def cmd_summary(args) -> int:
         stiffness_reference=args.stiffness_reference,
         stiffness_fe_ltca=args.fe_ltca[0] if args.fe_ltca else None,
         pair=args.pair,
+        case_comparison=args.case_comparison,
     )
     from pipeline.atomic import write_text
 
@@ -679,6 +680,11 @@ def build_parser() -> argparse.ArgumentParser:
     )
     q.add_argument(
         "--fe-ltca", nargs="*", default=[], help="FE ltca_{T}Nm.csv at the reference's torque"
+    )
+    q.add_argument(
+        "--case-comparison",
+        default=None,
+        help="results/dynamics/case_comparison.json (published model vs this model)",
     )
     q.add_argument("--out", required=True)
     q.set_defaults(func=cmd_summary)

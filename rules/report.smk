@@ -53,7 +53,8 @@ def _rp_dynamics_run_inputs(wc=None):
     """Inputs of a `python -m dynamics survey|steady` run: the same as the dynamics rules use."""
     return {
         "rig": config["dynamics"]["rig_file"],
-        "ltca": f"{RESULTS}/fem/ltca_{_rp_num(config['dynamics']['torque_Nm'])}Nm.csv",
+        "ltca": (config["dynamics"].get("mesh_tables") or {}).get("ltca")
+        or f"{RESULTS}/fem/ltca_{_rp_num(config['dynamics']['torque_Nm'])}Nm.csv",
         "force_approach": f"{RESULTS}/fem/force_approach.csv",
         "pair": _rp_PAIR,
     }
@@ -420,6 +421,7 @@ rule report_summary:
             for t in config["fem"]["torques_Nm"]
             if float(t) == float(config["fem"]["nominal_torque_Nm"])
         ][:1],
+        comparison=f"{_rp_DYN}/case_comparison.json",
     output:
         md=f"{RESULTS}/summary.md",
     params:
@@ -440,7 +442,7 @@ rule report_summary:
         " --poincare {params.poincare} --sensitivity {params.sens}"
         " --kv {params.kv} --frf-modes {params.modes} --periodic {input.periodic:q}"
         " --stiffness-reference {input.stiffness:q} --fe-ltca {input.stiffness_fe}"
-        " --out {output.md:q} > {log:q} 2>&1"
+        " --case-comparison {input.comparison:q} --out {output.md:q} > {log:q} 2>&1"
 
 
 REPORT_TARGETS = (
