@@ -26,6 +26,8 @@ import yaml
 SCHEMA_DIR = Path(__file__).parent / "schema"
 #: Order in which sections are checked (and stage checks are run).
 SECTIONS = ("geometry", "fem", "dynamics", "analysis", "report", "sweeps")
+#: Sections whose checks live in another stage's package (default ``<section>.checks``).
+_CHECKS = {"analysis": "report.analysis_checks"}
 
 
 class ConfigError(ValueError):
@@ -138,10 +140,11 @@ def validate(config: dict[str, Any], run_stage_checks: bool = True) -> dict[str,
         raise ConfigError("invalid config:\n  " + "\n  ".join(_describe(e) for e in errors))
     if run_stage_checks:
         for section in SECTIONS:
+            module = _CHECKS.get(section, f"{section}.checks")
             try:
-                checks = importlib.import_module(f"{section}.checks")
+                checks = importlib.import_module(module)
             except ModuleNotFoundError as exc:
-                if exc.name in (section, f"{section}.checks"):
+                if exc.name in (module.split(".")[0], module):
                     continue
                 raise
             checks.check_config(config.get(section, {}))

@@ -412,7 +412,7 @@ def cmd_sensitivity(args) -> int:
 def cmd_gauges(args) -> int:
     from pipeline.atomic import write_json
     from report import figures
-    from report.gauges import dynamic_gauge_signal, measured_kv, read_measured_csv
+    from report.gauges import dynamic_gauge_signal, read_measured_csv
     from report.io import read_json, read_run, read_table
 
     p = _params(args)["gauges"]
@@ -469,37 +469,51 @@ def cmd_gauges(args) -> int:
             "gauge tooth's passage (linear FE, load share independent of the load)",
         },
     }
-    overlays = []
-    if args.measured_speed and args.measured_reference:
+    if bool(args.measured_speed) != bool(args.measured_reference):
+        raise SystemExit(
+            "error: give both --measured-speed and --measured-reference, or neither "
+            f"(got {args.measured_speed!r} and {args.measured_reference!r})"
+        )
+    if args.measured_speed:
+        from report.gauges import measured_gauges, overlay_figure
+
         rate = p["measured_sample_rate_Hz"]
         spd = read_measured_csv(args.measured_speed, rate)
         ref = read_measured_csv(args.measured_reference, rate)
-        turn_s = teeth / p["measured_mesh_frequency_Hz"]
-        turn_r = teeth / p["reference_mesh_frequency_Hz"]
-        kvm = measured_kv(spd, ref, turn_s, turn_r)
-        from report.gauges import turn_peak_to_peak
-
-        c0 = next(c for c in spd.gauges if c in ref.gauges)
-        out["dynamic"]["kv_measured"] = kvm["mean"]
-        out["dynamic"]["kv_measured_per_gauge"] = kvm
+        rows, meas = measured_gauges(spd, ref, teeth, p)
+        del spd, ref  # the averages hold what the figure needs
+        out["measured"] = meas
+        out["dynamic"]["kv_measured"] = meas["kv"]
+        out["dynamic"]["kv_measured_ci"] = meas["kv_ci"]
+        out["dynamic"]["kv_measured_per_gauge"] = {k: v["kv"] for k, v in meas["per_gauge"].items()}
         out["dynamic"]["measured_source"] = f"{args.measured_speed} / {args.measured_reference}"
-        out["static"]["measured_pp_microstrain"] = turn_peak_to_peak(
-            ref.time_s, ref.gauges[c0], turn_r
-        )
+        out["static"]["measured_pp_microstrain"] = meas["static_pp_microstrain"]
+        out["static"]["measured_pp_ci_microstrain"] = meas["static_pp_ci_microstrain"]
         out["static"]["measured_source"] = args.measured_reference
-        for rec, f, lab in (
-            (ref, p["reference_mesh_frequency_Hz"], "measured, reference"),
-            (spd, p["measured_mesh_frequency_Hz"], "measured, at speed"),
-        ):
-            a, s = _one_turn(rec.time_s, rec.gauges[c0], f, teeth, angle, g)
-            overlays.append((a, s, f"{lab} ({c0}, {f:g} Hz)"))
-    fig = figures.gauge_figure(
-        angle,
-        g,
-        dyn.dynamic_microstrain,
-        overlays,
-        f"Root gauge ({col}): FE static {p['torque_Nm']:g} N m and dynamic load at {f_mesh:.0f} Hz",
-    )
+        for sec in ("static", "dynamic"):
+            out[sec]["measured_turns"] = {
+                "reference": min(g.reference.n_turns for g in rows),
+                "speed": min(g.speed.n_turns for g in rows),
+            }
+        fig = overlay_figure(
+            angle,
+            g,
+            dyn.dynamic_microstrain,
+            rows,
+            meas["per_gauge"][rows[0].name]["speed"]["mesh_frequency_Hz"],
+            meas["per_gauge"][rows[0].name]["reference"]["mesh_frequency_Hz"],
+            f"Root gauges: measured (order-domain average) vs FE ({col}) at {p['torque_Nm']:g} N m "
+            f"and x dynamic load at {f_mesh:.0f} Hz",
+        )
+    else:
+        fig = figures.gauge_figure(
+            angle,
+            g,
+            dyn.dynamic_microstrain,
+            [],
+            f"Root gauge ({col}): FE static {p['torque_Nm']:g} N m and dynamic load at "
+            f"{f_mesh:.0f} Hz",
+        )
     _save(fig, args.out_fig)
     for sec in ("static", "dynamic"):
         d = out[sec]
@@ -510,18 +524,6 @@ def cmd_gauges(args) -> int:
         out["fem_summary"] = read_json(args.fem_summary).get("torques", {})
     write_json(args.out_json, out)
     return 0
-
-
-def _one_turn(t, x, f_mesh, teeth, fe_angle, fe_g):
-    """One turn of a measured record, as gear angle, its peak aligned with the FE peak."""
-    turn = teeth / f_mesh
-    sel = t <= t[0] + turn
-    a = 360.0 * (t[sel] - t[0]) / turn
-    a = a - a[np.argmax(x[sel])] + fe_angle[np.argmax(fe_g)]
-    lo = fe_angle.min()
-    a = (a - lo) % 360.0 + lo
-    order = np.argsort(a)
-    return a[order], x[sel][order]
 
 
 # ----------------------------------------------------------------------------- summary

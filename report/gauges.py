@@ -21,10 +21,13 @@ mesh model's view.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import itertools
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+
+from report.tsa import OrderAverage, TurnError, kv_ratio, order_average
 
 
 class MeasuredFileError(ValueError):
@@ -39,6 +42,33 @@ class GaugeRecord:
     gauges: dict[str, np.ndarray]  # column name -> microstrain
     sample_rate_Hz: float
     path: str = ""
+    meta: dict[str, float] = field(default_factory=dict)  # "# key: value" header lines
+
+    @property
+    def mesh_frequency_Hz(self) -> float | None:
+        """Mesh frequency written in the file (``# mesh_frequency_Hz: 6533.3``), if any."""
+        return self.meta.get("mesh_frequency_Hz")
+
+
+#: header comment keys a record may carry (``# mesh_frequency_Hz: 6533.3``)
+META_KEYS = ("mesh_frequency_Hz",)
+
+
+def _meta_line(path: Path, line: str, meta: dict[str, float]) -> None:
+    body = line.lstrip("#").strip()
+    for sep in (":", "="):
+        key, _, value = body.partition(sep)
+        if _ and key.strip() in META_KEYS:
+            try:
+                v = float(value)
+            except ValueError:
+                v = float("nan")
+            if not (np.isfinite(v) and v > 0):
+                raise MeasuredFileError(
+                    f"{path}: header line {line.strip()!r}: {key.strip()} must be a number > 0"
+                )
+            meta[key.strip()] = v
+            return
 
 
 def read_measured_csv(
@@ -47,8 +77,14 @@ def read_measured_csv(
     rate_tol: float = 0.01,
     time_column: str = "time_s",
     min_samples: int = 16,
+    chunk_rows: int = 200_000,
 ) -> GaugeRecord:
     """Read a measured gauge CSV: a ``time_s`` column and one column per gauge (microstrain).
+
+    The file is parsed in chunks of ``chunk_rows`` lines into one preallocated
+    column-major array, so a long record needs about the size of its numbers in
+    memory (8 bytes per value), not several copies of its text. Comment lines
+    (``#``) are skipped; before the header they may give ``# mesh_frequency_Hz: X``.
 
     Raises
     ------
@@ -60,46 +96,45 @@ def read_measured_csv(
     path = Path(path)
     if not path.is_file():
         raise MeasuredFileError(f"measured gauge file {path} does not exist")
+    meta: dict[str, float] = {}
     try:
-        text = path.read_text(encoding="utf-8")
+        with path.open("r", encoding="utf-8") as fh:
+            header_line = None
+            for line in fh:
+                if line.startswith("#"):
+                    _meta_line(path, line, meta)
+                elif line.strip():
+                    header_line = line
+                    break
+            if header_line is None:
+                raise MeasuredFileError(
+                    f"{path}: empty file (expected a header '{time_column},gauge_1,...')"
+                )
+            header = [h.strip() for h in header_line.split(",")]
+            if time_column not in header:
+                raise MeasuredFileError(
+                    f"{path}: no '{time_column}' column in header {header}; the file needs a "
+                    f"time column in seconds and one column per gauge"
+                )
+            gauge_cols = [h for h in header if h != time_column]
+            if not gauge_cols:
+                raise MeasuredFileError(f"{path}: no gauge column beside '{time_column}'")
+            if len(set(header)) != len(header) or "" in header:
+                raise MeasuredFileError(f"{path}: empty or duplicate column names in {header}")
+            data, n = _read_rows(path, fh, len(header), chunk_rows)
     except (OSError, UnicodeDecodeError) as exc:
         raise MeasuredFileError(f"{path}: cannot read the file as text: {exc}") from None
-    lines = [ln for ln in text.splitlines() if ln.strip() and not ln.startswith("#")]
-    if not lines:
-        raise MeasuredFileError(
-            f"{path}: empty file (expected a header '{time_column},gauge_1,...')"
-        )
-    header = [h.strip() for h in lines[0].split(",")]
-    if time_column not in header:
-        raise MeasuredFileError(
-            f"{path}: no '{time_column}' column in header {header}; the file needs a time "
-            f"column in seconds and one column per gauge"
-        )
-    gauge_cols = [h for h in header if h != time_column]
-    if not gauge_cols:
-        raise MeasuredFileError(f"{path}: no gauge column beside '{time_column}'")
-    if len(set(header)) != len(header) or "" in header:
-        raise MeasuredFileError(f"{path}: empty or duplicate column names in {header}")
-    rows = [ln for ln in lines[1:] if ln.strip()]
-    if len(rows) < min_samples:
-        raise MeasuredFileError(f"{path}: only {len(rows)} samples (need >= {min_samples})")
-    try:
-        data = np.loadtxt(rows, delimiter=",", ndmin=2, dtype=float)
-    except ValueError as exc:
-        raise MeasuredFileError(f"{path}: non-numeric or missing value ({exc})") from None
-    if data.shape[0] < min_samples:
-        raise MeasuredFileError(f"{path}: only {data.shape[0]} samples (need >= {min_samples})")
-    if data.shape[1] != len(header):
-        raise MeasuredFileError(
-            f"{path}: rows have {data.shape[1]} values but the header has {len(header)} columns"
-        )
-    bad = ~np.isfinite(data)
-    if bad.any():
-        row, col = np.argwhere(bad)[0]
-        raise MeasuredFileError(
-            f"{path}: NaN or infinite value in column '{header[col]}' at data row {row + 1}"
-        )
-    t = data[:, header.index(time_column)]
+    if n < min_samples:
+        raise MeasuredFileError(f"{path}: only {n} samples (need >= {min_samples})")
+    data = data[:, :n]
+    for j, name in enumerate(header):
+        bad = ~np.isfinite(data[j])
+        if bad.any():
+            row = int(np.flatnonzero(bad)[0])
+            raise MeasuredFileError(
+                f"{path}: NaN or infinite value in column '{name}' at data row {row + 1}"
+            )
+    t = data[header.index(time_column)]
     dt = np.diff(t)
     if np.any(dt <= 0):
         i = int(np.flatnonzero(dt <= 0)[0])
@@ -115,8 +150,45 @@ def read_measured_csv(
         )
     if np.max(np.abs(dt - 1.0 / rate)) > 0.5 / rate:
         raise MeasuredFileError(f"{path}: irregular sampling (a gap or jitter > half a sample)")
-    gauges = {c: data[:, header.index(c)] for c in gauge_cols}
-    return GaugeRecord(t, gauges, rate, str(path))
+    del dt
+    gauges = {c: data[header.index(c)] for c in gauge_cols}
+    return GaugeRecord(t, gauges, rate, str(path), meta)
+
+
+def _read_rows(path: Path, fh, ncol: int, chunk_rows: int) -> tuple[np.ndarray, int]:
+    """Parse the data lines of an open file chunk by chunk into a (ncol, rows) array."""
+    size = path.stat().st_size
+    data = np.empty((ncol, 0))
+    n = 0
+    row0 = 1  # data row number of the chunk's first line (for messages)
+    while True:
+        lines = [ln for ln in itertools.islice(fh, chunk_rows)]
+        if not lines:
+            break
+        body = [ln for ln in lines if ln.strip() and not ln.startswith("#")]
+        if not body:
+            continue
+        try:
+            chunk = np.loadtxt(body, delimiter=",", ndmin=2, dtype=float)
+        except ValueError as exc:
+            raise MeasuredFileError(
+                f"{path}: non-numeric or missing value in data rows {row0}-{row0 + len(body) - 1}"
+                f" ({exc})"
+            ) from None
+        if chunk.shape[1] != ncol:
+            raise MeasuredFileError(
+                f"{path}: rows have {chunk.shape[1]} values but the header has {ncol} columns"
+            )
+        if n + chunk.shape[0] > data.shape[1]:  # grow: first guess from the bytes per line
+            per_line = max(sum(len(ln) for ln in lines) / len(lines), 1.0)
+            guess = int(1.02 * size / per_line) + chunk.shape[0]
+            new = np.empty((ncol, max(guess, 2 * data.shape[1], n + chunk.shape[0])))
+            new[:, :n] = data[:, :n]
+            data = new
+        data[:, n : n + chunk.shape[0]] = chunk.T
+        n += chunk.shape[0]
+        row0 += len(body)
+    return data, n
 
 
 def peak_to_peak(x: np.ndarray) -> float:
@@ -226,3 +298,245 @@ def dynamic_gauge_signal(
         if best is None or pp > best[0]:
             best = (pp, gd)
     return DynamicGauge(theta, g, best[1], peak_to_peak(g), float(best[0]), float(np.median(pps)))
+
+
+# ----------------------------------------------------------------------------- measured records
+
+
+@dataclass
+class MeasuredGauge:
+    """One gauge (one tooth) of the user's records, averaged in the order domain."""
+
+    name: str
+    reference: OrderAverage
+    speed: OrderAverage
+    kv: float
+    kv_ci: tuple[float, float]
+    kv_raw: float
+
+
+def _mesh_frequency(rec: GaugeRecord, configured: float, key: str) -> tuple[float, str]:
+    """The file's mesh frequency if it gives one, else the configured one (and which)."""
+    if rec.mesh_frequency_Hz is not None:
+        return rec.mesh_frequency_Hz, f"file header of {rec.path}"
+    return configured, f"config analysis.gauges.{key}"
+
+
+def average_record(rec: GaugeRecord, mesh_frequency_Hz: float, n_teeth: int, p: dict):
+    """Order-domain average of every gauge of a record (dict name -> OrderAverage)."""
+    out = {}
+    for name, x in rec.gauges.items():
+        try:
+            out[name] = order_average(
+                rec.time_s,
+                x,
+                rec.sample_rate_Hz,
+                mesh_frequency_Hz,
+                n_teeth,
+                marks=p["turn_marks"],
+                points_per_mesh_period=p["points_per_mesh_period"],
+                smoothing_bins=p["smoothing_bins"],
+                min_full_turns=p["min_full_turns"],
+                bootstrap=p["bootstrap_samples"],
+                confidence=p["confidence_level"],
+                seed=p["bootstrap_seed"],
+                name=f"{rec.path} (gauge '{name}')",
+            )
+        except TurnError as exc:
+            raise MeasuredFileError(str(exc)) from None
+    return out
+
+
+def measured_gauges(
+    speed: GaugeRecord, reference: GaugeRecord, n_teeth: int, p: dict
+) -> tuple[list[MeasuredGauge], dict]:
+    """Static peak-to-peak and K_V of every gauge common to both records, and a JSON summary.
+
+    ``p`` is the ``analysis.gauges`` config section. K_V of a gauge is the ratio of the
+    peak-to-peak values of its two order-domain averages; its confidence interval comes
+    from independent bootstrap replicates over the turns of each record.
+    """
+    common = [c for c in speed.gauges if c in reference.gauges]
+    if not common:
+        raise MeasuredFileError(
+            f"no gauge column common to {speed.path} {list(speed.gauges)} and "
+            f"{reference.path} {list(reference.gauges)}"
+        )
+    f_s, src_s = _mesh_frequency(
+        speed, p["measured_mesh_frequency_Hz"], "measured_mesh_frequency_Hz"
+    )
+    f_r, src_r = _mesh_frequency(
+        reference, p["reference_mesh_frequency_Hz"], "reference_mesh_frequency_Hz"
+    )
+    sub = {c: speed.gauges[c] for c in common}
+    avg_s = average_record(
+        GaugeRecord(speed.time_s, sub, speed.sample_rate_Hz, speed.path), f_s, n_teeth, p
+    )
+    sub = {c: reference.gauges[c] for c in common}
+    avg_r = average_record(
+        GaugeRecord(reference.time_s, sub, reference.sample_rate_Hz, reference.path),
+        f_r,
+        n_teeth,
+        p,
+    )
+    conf = p["confidence_level"]
+    rows = []
+    for c in common:
+        if avg_r[c].pp_raw <= 0:
+            raise MeasuredFileError(f"{reference.path}: gauge '{c}' is constant (pp = 0)")
+        kv, ci, raw = kv_ratio(avg_s[c], avg_r[c])
+        rows.append(MeasuredGauge(c, avg_r[c], avg_s[c], kv, ci, raw))
+
+    def _mean_ci(values, cis):
+        """Mean over the gauges; interval from the mean half-widths (the gauges share the
+        records, so their errors are not taken as independent)."""
+        v = np.asarray(values)
+        ci = np.asarray(cis)
+        m = float(v.mean())
+        return m, [m - float(np.mean(v - ci[:, 0])), m + float(np.mean(ci[:, 1] - v))]
+
+    pp_mean, pp_ci = _mean_ci([g.reference.pp for g in rows], [g.reference.pp_ci for g in rows])
+    kv_mean, kv_ci = _mean_ci([g.kv for g in rows], [g.kv_ci for g in rows])
+
+    def _rec(a: OrderAverage, f_cfg: float, src: str) -> dict:
+        return {
+            "pp_microstrain": a.pp,
+            "pp_ci_microstrain": list(a.pp_ci),
+            "pp_of_average_microstrain": a.pp_raw,
+            "full_turns": a.n_turns,
+            "noise_rms_per_sample_microstrain": a.noise_rms_microstrain,
+            "noise_floor_of_average_microstrain": a.noise_floor_microstrain,
+            "samples_per_mesh_period": a.samples_per_mesh_period,
+            "mesh_frequency_Hz": f_cfg,
+            "mesh_frequency_source": src,
+            "mesh_frequency_from_marks_Hz": a.mesh_frequency_Hz,
+            "speed_drift": a.speed_drift,
+            "empty_bin_fraction": a.empty_bin_fraction,
+        }
+
+    per = {
+        g.name: {
+            "kv": g.kv,
+            "kv_ci": list(g.kv_ci),
+            "kv_of_averages": g.kv_raw,
+            "reference": _rec(g.reference, f_r, src_r),
+            "speed": _rec(g.speed, f_s, src_s),
+        }
+        for g in rows
+    }
+    kvs = np.array([g.kv for g in rows])
+    pps = np.array([g.reference.pp for g in rows])
+    summary = {
+        "method": (
+            "order-domain (time-synchronous) average of the gauge passages on a common angle "
+            f"grid of {p['points_per_mesh_period']} points per mesh period (turn marks: "
+            f"{p['turn_marks']}); peak-to-peak of the average, corrected for the noise bias of "
+            f"a maximum, with a {100 * conf:g} % interval (bootstrap over turns and the "
+            f"measured noise, the wider)"
+        ),
+        "confidence_level": conf,
+        "gauges": common,
+        "static_pp_microstrain": pp_mean,
+        "static_pp_ci_microstrain": pp_ci,
+        "kv": kv_mean,
+        "kv_ci": kv_ci,
+        "per_gauge": per,
+        "spread_between_gauges": {
+            "kv_min": float(kvs.min()),
+            "kv_max": float(kvs.max()),
+            "kv_std": float(kvs.std(ddof=1)) if kvs.size > 1 else 0.0,
+            "static_pp_min_microstrain": float(pps.min()),
+            "static_pp_max_microstrain": float(pps.max()),
+            "static_pp_std_microstrain": float(pps.std(ddof=1)) if pps.size > 1 else 0.0,
+        },
+        "samples_per_mesh_period": {
+            "reference": reference.sample_rate_Hz / f_r,
+            "speed": speed.sample_rate_Hz / f_s,
+        },
+    }
+    return rows, summary
+
+
+def _align(angle_deg: np.ndarray, y: np.ndarray, fe_angle: np.ndarray, fe: np.ndarray) -> float:
+    """Angle (deg) to add to a measured average so that it best overlays the FE signal."""
+    grid = np.asarray(angle_deg, float)
+    ref = np.interp(grid, fe_angle, fe, period=360.0)
+    yy = np.where(np.isnan(y), np.nanmean(y), y)
+    xc = np.fft.irfft(
+        np.fft.rfft(ref - ref.mean()) * np.conj(np.fft.rfft(yy - yy.mean())), n=grid.size
+    )
+    i = int(np.argmax(xc))
+    a, b, c = xc[i - 1], xc[i], xc[(i + 1) % grid.size]
+    den = a - 2 * b + c
+    frac = 0.5 * (a - c) / den if den < 0 else 0.0
+    return float((i + frac) * 360.0 / grid.size)
+
+
+def overlay_figure(
+    fe_angle_deg: np.ndarray,
+    fe_static: np.ndarray,
+    fe_dynamic: np.ndarray,
+    rows: list[MeasuredGauge],
+    f_speed_Hz: float,
+    f_ref_Hz: float,
+    title: str = "",
+):
+    """Averaged measured passages (with the band of the single passages) over the predicted ones.
+
+    One row per gauge (at most four): left the reference record against the FE at the
+    static load, right the record at speed against the FE x dynamic load; the measured
+    averages are shifted in angle onto the prediction (cross-correlation).
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rows = rows[:4]
+    fig, axes = plt.subplots(len(rows), 2, figsize=(11, 3.2 * len(rows) + 0.6), squeeze=False)
+    fe_angle_deg = np.asarray(fe_angle_deg, float)
+    active = np.flatnonzero(np.abs(fe_static - np.median(fe_static)) > 0.02 * np.ptp(fe_static))
+    lo, hi = (fe_angle_deg[active[0]], fe_angle_deg[active[-1]]) if active.size else (0, 360)
+    pad = max(0.3 * (hi - lo), 2.0)
+    for r, g in enumerate(rows):
+        for col, (avg, fe, lab_fe, f) in enumerate(
+            (
+                (g.reference, fe_static, "FE, static load", f_ref_Hz),
+                (g.speed, fe_dynamic, "FE x dynamic load", f_speed_Hz),
+            )
+        ):
+            ax = axes[r, col]
+            shift = _align(avg.angle_deg, avg.mean, fe_angle_deg, fe)
+            a = (avg.angle_deg + shift - lo + pad) % 360.0 + lo - pad
+            order = np.argsort(a)
+            ax.fill_between(
+                a[order],
+                avg.band_lo[order],
+                avg.band_hi[order],
+                color="0.8",
+                label=f"single passages (2.5-97.5 %, {avg.n_turns} turns)",
+            )
+            ax.plot(fe_angle_deg, fe, lw=1.2, label=lab_fe)
+            ax.plot(
+                a[order],
+                avg.mean[order],
+                lw=1.0,
+                ls="--",
+                label=f"measured average, pp {avg.pp:.1f} "
+                f"[{avg.pp_ci[0]:.1f}, {avg.pp_ci[1]:.1f}] microstrain",
+            )
+            ax.set_xlim(lo - pad, hi + pad)
+            ax.set_xlabel("gear angle, deg")
+            ax.set_ylabel("root strain, microstrain")
+            ax.set_title(
+                f"{g.name}: {f:g} Hz mesh, {avg.samples_per_mesh_period:.1f} samples per mesh "
+                f"period" + (f", K_V {g.kv:.3f}" if col else ""),
+                fontsize=8,
+            )
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=7)
+    fig.suptitle(
+        title or "Measured (order-domain average) versus predicted gauge passage", fontsize=10
+    )
+    fig.tight_layout()
+    return fig

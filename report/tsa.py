@@ -254,34 +254,39 @@ def _refine_marks(
     tmpl = _ratio(b.sums.sum(0), b.counts.sum(0), kernel)
     tmpl = np.where(np.isnan(tmpl), np.nanmean(tmpl), tmpl)
     u_grid = (np.arange(grid) + 0.5) / grid - 0.5  # turn fraction, 0 at the mark
-    period = np.median(np.diff(marks))
-    # samples within the passage window of every mark
+    # samples within the passage window of every mark, all marks at once (blocks bound memory)
+    n = marks.size
+    m_idx = np.arange(n)
+    prev, nxt = np.maximum(m_idx - 1, 0), np.minimum(m_idx + 1, n - 1)
+    p_local = (marks[nxt] - marks[prev]) / (nxt - prev)  # turn period about each mark
+    w = int(np.ceil(half_window_turn * np.median(p_local) * fs))
+    offs = np.arange(-w, w + 1)
+    shifts = np.linspace(-search_turn, search_turn, 33)
     new = marks.copy()
-    w = int(np.ceil(half_window_turn * period * fs))
-    for m in range(marks.size):
-        c = int(round((marks[m] - t[0]) * fs))
-        lo, hi = max(c - w, 0), min(c + w + 1, t.size)
-        if hi - lo < 8:
-            continue
-        tt, yy = t[lo:hi], x[lo:hi]
-        p_local = (
-            (marks[min(m + 1, marks.size - 1)] - marks[max(m - 1, 0)])
-            / (min(m + 1, marks.size - 1) - max(m - 1, 0))
-            if marks.size > 1
-            else period
-        )
-        u = (tt - marks[m]) / p_local
-        shifts = np.linspace(-search_turn, search_turn, 49)
-        model = np.interp(u[None, :] - shifts[:, None], u_grid, tmpl, period=1.0)
-        cost = np.sum((yy[None, :] - model) ** 2, axis=1)
-        i = int(np.argmin(cost))
+    block = max(1, 400_000 // offs.size)
+    for a in range(0, n, block):
+        sl = slice(a, min(a + block, n))
+        c = np.rint((marks[sl] - t[0]) * fs).astype(np.int64)
+        idx = c[:, None] + offs[None, :]
+        ok = (idx >= 0) & (idx < t.size)
+        idx = np.clip(idx, 0, t.size - 1)
+        u = (t[idx] - marks[sl, None]) / p_local[sl, None]
+        yy = x[idx]
+        cost = np.empty((shifts.size, idx.shape[0]))
+        for i, sh in enumerate(shifts):
+            model = np.interp(u - sh, u_grid, tmpl, period=1.0)
+            cost[i] = np.sum(np.where(ok, (yy - model) ** 2, 0.0), axis=1)
+        i = np.argmin(cost, axis=0)
         d = shifts[i]
-        if 0 < i < shifts.size - 1:
-            a0, b0, c0 = cost[i - 1], cost[i], cost[i + 1]
-            den = a0 - 2 * b0 + c0
-            if den > 0:
-                d += 0.5 * (a0 - c0) / den * (shifts[1] - shifts[0])
-        new[m] = marks[m] + d * p_local
+        inner = (i > 0) & (i < shifts.size - 1)
+        cols = np.arange(i.size)
+        ii = np.clip(i, 1, shifts.size - 2)
+        a0, b0, c0 = cost[ii - 1, cols], cost[ii, cols], cost[ii + 1, cols]
+        den = a0 - 2 * b0 + c0
+        good = inner & (den > 0) & (ok.sum(axis=1) >= 8)
+        frac = np.where(good, 0.5 * (a0 - c0) / np.where(den > 0, den, 1.0), 0.0)
+        d = np.where(ok.sum(axis=1) >= 8, d + frac * (shifts[1] - shifts[0]), 0.0)
+        new[sl] = marks[sl] + d * p_local[sl]
     return new
 
 
@@ -297,7 +302,7 @@ def order_average(
     *,
     marks: str = "signal",
     points_per_mesh_period: int = 128,
-    smoothing_bins: float = 2.0,
+    smoothing_bins: float = 0.5,
     min_full_turns: int = 3,
     bootstrap: int = 1000,
     confidence: float = 0.95,
@@ -363,33 +368,53 @@ def order_average(
         shift = grid // 2 - int(np.argmax(_circ_smooth(dev, _kernel(points_per_mesh_period))))
         binned.sums = np.roll(binned.sums, shift, axis=1)
         binned.counts = np.roll(binned.counts, shift, axis=1)
+        binned.sq = np.roll(binned.sq, shift)
         s_tot, c_tot = binned.sums.sum(0), binned.counts.sum(0)
         mean = _ratio(s_tot, c_tot, kernel)
     pp_raw = float(_pp(mean)[0])
     # noise per sample: scatter of the samples about their bin's mean
     occupied = c_tot > 0
     resid = binned.sq[occupied] - s_tot[occupied] ** 2 / c_tot[occupied]
-    if marks == "constant_speed":
-        resid = np.roll(binned.sq, shift)[occupied] - s_tot[occupied] ** 2 / c_tot[occupied]
     dof = max(c_tot.sum() - occupied.sum(), 1)
     noise = float(np.sqrt(max(resid.sum(), 0.0) / dof))
-    # bootstrap over (groups of) turns
     rng = np.random.default_rng(seed)
-    ng = binned.sums.shape[0]
-    boot_pp, var_acc, done = [], np.zeros(grid), 0
-    for a in range(0, bootstrap, 200):
-        nb = min(200, bootstrap - a)
-        w = rng.multinomial(ng, np.full(ng, 1.0 / ng), size=nb).astype(float)
-        curves = _ratio(w @ binned.sums, w @ binned.counts, kernel)
-        boot_pp.append(_pp(curves))
-        var_acc += np.nansum((curves - mean) ** 2, axis=0)
-        done += nb
-    pp_boot = np.concatenate(boot_pp) if boot_pp else np.array([pp_raw])
-    floor = float(np.sqrt(np.nanmean(var_acc / max(done, 1))))
     alpha = 0.5 * (1.0 - confidence)
-    q_lo, q_hi = np.quantile(pp_boot, [alpha, 1.0 - alpha])
-    pp = 2.0 * pp_raw - float(np.mean(pp_boot))
-    ci = (2.0 * pp_raw - float(q_hi), 2.0 * pp_raw - float(q_lo))
+    # (a) bootstrap over (groups of) turns: everything that varies from turn to turn;
+    # smoothing is linear, so the groups are smoothed once and the replicates only re-weighted
+    ng = binned.sums.shape[0]
+    tiny = 1e-9 * kernel.sum()
+    # the extremes of a replicate stay near those of the average: only those bins are needed
+    c_all = _circ_smooth(c_tot, kernel)
+    occ = c_all > tiny
+    spread = noise / np.sqrt(max(float(np.min(c_all[occ])) / kernel.max(), 1.0))
+    delta = max(0.1 * pp_raw, 10.0 * spread)
+    near = (mean >= np.nanmax(mean) - delta) | (mean <= np.nanmin(mean) + delta)
+    cols = np.flatnonzero(ndimage.binary_dilation(np.nan_to_num(near), iterations=2))
+    s_sm = _circ_smooth(binned.sums, kernel)[:, cols]
+    c_sm = _circ_smooth(binned.counts, kernel)[:, cols]
+    boot = []
+    for a in range(0, bootstrap, 200):
+        w = rng.multinomial(ng, np.full(ng, 1.0 / ng), size=min(200, bootstrap - a)) * 1.0
+        num, den = w @ s_sm, w @ c_sm
+        with np.errstate(invalid="ignore", divide="ignore"):
+            boot.append(_pp(np.where(den > tiny, num / den, np.nan)))
+    pp_boot = np.concatenate(boot)
+    # (b) the measured white noise alone, added to the average (well defined with few turns):
+    # its mean shift is the upward bias that noise gives a maximum, its spread the noise floor
+    sim, var_acc = [], np.zeros(grid)
+    for a in range(0, bootstrap, 200):
+        e = rng.standard_normal((min(200, bootstrap - a), grid)) * (noise * np.sqrt(c_tot))
+        with np.errstate(invalid="ignore", divide="ignore"):
+            de = np.where(occ, _circ_smooth(e, kernel) / c_all, 0.0)
+        sim.append(_pp((mean + de)[:, cols]))
+        var_acc += np.sum(de * de, axis=0)
+    pp_sim = np.concatenate(sim)
+    floor = float(np.sqrt(np.mean(var_acc / bootstrap)))
+    pp = pp_raw - (float(np.mean(pp_sim)) - pp_raw)
+    # interval: the wider of the two spreads on each side, about the bias-corrected value
+    lo_b, hi_b = np.quantile(pp_boot, [alpha, 1.0 - alpha]) - np.mean(pp_boot)
+    lo_s, hi_s = np.quantile(pp_sim, [alpha, 1.0 - alpha]) - np.mean(pp_sim)
+    ci = (pp - max(hi_b, hi_s), pp - min(lo_b, lo_s))
     band_lo, band_hi = _passage_band(t, x, mk, turns, grid, 200)
     if marks == "constant_speed":
         band_lo, band_hi = np.roll(band_lo, shift), np.roll(band_hi, shift)
@@ -430,24 +455,25 @@ def _passage_band(
             p = marks[1] - marks[0] if lo_ else marks[-1] - marks[-2]
             ref = marks[0] if lo_ else marks[-1]
             kk = 0 if lo_ else marks.size - 1
-            tt = np.where(
-                (k + u < 0) | (k + u > marks.size - 1), ref + (k + u - kk) * p, tt
-            )
+            tt = np.where((k + u < 0) | (k + u > marks.size - 1), ref + (k + u - kk) * p, tt)
         rows.append(np.interp(tt, t, x))
     r = np.array(rows)
     return np.percentile(r, 2.5, axis=0), np.percentile(r, 97.5, axis=0)
 
 
 def kv_ratio(
-    speed: OrderAverage, reference: OrderAverage, confidence: float = 0.95
+    speed: OrderAverage, reference: OrderAverage
 ) -> tuple[float, tuple[float, float], float]:
-    """K_V = pp at speed / pp at reference: (bias-corrected value, CI, raw ratio)."""
-    raw = speed.pp_raw / reference.pp_raw
-    n = min(speed.pp_boot.size, reference.pp_boot.size)
-    boot = speed.pp_boot[:n] / reference.pp_boot[:n]  # independent replicates of each record
-    alpha = 0.5 * (1.0 - confidence)
-    q_lo, q_hi = np.quantile(boot, [alpha, 1.0 - alpha])
-    return 2.0 * raw - float(np.mean(boot)), (2.0 * raw - q_hi, 2.0 * raw - q_lo), raw
+    """K_V = pp at speed / pp at reference: (bias-corrected value, interval, ratio of the raw pp).
+
+    The interval combines the two records' relative half-widths in quadrature (the
+    records are independent).
+    """
+    kv = speed.pp / reference.pp
+    s_lo, s_hi = 1.0 - speed.pp_ci[0] / speed.pp, speed.pp_ci[1] / speed.pp - 1.0
+    r_lo, r_hi = 1.0 - reference.pp_ci[0] / reference.pp, reference.pp_ci[1] / reference.pp - 1.0
+    lo, hi = np.hypot(s_lo, r_hi), np.hypot(s_hi, r_lo)
+    return kv, (kv * (1.0 - lo), kv * (1.0 + hi)), speed.pp_raw / reference.pp_raw
 
 
 def replay_record(

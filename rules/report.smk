@@ -356,7 +356,15 @@ rule analysis_sensitivity_figure:
 
 # ------------------------------------------------------------------ gauges
 _rp_G = _rp_AN["gauges"]
+import shlex
+
+# [speed, reference] or []: config validation refused half a pair and a missing file
 _rp_G_USER = [p for p in (_rp_G["measured_speed_csv"], _rp_G["measured_reference_csv"]) if p]
+
+
+def _rp_gauges_mem_mb(wc, input):
+    """Reading and averaging a record takes ~GAUGE_MEM_PER_MB x its CSV size (measured)."""
+    return 1000 + int(2.0 * sum(os.path.getsize(f) for f in input.user) / 1e6)
 
 
 rule analysis_gauges:
@@ -377,15 +385,15 @@ rule analysis_gauges:
         json=f"{_rp_OUT}/gauges/gauges.json",
     params:
         p=lambda wc: _rp_sub("gauges"),
-        user=(
-            f"--measured-speed {_rp_G['measured_speed_csv']!r} "
-            f"--measured-reference {_rp_G['measured_reference_csv']!r}"
-            if len(_rp_G_USER) == 2
+        user=lambda wc, input: (
+            f"--measured-speed {shlex.quote(input.user[0])} "
+            f"--measured-reference {shlex.quote(input.user[1])}"
+            if len(input.user) == 2
             else ""
         ),
     threads: 1
     resources:
-        mem_mb=1000,
+        mem_mb=_rp_gauges_mem_mb,
         runtime=5,
     log:
         f"{RESULTS}/logs/analysis/gauges.log",

@@ -255,16 +255,16 @@ properties:
         default: null
       measured_reference_csv:
         type: [string, "null"]
-        description: "user gauge record at the quasi-static reference (140 Hz mesh frequency), same format"
+        description: "user gauge record at the quasi-static reference (140 Hz mesh frequency), same format; set both records or neither"
         default: null
       measured_mesh_frequency_Hz:
         type: number
-        description: "mesh frequency of the at-speed user record (Hz)"
+        description: "mesh frequency of the at-speed user record (Hz); a '# mesh_frequency_Hz: X' line at the top of the file takes precedence"
         default: 6533.3
         exclusiveMinimum: 0.0
       reference_mesh_frequency_Hz:
         type: number
-        description: "mesh frequency of the reference user record (Hz)"
+        description: "mesh frequency of the reference user record (Hz); a '# mesh_frequency_Hz: X' line at the top of the file takes precedence"
         default: 140.0
         exclusiveMinimum: 0.0
       measured_sample_rate_Hz:
@@ -272,3 +272,43 @@ properties:
         description: "expected sample rate of user records (Hz); other rates are refused"
         default: 100000.0
         exclusiveMinimum: 0.0
+      min_full_turns:
+        type: integer
+        description: "fewest full gear turns a user record must hold; a shorter record is refused, naming the file and its count (-)"
+        default: 3
+        minimum: 2
+        maximum: 100000
+      turn_marks:
+        type: string
+        description: "how user records are cut into gear turns: 'signal' (once-per-turn marks from each gauge's own passages, follows a drifting speed) or 'constant_speed' (turns of n_teeth / mesh frequency)"
+        default: signal
+        enum: [signal, constant_speed]
+      points_per_mesh_period:
+        type: integer
+        description: "angle bins per mesh period of the common angle grid the passages are averaged on (-)"
+        default: 128
+        minimum: 8
+        maximum: 2048
+      smoothing_bins:
+        type: number
+        description: "standard deviation of the Gaussian kernel over the angle bins that smooths the average (bins); sets the angular resolution against the noise left"
+        default: 0.5
+        minimum: 0.0
+        maximum: 64.0
+      bootstrap_samples:
+        type: integer
+        description: "bootstrap replicates over turns for the confidence intervals (-)"
+        default: 1000
+        minimum: 100
+        maximum: 100000
+      bootstrap_seed:
+        type: integer
+        description: "seed of the bootstrap resampling (same seed, same intervals) (-)"
+        default: 0
+        minimum: 0
+      confidence_level:
+        type: number
+        description: "confidence level of the intervals on the measured peak-to-peak and K_V (-)"
+        default: 0.95
+        exclusiveMinimum: 0.5
+        exclusiveMaximum: 1.0
