@@ -3,9 +3,11 @@
 The FE gauge table (``results/fem/gauges_150Nm.csv``, from ``snakemake
 results/fem/gauges_150Nm.csv``) is replayed at the 140 Hz reference for 2 s and,
 scaled by K_V = 1.36, at 6533 Hz for 1 s, sampled at 100 kHz with Gaussian noise
-(15 microstrain by default), one column per FE gauge; ``python -m report
-gauges`` then reads them like user records. Prints the reported static
-peak-to-peak and K_V against the truth, per gauge and on average::
+(15 microstrain by default), one column per FE gauge, into
+``results/benchmarks/gauge_records/``; the workflow then runs its gauge job on
+them as user records (``snakemake --configfile`` setting
+``analysis.gauges.measured_*_csv``). Prints the reported static peak-to-peak and
+K_V against the truth, per gauge and on average::
 
     PYTHONPATH=$PWD .venv/bin/python benchmarks/gauge_records.py --noise 15 --drift 0.005
 """
@@ -16,7 +18,6 @@ import argparse
 import json
 import subprocess
 import sys
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -42,8 +43,9 @@ def main() -> int:
     fe = read_table(res / "fem" / "gauges_150Nm.csv", ("gear_angle_deg",))
     cols = sorted(c for c in fe if c.startswith("gauge_"))
     truth = {c: float(np.ptp(fe[c])) for c in cols}
-    with tempfile.TemporaryDirectory() as tmp:
-        tmp = Path(tmp)
+    tmp = res / "benchmarks" / "gauge_records"
+    tmp.mkdir(parents=True, exist_ok=True)
+    if True:
         recs = {}
         for label, f, dur, scale in (
             ("reference", 140.0, a.ref_s, 1.0),
@@ -67,18 +69,20 @@ def main() -> int:
                 table[c] = x
             recs[label] = tmp / f"{label}.csv"
             write_table(recs[label], table)
-        out = tmp / "g.json"
+        extra = tmp / "records.yaml"
+        extra.write_text(
+            "analysis:\n  gauges:\n"
+            f"    measured_speed_csv: {json.dumps(str(recs['speed']))}\n"
+            f"    measured_reference_csv: {json.dumps(str(recs['reference']))}\n"
+        )
+        out = res / "analysis" / "gauges" / "gauges.json"
         cmd = [
-            sys.executable, "-m", "report", "gauges",
-            "--fem-gauges", str(res / "fem" / "gauges_150Nm.csv"),
-            "--steady", str(res / "dynamics" / "steady_6533.3Hz.h5"),
-            "--pair", str(res / "geometry" / "pair.json"),
-            "--measured-speed", str(recs["speed"]), "--measured-reference", str(recs["reference"]),
-            "--out-json", str(out), "--out-fig", str(tmp / "g.png"),
+            sys.executable, "-m", "snakemake", "--cores", "1", "--configfile", "config.yaml",
+            str(extra), "--", str(out.relative_to(ROOT)),
         ]  # fmt: skip
         r = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
         if r.returncode:
-            print(r.stderr)
+            print(r.stdout[-3000:], r.stderr[-3000:])
             return r.returncode
         m = json.loads(out.read_text())["measured"]
     print(f"noise {a.noise} microstrain, drift {a.drift}, seed {a.seed}")

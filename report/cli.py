@@ -491,6 +491,7 @@ def cmd_gauges(args) -> int:
         out["static"]["measured_pp_ci_microstrain"] = meas["static_pp_ci_microstrain"]
         out["static"]["measured_source"] = args.measured_reference
         for sec in ("static", "dynamic"):
+            out[sec]["measured_confidence_level"] = p["confidence_level"]
             out[sec]["measured_turns"] = {
                 "reference": min(g.reference.n_turns for g in rows),
                 "speed": min(g.speed.n_turns for g in rows),

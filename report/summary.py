@@ -114,6 +114,18 @@ def dangerous_speeds(
     return lines + [""]
 
 
+def _measured_note(d: dict, ci_key: str, fmt: str) -> str:
+    """' (order-domain average of N / M turns; 95 % interval [a, b])' for a user-record value."""
+    ci, turns = d.get(ci_key), d.get("measured_turns")
+    if not ci:
+        return ""
+    n = f" of {turns['reference']} / {turns['speed']} turns" if turns else ""
+    level = (
+        f"{100 * d['measured_confidence_level']:g} % " if "measured_confidence_level" in d else ""
+    )
+    return f" (order-domain average{n}; {level}interval [{ci[0]:{fmt}}, {ci[1]:{fmt}}])"
+
+
 def build_summary(
     published: str | Path,
     modal: str | Path | None = None,
@@ -152,6 +164,7 @@ def build_summary(
     pp_pred = g.get("static", {}).get("fe_pp_microstrain", t150.get("gauge_pp_microstrain"))
     pp_meas = g.get("static", {}).get("measured_pp_microstrain", gp["measured_microstrain"])
     src = g.get("static", {}).get("measured_source", "measured (rig)")
+    src += _measured_note(g.get("static", {}), "measured_pp_ci_microstrain", ".1f")
     lines.append(
         f"| gauge peak-to-peak at 150 N m, 140 Hz, microstrain | {_num(pp_pred)} | "
         f"{_num(pp_meas)} | {src} | {_rel(pp_pred, pp_meas)} |"
@@ -165,6 +178,7 @@ def build_summary(
     d = g.get("dynamic", {})
     kv_meas = d.get("kv_measured", kv_ref["K_V"])
     src = d.get("measured_source", "measured (rig)")
+    src += _measured_note(d, "kv_measured_ci", ".3f")
     lines.append(
         f"| K_V at {kv_ref['mesh_frequency_Hz']} Hz from the gauge signal | "
         f"{_num(d.get('kv_gauge_predicted'), '.3f')} | {_num(kv_meas, '.3f')} | {src} | "

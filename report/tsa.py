@@ -386,8 +386,8 @@ def order_average(
     # the extremes of a replicate stay near those of the average: only those bins are needed
     c_all = _circ_smooth(c_tot, kernel)
     occ = c_all > tiny
-    spread = noise / np.sqrt(max(float(np.min(c_all[occ])) / kernel.max(), 1.0))
-    delta = max(0.1 * pp_raw, 10.0 * spread)
+    spread = noise / np.sqrt(max(float(np.median(c_all[occ])) / kernel.max(), 1.0))
+    delta = min(max(0.1 * pp_raw, 10.0 * spread), 0.3 * pp_raw)
     near = (mean >= np.nanmax(mean) - delta) | (mean <= np.nanmin(mean) + delta)
     cols = np.flatnonzero(ndimage.binary_dilation(np.nan_to_num(near), iterations=2))
     s_sm = _circ_smooth(binned.sums, kernel)[:, cols]
@@ -401,15 +401,25 @@ def order_average(
     pp_boot = np.concatenate(boot)
     # (b) the measured white noise alone, added to the average (well defined with few turns):
     # its mean shift is the upward bias that noise gives a maximum, its spread the noise floor
-    sim, var_acc = [], np.zeros(grid)
+    # noise of the smoothed average per bin: noise^2 sum(k^2 c) / (sum(k c))^2
+    with np.errstate(invalid="ignore", divide="ignore"):
+        var = np.where(occ, noise**2 * _circ_smooth(c_tot, kernel**2) / c_all**2, 0.0)
+    floor = float(np.sqrt(np.mean(var)))
+    half = kernel.size // 2
+    taps = np.arange(-half, half + 1)
+    ext = np.unique((cols[:, None] + taps[None, :]) % grid)  # bins the kept ones draw on
+    pos = np.searchsorted(ext, (cols[:, None] + taps[None, :]) % grid)
+    sd = noise * np.sqrt(c_tot[ext])
+    sim = []
     for a in range(0, bootstrap, 200):
-        e = rng.standard_normal((min(200, bootstrap - a), grid)) * (noise * np.sqrt(c_tot))
+        e = rng.standard_normal((min(200, bootstrap - a), ext.size)) * sd
+        de = np.zeros((e.shape[0], cols.size))
+        for m, w in enumerate(kernel):
+            de += w * e[:, pos[:, m]]
         with np.errstate(invalid="ignore", divide="ignore"):
-            de = np.where(occ, _circ_smooth(e, kernel) / c_all, 0.0)
-        sim.append(_pp((mean + de)[:, cols]))
-        var_acc += np.sum(de * de, axis=0)
+            de = np.where(occ[cols], de / c_all[cols], 0.0)
+        sim.append(_pp(mean[cols] + de))
     pp_sim = np.concatenate(sim)
-    floor = float(np.sqrt(np.mean(var_acc / bootstrap)))
     pp = pp_raw - (float(np.mean(pp_sim)) - pp_raw)
     # interval: the wider of the two spreads on each side, about the bias-corrected value
     lo_b, hi_b = np.quantile(pp_boot, [alpha, 1.0 - alpha]) - np.mean(pp_boot)
