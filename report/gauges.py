@@ -135,22 +135,25 @@ def read_measured_csv(
                 f"{path}: NaN or infinite value in column '{name}' at data row {row + 1}"
             )
     t = data[header.index(time_column)]
-    dt = np.diff(t)
-    if np.any(dt <= 0):
-        i = int(np.flatnonzero(dt <= 0)[0])
-        raise MeasuredFileError(
-            f"{path}: time is not strictly increasing at data row {i + 2} "
-            f"({t[i]!r} s then {t[i + 1]!r} s)"
-        )
-    rate = 1.0 / float(np.median(dt))
-    if abs(rate - expected_rate_Hz) > rate_tol * expected_rate_Hz:
-        raise MeasuredFileError(
-            f"{path}: sample rate {rate:.6g} Hz, expected {expected_rate_Hz:.6g} Hz "
-            f"(within {100 * rate_tol:g} %)"
-        )
-    if np.max(np.abs(dt - 1.0 / rate)) > 0.5 / rate:
-        raise MeasuredFileError(f"{path}: irregular sampling (a gap or jitter > half a sample)")
-    del dt
+    block = 1 << 18  # the checks run on blocks of the time column: no full-length temporaries
+    for a in range(0, n - 1, block):
+        dt = np.diff(t[a : a + block + 1])
+        if np.any(dt <= 0):
+            i = a + int(np.flatnonzero(dt <= 0)[0])
+            raise MeasuredFileError(
+                f"{path}: time is not strictly increasing at data row {i + 2} "
+                f"({t[i]!r} s then {t[i + 1]!r} s)"
+            )
+        if a == 0:
+            rate = 1.0 / float(np.median(dt))
+            if abs(rate - expected_rate_Hz) > rate_tol * expected_rate_Hz:
+                raise MeasuredFileError(
+                    f"{path}: sample rate {rate:.6g} Hz, expected {expected_rate_Hz:.6g} Hz "
+                    f"(within {100 * rate_tol:g} %)"
+                )
+        dt -= 1.0 / rate
+        if np.max(np.abs(dt, out=dt)) > 0.5 / rate:
+            raise MeasuredFileError(f"{path}: irregular sampling (a gap or jitter > half a sample)")
     gauges = {c: data[header.index(c)] for c in gauge_cols}
     return GaugeRecord(t, gauges, rate, str(path), meta)
 

@@ -363,8 +363,10 @@ _rp_G_USER = [p for p in (_rp_G["measured_speed_csv"], _rp_G["measured_reference
 
 
 def _rp_gauges_mem_mb(wc, input):
-    """Reading and averaging a record takes ~GAUGE_MEM_PER_MB x its CSV size (measured)."""
-    return 1000 + int(2.0 * sum(os.path.getsize(f) for f in input.user) / 1e6)
+    """The job peaks at ~2x the records' CSV size above its base (README): declared with 2x."""
+    import os
+
+    return 1000 + int(4.0 * sum(os.path.getsize(f) for f in input.user) / 1e6)
 
 
 rule analysis_gauges:

@@ -215,8 +215,8 @@ def test_cli_with_user_gauge_files_extracts_the_measured_kv(tmp_path):
     res = tmp_path / "results"
     write_tree(res, survey_duration_s=0.2)
     ref, spd = tmp_path / "ref.csv", tmp_path / "speed.csv"
-    write_measured_csv(ref, 140.0, 1.0, n_turns=1.1)
-    write_measured_csv(spd, 6533.3, 1.25, n_turns=3.0)
+    write_measured_csv(ref, 140.0, 1.0, n_turns=3.6)  # >= analysis.gauges.min_full_turns
+    write_measured_csv(spd, 6533.3, 1.25, n_turns=20.0)
     _run(
         "gauges",
         "--fem-gauges",
