@@ -61,7 +61,9 @@ analysis:
     torque_Nm: [50.0, 100.0, 150.0]
   gauges:                            # user gauge records (CSV: time_s + one column per gauge, 100 kHz)
     measured_speed_csv: null         # null = compare with the published 1017 microstrain / K_V 1.36
-    measured_reference_csv: null     # the 140 Hz quasi-static reference record
+    measured_reference_csv: null     # the 140 Hz quasi-static reference record (set both or neither)
+    min_full_turns: 3                # records with fewer full gear turns are refused
+    turn_marks: signal               # once-per-turn marks from the passages (follows speed drift)
 report:
   published_file: data/published_results.yaml
 sweeps:                              # design of experiments: one job per point (README "Design sweeps")
