@@ -369,6 +369,13 @@ def _rp_gauges_mem_mb(wc, input):
     return 1000 + int(4.0 * sum(os.path.getsize(f) for f in input.user) / 1e6)
 
 
+def _rp_gauges_runtime(wc, input):
+    """~1 s per MB of records (3.4 min for 209 MB on a loaded node), declared with 5x (min)."""
+    import os
+
+    return 5 + int(5.0 * sum(os.path.getsize(f) for f in input.user) / 1e6 / 60.0)
+
+
 rule analysis_gauges:
     input:
         src=src("report"),
@@ -396,7 +403,7 @@ rule analysis_gauges:
     threads: 1
     resources:
         mem_mb=_rp_gauges_mem_mb,
-        runtime=5,
+        runtime=_rp_gauges_runtime,
     log:
         f"{RESULTS}/logs/analysis/gauges.log",
     shell:
