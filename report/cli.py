@@ -93,6 +93,9 @@ def cmd_kv(args) -> int:
     from report.kv import separation_bands, separations
 
     p = _params(args)
+    from pipeline.cli import check_arg  # the rule passes dynamics.torque_Nm: the same rule
+
+    check_arg(args.torque_Nm, "dynamics.torque_Nm", "--torque-Nm")
     curves = {k: read_kv(v) for k, v in _labelled(args.kv).items()}
     bands, band_rows = (
         {},
@@ -487,6 +490,9 @@ def cmd_gauges(args) -> int:
         out["dynamic"]["kv_measured_ci"] = meas["kv_ci"]
         out["dynamic"]["kv_measured_per_gauge"] = {k: v["kv"] for k, v in meas["per_gauge"].items()}
         out["dynamic"]["measured_source"] = f"{args.measured_speed} / {args.measured_reference}"
+        # the speed of the record (its file header or the config), for the summary's labels
+        first = next(iter(meas["per_gauge"].values()))
+        out["dynamic"]["kv_measured_mesh_frequency_Hz"] = first["speed"]["mesh_frequency_Hz"]
         out["static"]["measured_pp_microstrain"] = meas["static_pp_microstrain"]
         out["static"]["measured_pp_ci_microstrain"] = meas["static_pp_ci_microstrain"]
         out["static"]["measured_source"] = args.measured_reference
@@ -548,6 +554,9 @@ def cmd_summary(args) -> int:
         sensitivity=_labelled(args.sensitivity),
         teeth=teeth_from_pair(args.pair) if args.pair else 56,
         periodic=args.periodic,
+        stiffness_reference=args.stiffness_reference,
+        stiffness_fe_ltca=args.fe_ltca[0] if args.fe_ltca else None,
+        pair=args.pair,
     )
     from pipeline.atomic import write_text
 
@@ -669,6 +678,12 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--pair", default=None, help="results/geometry/pair.json (tooth count)")
     q.add_argument(
         "--periodic", default=None, help="results/dynamics/kv_periodic_linear.csv (steady state)"
+    )
+    q.add_argument(
+        "--stiffness-reference", default=None, help="results/fem/stiffness_reference.json"
+    )
+    q.add_argument(
+        "--fe-ltca", nargs="*", default=[], help="FE ltca_{T}Nm.csv at the reference's torque"
     )
     q.add_argument("--out", required=True)
     q.set_defaults(func=cmd_summary)

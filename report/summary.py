@@ -12,6 +12,12 @@ from report.io import read_json, read_kv, read_modal, read_table
 #: Single-DOF resonance of the test pair quoted by the paper (ISO 6336 mesh stiffness, rig
 #: inertias), SPEC section 2; not in published_results.yaml.
 PAPER_SDOF_RESONANCE_HZ = 1307.0
+#: A run and a measurement closer than this in mesh frequency are at the same speed.
+SAME_SPEED_HZ = 5.0
+
+
+def _same_speed(f, f_ref) -> bool:
+    return f is not None and f_ref is not None and abs(float(f) - float(f_ref)) < SAME_SPEED_HZ
 
 
 def _rel(pred, ref) -> str:
@@ -126,6 +132,60 @@ def _measured_note(d: dict, ci_key: str, fmt: str) -> str:
     return f" (order-domain average{n}; {level}interval [{ci[0]:{fmt}}, {ci[1]:{fmt}}])"
 
 
+def fe_pitch_stiffness(ltca: str | Path, pair: str | Path) -> float:
+    """FE secant stiffness (MN/m) at the phase where one pair is at the pitch point."""
+    from geometry.gear import pair_from_json
+
+    g = pair_from_json(pair)
+    s_pitch = (
+        g.line_of_action_length_m * g.a.base_radius_m / (g.a.base_radius_m + g.b.base_radius_m)
+    )
+    xi = ((s_pitch - g.contact_start_m) / g.base_pitch_m) % 1.0
+    t = read_table(ltca, required=("mesh_phase", "k_secant_N_per_m"))
+    return float(np.interp(xi, t["mesh_phase"], t["k_secant_N_per_m"], period=1.0) / 1e6)
+
+
+def stiffness_references(
+    fem: dict,
+    reference: str | Path | None,
+    fe_ltca: str | Path | None = None,
+    pair: str | Path | None = None,
+) -> list[str]:
+    """FE, potential-energy and ISO 6336-1 mesh stiffness side by side (``fem preview`` JSON).
+
+    ``fe_ltca`` (the FE table at the reference's torque) and ``pair`` add the FE
+    single-pair value at the pitch point.
+    """
+    if not reference or not Path(reference).exists():
+        return []
+    ref = read_json(reference)
+    iso = ref["iso6336"]
+    fe = fem.get(f"{float(ref['torque_Nm']):g}", {})
+    fe_pitch = fe_pitch_stiffness(fe_ltca, pair) if fe_ltca and pair else None
+    rows = [
+        ("single pair at the pitch point", fe_pitch, ref["k_single_pitch_MN_per_m"],
+         f"c' b = {iso['c_prime_b_MN_per_m']:.1f}"),
+        ("mean over the mesh cycle", fe.get("k_mean_MN_per_m"), ref["k_mean_MN_per_m"],
+         f"c_gamma_alpha b = {iso['c_gamma_alpha_b_MN_per_m']:.1f}"),
+        ("midrange", fe.get("k_midrange_MN_per_m"), ref["k_midrange_MN_per_m"], "-"),
+        ("min", fe.get("k_min_MN_per_m"), ref["k_min_MN_per_m"], "-"),
+        ("max", fe.get("k_max_MN_per_m"), ref["k_max_MN_per_m"], "-"),
+    ]  # fmt: skip
+    lines = [
+        f"## Mesh stiffness at {float(ref['torque_Nm']):g} N m: FE, analytic, ISO 6336-1",
+        "",
+        "Secant stiffness M/(r_b^2 dtheta), tip relief as configured. Analytic: potential "
+        "energy (bending, shear, axial, Hertz) with the Sainsot et al. (2004) fillet "
+        "foundation, independent teeth (`python -m fem preview`); ISO 6336-1 Method B "
+        "for solid blanks (no relief).",
+        "",
+        "| quantity, MN/m | FE | potential energy | ISO 6336-1 Method B |",
+        "|---|---|---|---|",
+    ]
+    lines += [f"| {q} | {_num(f)} | {_num(a)} | {i} |" for q, f, a, i in rows]
+    return lines + [""]
+
+
 def build_summary(
     published: str | Path,
     modal: str | Path | None = None,
@@ -140,6 +200,9 @@ def build_summary(
     poincare: list[str] | None = None,
     sensitivity: dict[str, str] | None = None,
     periodic: str | Path | None = None,
+    stiffness_reference: str | Path | None = None,
+    stiffness_fe_ltca: str | Path | None = None,
+    pair: str | Path | None = None,
 ) -> str:
     """Markdown text of the summary table; sections whose input is missing say so."""
     pub = yaml.safe_load(Path(published).read_text())
@@ -179,16 +242,29 @@ def build_summary(
     kv_meas = d.get("kv_measured", kv_ref["K_V"])
     src = d.get("measured_source", "measured (rig)")
     src += _measured_note(d, "kv_measured_ci", ".3f")
-    lines.append(
-        f"| K_V at {kv_ref['mesh_frequency_Hz']} Hz from the gauge signal | "
-        f"{_num(d.get('kv_gauge_predicted'), '.3f')} | {_num(kv_meas, '.3f')} | {src} | "
-        f"{_rel(d.get('kv_gauge_predicted'), kv_meas)} |"
-    )
-    lines.append(
-        f"| K_V at {kv_ref['mesh_frequency_Hz']} Hz from the mesh force | "
-        f"{_num(d.get('kv_mesh_force'), '.3f')} | {_num(kv_meas, '.3f')} | {src} | "
-        f"{_rel(d.get('kv_mesh_force'), kv_meas)} |"
-    )
+    # The measured K_V belongs to its record's speed, the predicted one to the steady
+    # run's: label each by its own data and compare only at the same speed.
+    f_meas = d.get("kv_measured_mesh_frequency_Hz", kv_ref["mesh_frequency_Hz"])
+    f_run = d.get("mesh_frequency_Hz")
+    at_speed = _same_speed(f_run, f_meas)
+    ref, ref_src = (kv_meas, src) if at_speed else (None, "-")
+    if f_run is None:
+        lines.append(
+            f"| K_V at {f_meas:g} Hz from the gauge signal | n/a (no gauge analysis) | "
+            f"{_num(kv_meas, '.3f')} | {src} | n/a |"
+        )
+    else:
+        for what, key in (("gauge signal", "kv_gauge_predicted"), ("mesh force", "kv_mesh_force")):
+            lines.append(
+                f"| K_V at {float(f_run):.0f} Hz from the {what} | {_num(d.get(key), '.3f')} | "
+                f"{_num(ref, '.3f')} | {ref_src} | {_rel(d.get(key), ref)} |"
+            )
+        if not at_speed:
+            lines.append(
+                f"| K_V at {f_meas:g} Hz (the measured speed) | n/a: no steady run at "
+                f"{f_meas:g} Hz (dynamics.steady.mesh_frequencies_Hz; the gauge analysis used "
+                f"the run at {float(f_run):.0f} Hz) | {_num(kv_meas, '.3f')} | {src} | n/a |"
+            )
     if steady_kv and Path(steady_kv).exists():
         s = read_table(steady_kv)
         for f, k in zip(s.get("mesh_frequency_Hz", []), s.get("kv", []), strict=False):
@@ -216,6 +292,7 @@ def build_summary(
     elif iso:
         lines.append("| ISO 6336-1 Method B K_V | n/a (report/iso6336.py absent) | | | |")
     lines.append("")
+    lines += stiffness_references(fem, stiffness_reference, stiffness_fe_ltca, pair)
     # natural frequencies
     modes_ref = pub["natural_frequencies_computed_Hz"]["modes"]
     sens = set(pub["natural_frequencies_computed_Hz"].get("mesh_sensitive_modes", []))

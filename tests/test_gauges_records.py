@@ -41,8 +41,9 @@ def test_a_record_that_does_not_exist_is_refused_naming_key_and_path(tmp_path, w
         "measured_reference_csv": str(_record(tmp_path / "ref.csv")),
     }
     paths[which] = str(tmp_path / "misspeled.csv")
+    validate(_cfg(**paths))  # files are checked once, by the workflow
     with pytest.raises(ConfigError) as info:
-        validate(_cfg(**paths))
+        validate(_cfg(**paths), check_files=True)
     msg = str(info.value)
     assert f"analysis.gauges.{which}" in msg and "misspeled.csv" in msg and "does not exist" in msg
 
@@ -50,16 +51,17 @@ def test_a_record_that_does_not_exist_is_refused_naming_key_and_path(tmp_path, w
 def test_a_directory_is_not_a_record(tmp_path):
     paths = {"measured_speed_csv": str(tmp_path), "measured_reference_csv": str(tmp_path)}
     with pytest.raises(ConfigError, match="is a directory"):
-        validate(_cfg(**paths))
+        validate(_cfg(**paths), check_files=True)
 
 
 def test_both_records_present_or_none_pass(tmp_path):
-    validate(_cfg())
+    validate(_cfg(), check_files=True)
     validate(
         _cfg(
             measured_speed_csv=str(_record(tmp_path / "s.csv")),
             measured_reference_csv=str(_record(tmp_path / "r.csv")),
-        )
+        ),
+        check_files=True,
     )
 
 
