@@ -120,6 +120,18 @@ def dangerous_speeds(
     return lines + [""]
 
 
+def _measured_note(d: dict, ci_key: str, fmt: str) -> str:
+    """' (order-domain average of N / M turns; 95 % interval [a, b])' for a user-record value."""
+    ci, turns = d.get(ci_key), d.get("measured_turns")
+    if not ci:
+        return ""
+    n = f" of {turns['reference']} / {turns['speed']} turns" if turns else ""
+    level = (
+        f"{100 * d['measured_confidence_level']:g} % " if "measured_confidence_level" in d else ""
+    )
+    return f" (order-domain average{n}; {level}interval [{ci[0]:{fmt}}, {ci[1]:{fmt}}])"
+
+
 def fe_pitch_stiffness(ltca: str | Path, pair: str | Path) -> float:
     """FE secant stiffness (MN/m) at the phase where one pair is at the pitch point."""
     from geometry.gear import pair_from_json
@@ -216,6 +228,7 @@ def build_summary(
     pp_pred = g.get("static", {}).get("fe_pp_microstrain", t150.get("gauge_pp_microstrain"))
     pp_meas = g.get("static", {}).get("measured_pp_microstrain", gp["measured_microstrain"])
     src = g.get("static", {}).get("measured_source", "measured (rig)")
+    src += _measured_note(g.get("static", {}), "measured_pp_ci_microstrain", ".1f")
     lines.append(
         f"| gauge peak-to-peak at 150 N m, 140 Hz, microstrain | {_num(pp_pred)} | "
         f"{_num(pp_meas)} | {src} | {_rel(pp_pred, pp_meas)} |"
@@ -229,6 +242,7 @@ def build_summary(
     d = g.get("dynamic", {})
     kv_meas = d.get("kv_measured", kv_ref["K_V"])
     src = d.get("measured_source", "measured (rig)")
+    src += _measured_note(d, "kv_measured_ci", ".3f")
     # The measured K_V belongs to its record's speed, the predicted one to the steady
     # run's: label each by its own data and compare only at the same speed.
     f_meas = d.get("kv_measured_mesh_frequency_Hz", kv_ref["mesh_frequency_Hz"])

@@ -357,7 +357,24 @@ rule analysis_sensitivity_figure:
 
 # ------------------------------------------------------------------ gauges
 _rp_G = _rp_AN["gauges"]
+import shlex
+
+# [speed, reference] or []: config validation refused half a pair and a missing file
 _rp_G_USER = [p for p in (_rp_G["measured_speed_csv"], _rp_G["measured_reference_csv"]) if p]
+
+
+def _rp_gauges_mem_mb(wc, input):
+    """The job peaks at ~2x the records' CSV size above its base (README): declared with 2x."""
+    import os
+
+    return 1000 + int(4.0 * sum(os.path.getsize(f) for f in input.user) / 1e6)
+
+
+def _rp_gauges_runtime(wc, input):
+    """~1 s per MB of records (3.4 min for 209 MB on a loaded node), declared with 5x (min)."""
+    import os
+
+    return 5 + int(5.0 * sum(os.path.getsize(f) for f in input.user) / 1e6 / 60.0)
 
 
 rule analysis_gauges:
@@ -378,16 +395,16 @@ rule analysis_gauges:
         json=f"{_rp_OUT}/gauges/gauges.json",
     params:
         p=lambda wc: _rp_sub("gauges"),
-        user=(
-            f"--measured-speed {_rp_G['measured_speed_csv']!r} "
-            f"--measured-reference {_rp_G['measured_reference_csv']!r}"
-            if len(_rp_G_USER) == 2
+        user=lambda wc, input: (
+            f"--measured-speed {shlex.quote(input.user[0])} "
+            f"--measured-reference {shlex.quote(input.user[1])}"
+            if len(input.user) == 2
             else ""
         ),
     threads: 1
     resources:
-        mem_mb=1000,
-        runtime=5,
+        mem_mb=_rp_gauges_mem_mb,
+        runtime=_rp_gauges_runtime,
     log:
         f"{RESULTS}/logs/analysis/gauges.log",
     shell:
