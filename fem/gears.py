@@ -1,6 +1,7 @@
 """Loaded tooth contact of the gear pair: model set-up and the solve at one roll position.
 
-Gear a is clamped at its bore. Gear b is clamped at its bore in the elastic
+Each gear is a whole gear (default) or a free-cut sector (``fem.body``, see
+:mod:`fem.mesh`). Gear a is clamped at its bore. Gear b is clamped at its bore in the elastic
 solve; its rigid hub rotation ``q`` (rad, positive = the teeth approach, i.e.
 counter-clockwise in the pair frame, see :mod:`geometry.kinematics`) is added
 by superposition, which is exact in linear elasticity because a rigid rotation
@@ -8,6 +9,12 @@ carries no strain. Candidate contact points are the contact-grid points on the
 drive (left) flank of each tooth of a; each is paired with gear b's flank along
 a's normal using the exact profiles (involute + tip relief) in the rigid,
 unloaded, conjugate position.
+
+The compliance is condensed once on the drive flanks of the teeth that can
+touch over a mesh cycle (pairs ``j = -floor(eps) .. 1``). A whole gear
+clamped at its bore is rotationally symmetric in its boundary conditions, so
+the same condensed compliance serves every roll position: turning the gears
+by a mesh period only renumbers the teeth.
 """
 
 from __future__ import annotations
@@ -24,10 +31,9 @@ from fem.elastic import Body, hoop_strain_functional, make_body
 from fem.flanks import InvoluteFlank
 from fem.gauges import gauge_strip, strip_facets
 from fem.material import Material
-from fem.mesh import mesh_sector
+from fem.mesh import body_teeth, mesh_body
 from geometry.gear import GearPair
 from geometry.kinematics import gear_angles, gear_center
-from geometry.profile import sector_teeth_indices
 from geometry.rack import rotate
 
 
@@ -46,6 +52,8 @@ class FemSettings:
     gauge_angle_deg: float = 30.0
     gauge_length_m: float = 1.0e-3
     solver: str = "auto"
+    #: "whole" (the whole gear) or "sector" (free-cut sector of geometry.sector_teeth teeth)
+    body: str = "whole"
 
     @classmethod
     def from_config(cls, fem: dict) -> FemSettings:
@@ -62,6 +70,7 @@ class FemSettings:
             gauge_angle_deg=g["tangent_angle_deg"],
             gauge_length_m=g["length_mm"] * 1e-3,
             solver=fem["solver"],
+            body=fem.get("body", "whole"),
         )
 
 
@@ -81,9 +90,18 @@ class GearModel:
         return self.pair.b.base_radius_m
 
 
+def sector_size(pair: GearPair, settings: FemSettings) -> int | None:
+    """Teeth of the FE body: ``geometry.sector_teeth`` for a sector, ``None`` = whole gear."""
+    if settings.body == "whole":
+        return None
+    if settings.body == "sector":
+        return int(pair.params["sector_teeth"])
+    raise ValueError(f"fem.body = {settings.body!r} is not allowed: must be 'whole' or 'sector'")
+
+
 def mesh_gear(pair: GearPair, name: str, settings: FemSettings):
-    """Sector mesh of gear ``name`` (:func:`fem.mesh.mesh_sector`)."""
-    n = int(pair.params["sector_teeth"])
+    """Mesh of gear ``name``, whole or sector (:func:`fem.mesh.mesh_body`)."""
+    n = sector_size(pair, settings)
     bore = pair.params["bore_radius_mm"] * 1e-3
     gauges = None
     if name == "a":
@@ -95,20 +113,21 @@ def mesh_gear(pair: GearPair, name: str, settings: FemSettings):
                 "length_m": settings.gauge_length_m,
             }
         ]
-    return mesh_sector(
-        pair, name, n, bore, settings.h_contact_m, settings.h_coarse_m, gauges=gauges
+    return mesh_body(
+        pair, name, bore, settings.h_contact_m, settings.h_coarse_m, gauges=gauges, n_teeth=n
     )
 
 
-def contact_pairs(pair: GearPair) -> list[int]:
+def contact_pairs(pair: GearPair, settings: FemSettings | None = None) -> list[int]:
     """Tooth pairs ``j`` (tooth j of a, -j of b) whose drive flanks can touch over a cycle.
 
     Pair ``j`` is in the path of contact for ``xi - eps <= j <= xi``; with the
     entering pair (extended contact under load) that is ``-floor(eps) .. 1``.
     """
-    teeth = sector_teeth_indices(int(pair.params["sector_teeth"]))
+    n = sector_size(pair, settings or FemSettings())
+    ta, tb = body_teeth(pair, "a", n), body_teeth(pair, "b", n)
     eps = pair.transverse_contact_ratio
-    return [j for j in range(-math.floor(eps), 2) if j in teeth and -j in teeth]
+    return [j for j in range(-math.floor(eps), 2) if j in ta and -j in tb]
 
 
 def build_model(pair: GearPair, settings: FemSettings, meshes: dict | None = None) -> GearModel:
@@ -116,7 +135,7 @@ def build_model(pair: GearPair, settings: FemSettings, meshes: dict | None = Non
     t0 = time.perf_counter()
     meshes = meshes or {g: mesh_gear(pair, g, settings) for g in ("a", "b")}
     t1 = time.perf_counter()
-    pairs = contact_pairs(pair)
+    pairs = contact_pairs(pair, settings)
     mat = Material(settings.E_Pa, settings.nu)
     bodies, comp = {}, {}
     for g in ("a", "b"):
@@ -127,7 +146,7 @@ def build_model(pair: GearPair, settings: FemSettings, meshes: dict | None = Non
         tol = 5e-6
         # drive flanks of the teeth that can touch; their hats also give the gauge
         # influence of every load (teeth two or more away from the gauge tooth are
-        # left out: at the sector's free cuts their influence is an edge artefact)
+        # left out: small on a whole gear, an edge artefact at a sector's free cuts)
         teeth = [j if g == "a" else -j for j in pairs]
         for k in teeth:
             surf = InvoluteFlank(gear, k, "left")

@@ -1,16 +1,25 @@
-"""Gear-sector mesher (gmsh, linear triangles) handing a scikit-fem ``MeshTri`` to the FE stage.
+"""Gear-body mesher (gmsh, linear triangles) handing a scikit-fem ``MeshTri`` to the FE stage.
 
-The sector of ``n`` teeth (numbers ``k = -(n-1)//2 .. n//2``, tooth 0 on +y,
-tooth ``k`` = tooth 0 turned clockwise by ``k`` pitches) is bounded by the tooth
-outlines of :mod:`geometry.profile`, two radial cuts through the middles of the
-outer tooth spaces and the bore arc. Each boundary piece is a gmsh spline
-through the profile points; the pieces are
+Two bodies (config key ``fem.body``):
+
+- ``whole`` (default): the whole gear, all ``z`` teeth (numbers
+  ``k = -(z-1)//2 .. z//2``), from the bore circle to the tips. Its only
+  boundaries are the tooth outlines and the bore, so the boundary conditions
+  at the bore are the real ones and nothing depends on where a model is cut.
+- ``sector``: ``n`` teeth (``k = -(n-1)//2 .. n//2``) bounded by two free
+  radial cuts through the middles of the outer tooth spaces and the bore arc:
+  the paper's model, kept for comparison (its free cuts let the sector bend
+  as a wedge clamped at the bore, which softens the mesh; see the README).
+
+Tooth 0 is on +y, tooth ``k`` is tooth 0 turned clockwise by ``k`` pitches.
+The outline is made of the tooth outlines of :mod:`geometry.profile`; each
+boundary piece is a gmsh spline through the profile points; the pieces are
 
 - ``flank_left_{k}``, ``flank_right_{k}``: the involute flanks (form circle to tip),
 - ``tip_{k}``: the top land,
 - ``root_{k}``: fillets and root arcs on both sides of tooth ``k`` (to the
   tooth-space middles),
-- ``bore``, ``sides``,
+- ``bore`` and, for a sector, ``sides`` (the two radial cuts),
 
 and every gauge grid is a piece of its own (on the root surface), so that the
 mesh has nodes at its ends and facets exactly on it. Sizes: a Distance +
@@ -35,6 +44,7 @@ import gmsh
 import numpy as np
 from skfem import MeshTri
 
+from fem.gmsh_io import current_meshtri, facets_of_curves
 from geometry.gear import GearPair
 from geometry.profile import (
     flank_points,
@@ -47,12 +57,13 @@ from geometry.rack import fillet_points, rotate
 
 
 class MeshInputError(ValueError):
-    """An argument of :func:`mesh_sector` is outside what can be meshed (raised before meshing)."""
+    """An argument of :func:`mesh_body` is outside what can be meshed (raised before meshing)."""
 
 
 @dataclass
 class SectorMesh:
-    """A meshed gear sector in metres, gear frame (centre at origin, tooth 0 on +y)."""
+    """A meshed gear body (sector or whole gear) in metres, gear frame (centre at origin,
+    tooth 0 on +y)."""
 
     mesh: MeshTri
     #: facet indices (into ``mesh.facets``) per boundary name (see the module docstring)
@@ -74,32 +85,42 @@ class _Piece:
     kind: str = ""  # flank / tip / root
 
 
-def contact_teeth(pair: GearPair, gear: str, n_teeth: int) -> list[int]:
+def body_teeth(pair: GearPair, gear: str, n_teeth: int | None) -> list[int]:
+    """Tooth numbers of a body: an ``n_teeth`` sector, or the whole gear (``None``)."""
+    return sector_teeth_indices(pair.gear(gear).teeth if n_teeth is None else n_teeth)
+
+
+def contact_teeth(pair: GearPair, gear: str, n_teeth: int | None) -> list[int]:
     """Teeth of ``gear`` whose drive flank can touch over a mesh cycle (incl. the entering pair).
 
     Pair ``j`` (tooth ``j`` of a, tooth ``-j`` of b) is in the path of contact for
     ``xi - eps <= j <= xi``; with the entering pair ``j = 1`` that is
-    ``j = -floor(eps) .. 1``.
+    ``j = -floor(eps) .. 1``. ``n_teeth`` is the sector size, ``None`` the whole gear.
     """
     eps = pair.transverse_contact_ratio
     js = range(-math.floor(eps), 2)
     ks = [j if gear == "a" else -j for j in js]
-    teeth = sector_teeth_indices(n_teeth)
+    teeth = body_teeth(pair, gear, n_teeth)
     return sorted(k for k in ks if k in teeth)
 
 
 def check_inputs(pair, gear, n_teeth, bore_radius_m, h_contact_m, h_coarse_m) -> None:
-    """Refuse a sector the mesher cannot build (:class:`MeshInputError`), before gmsh runs."""
+    """Refuse a body the mesher cannot build (:class:`MeshInputError`), before gmsh runs.
+
+    ``n_teeth`` is the sector size, or ``None`` for the whole gear.
+    """
     if gear not in ("a", "b"):
         raise MeshInputError(f"gear = {gear!r} is not allowed: must be 'a' or 'b'")
     g = pair.gear(gear)
     need = math.ceil(pair.transverse_contact_ratio) + 1
-    if not isinstance(n_teeth, int | np.integer) or n_teeth < need:
+    if n_teeth is None:
+        pass
+    elif not isinstance(n_teeth, int | np.integer) or n_teeth < need:
         raise MeshInputError(
             f"n_teeth = {n_teeth!r} is not allowed: must be an integer >= {need} "
             f"(ceil(contact ratio {pair.transverse_contact_ratio:.3f}) + 1)"
         )
-    if n_teeth > g.teeth // 2:
+    elif n_teeth > g.teeth // 2:
         raise MeshInputError(
             f"n_teeth = {n_teeth} is not allowed: must be <= {g.teeth // 2} (half the gear)"
         )
@@ -124,19 +145,23 @@ def check_inputs(pair, gear, n_teeth, bore_radius_m, h_contact_m, h_coarse_m) ->
         )
     if h_coarse_m > rim / 2:
         raise MeshInputError(
-            f"h_coarse_m = {h_coarse_m!r} is not allowed: must be <= {rim / 2:.6g} m "
-            "(half the rim thickness)"
+            f"bore_radius_m = {bore_radius_m!r} leaves a rim of {rim * 1e3:.4g} mm under the "
+            f"root radius {g.root_radius_m * 1e3:.4f} mm: must be <= "
+            f"{(g.root_radius_m - 2 * h_coarse_m) * 1e3:.4f} mm (two coarse elements of "
+            f"h_coarse_m = {h_coarse_m:g} m across the rim)"
         )
 
 
-def _tooth_pieces(pair: GearPair, gear: str, n_teeth: int, h_contact_m: float) -> list[_Piece]:
+def _tooth_pieces(
+    pair: GearPair, gear: str, n_teeth: int | None, h_contact_m: float
+) -> list[_Piece]:
     g = pair.gear(gear)
     pts = pair.params.get("profile_points", {})
     # Enough profile points that the splines follow the curves closely between nodes.
     n_flank = max(int(pts.get("flank", 80)), int(6e-3 / h_contact_m))
     prof = tooth_profile(g, n_flank=n_flank, n_fillet=max(int(pts.get("fillet", 40)), 60), n_root=5)
     pieces: list[_Piece] = []
-    for k in sector_teeth_indices(n_teeth):
+    for k in body_teeth(pair, gear, n_teeth):
         xy = rotate(prof.xy, tooth_rotation(g, k))
         seg = prof.segment
 
@@ -229,7 +254,7 @@ def _cut_gauges(pieces: list[_Piece], pair, gear, gauges: Sequence[dict[str, Any
         if k not in sector_teeth_indices(
             len({p.name for p in pieces if p.name.startswith("tip_")})
         ):
-            raise MeshInputError(f"gauge {name}: tooth = {k!r} is not a tooth of the sector")
+            raise MeshInputError(f"gauge {name}: tooth = {k!r} is not a tooth of the body")
         c = gauge_centre(pair, gear, gdef)
         j = int(np.argmin(np.linalg.norm(outline - c, axis=1)))
         # Refine the centre's arc length by projecting on the neighbouring chords.
@@ -282,57 +307,6 @@ def _cut_gauges(pieces: list[_Piece], pair, gear, gauges: Sequence[dict[str, Any
     return out
 
 
-def _to_meshtri() -> tuple[MeshTri, np.ndarray, dict[int, int]]:
-    tags, coords, _ = gmsh.model.mesh.getNodes()
-    xyz = coords.reshape(-1, 3)[:, :2]
-    etypes, _, enodes = gmsh.model.mesh.getElements(2)
-    tri = None
-    for et, nodes in zip(etypes, enodes, strict=True):
-        if et == 2:
-            tri = np.asarray(nodes, dtype=np.int64).reshape(-1, 3)
-    if tri is None:
-        raise RuntimeError("gmsh produced no 3-node triangles")
-    lookup = np.full(int(tags.max()) + 1, -1, dtype=np.int64)
-    lookup[tags.astype(np.int64)] = np.arange(len(tags))
-    tri = lookup[tri]
-    used = np.unique(tri)
-    remap = np.full(len(xyz), -1, dtype=np.int64)
-    remap[used] = np.arange(used.size)
-    p = xyz[used].T.copy()
-    t = remap[tri].T.copy()
-    a, b, c = p[:, t[0]], p[:, t[1]], p[:, t[2]]
-    area = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
-    neg = area < 0
-    t[1, neg], t[2, neg] = t[2, neg].copy(), t[1, neg].copy()
-    tag_to_index = np.full(len(lookup), -1, dtype=np.int64)
-    tag_to_index[tags.astype(np.int64)] = remap[lookup[tags.astype(np.int64)]]
-    return MeshTri(p, t), tag_to_index, {}
-
-
-def _facets_of_curves(mesh: MeshTri, tag_to_index: np.ndarray, curves: list[int]) -> np.ndarray:
-    n = mesh.p.shape[1]
-    f = np.sort(mesh.facets, axis=0)
-    keys = f[0].astype(np.int64) * n + f[1]
-    order = np.argsort(keys)
-    sorted_keys = keys[order]
-    out = []
-    for c in curves:
-        etypes, _, enodes = gmsh.model.mesh.getElements(1, c)
-        for et, nodes in zip(etypes, enodes, strict=True):
-            if et != 1:
-                continue
-            e = tag_to_index[np.asarray(nodes, dtype=np.int64).reshape(-1, 2)]
-            e.sort(axis=1)
-            k = e[:, 0] * n + e[:, 1]
-            pos = np.searchsorted(sorted_keys, k)
-            if np.any(pos >= len(sorted_keys)) or np.any(
-                sorted_keys[np.minimum(pos, len(keys) - 1)] != k
-            ):
-                raise RuntimeError(f"gmsh line elements of curve {c} do not match mesh facets")
-            out.append(order[pos])
-    return np.unique(np.concatenate(out)) if out else np.zeros(0, dtype=np.int64)
-
-
 def _project_flanks(
     mesh: MeshTri, pair: GearPair, gear: str, boundaries: dict[str, np.ndarray]
 ) -> None:
@@ -376,7 +350,23 @@ def mesh_sector(
     gauges: Sequence[dict[str, Any]] | None = None,
     refine_teeth: Sequence[int] | None = None,
 ) -> SectorMesh:
-    """Mesh the ``n_teeth`` sector of gear ``gear`` ('a' or 'b') with linear triangles.
+    """Mesh the ``n_teeth`` free-cut sector of gear ``gear`` (:func:`mesh_body`)."""
+    return mesh_body(
+        pair, gear, bore_radius_m, h_contact_m, h_coarse_m, gauges, refine_teeth, n_teeth
+    )
+
+
+def mesh_body(
+    pair: GearPair,
+    gear: str,
+    bore_radius_m: float,
+    h_contact_m: float = 0.125e-3,
+    h_coarse_m: float = 2.0e-3,
+    gauges: Sequence[dict[str, Any]] | None = None,
+    refine_teeth: Sequence[int] | None = None,
+    n_teeth: int | None = None,
+) -> SectorMesh:
+    """Mesh gear ``gear`` ('a' or 'b'), whole or as a sector, with linear triangles.
 
     Parameters
     ----------
@@ -385,7 +375,8 @@ def mesh_sector(
     gear
         ``"a"`` or ``"b"``.
     n_teeth
-        Teeth in the sector (>= ceil(contact ratio) + 1, <= half the gear).
+        ``None``: the whole gear. Else the teeth of a free-cut sector
+        (>= ceil(contact ratio) + 1, <= half the gear).
     bore_radius_m
         Bore radius (the FE clamps / ties the bore).
     h_contact_m, h_coarse_m
@@ -410,23 +401,32 @@ def mesh_sector(
     gauges = list(gauges or [])
     pieces = _cut_gauges(_tooth_pieces(pair, gear, n_teeth, h_contact_m), pair, gear, gauges)
     refine = contact_teeth(pair, gear, n_teeth) if refine_teeth is None else list(refine_teeth)
-    teeth = sector_teeth_indices(n_teeth)
+    teeth = body_teeth(pair, gear, n_teeth)
+    whole = n_teeth is None
+    if whole:
+        # the outline closes on itself: the last tooth space middle is the first one
+        gap = float(np.linalg.norm(pieces[-1].xy[-1] - pieces[0].xy[0]))
+        if gap > 1e-9:
+            raise RuntimeError(f"whole-gear outline does not close ({gap:.3g} m)")
 
     own = not gmsh.isInitialized()
     if own:
         gmsh.initialize(interruptible=False)
-    model_name = f"sector_{gear}_{id(pieces)}"
+    model_name = f"body_{gear}_{id(pieces)}"
     try:
         gmsh.option.setNumber("General.Terminal", 0)
         gmsh.model.add(model_name)
         geo = gmsh.model.geo
         first_tag = last_tag = None
         curves: list[tuple[_Piece, int]] = []
-        for piece in pieces:
+        for n_piece, piece in enumerate(pieces):
             tags = []
             for i, q in enumerate(piece.xy):
                 if i == 0 and last_tag is not None:
                     tags.append(last_tag)
+                    continue
+                if whole and n_piece == len(pieces) - 1 and i == len(piece.xy) - 1:
+                    tags.append(first_tag)
                     continue
                 tags.append(geo.addPoint(float(q[0]), float(q[1]), 0.0))
             if first_tag is None:
@@ -434,23 +434,42 @@ def mesh_sector(
             ctag = geo.addSpline(tags) if len(tags) > 2 else geo.addLine(tags[0], tags[1])
             curves.append((piece, ctag))
             last_tag = tags[-1]
-        start_xy, end_xy = pieces[0].xy[0], pieces[-1].xy[-1]
-        a_r = math.atan2(end_xy[1], end_xy[0])
-        a_l = math.atan2(start_xy[1], start_xy[0])
-        if a_l < a_r:
-            a_l += 2 * math.pi
         centre = geo.addPoint(0.0, 0.0, 0.0)
-        a_m = (a_r + a_l) / 2
-        bores = [
-            geo.addPoint(bore_radius_m * math.cos(a), bore_radius_m * math.sin(a), 0.0)
-            for a in (a_r, a_m, a_l)
-        ]
-        side_r = geo.addLine(last_tag, bores[0])
-        bore1 = geo.addCircleArc(bores[0], centre, bores[1])
-        bore2 = geo.addCircleArc(bores[1], centre, bores[2])
-        side_l = geo.addLine(bores[2], first_tag)
-        loop = geo.addCurveLoop([c for _, c in curves] + [side_r, bore1, bore2, side_l])
-        surf = geo.addPlaneSurface([loop])
+        if whole:
+            # bore: a hole of four quarter arcs (gmsh arcs must be < pi)
+            bp = [
+                geo.addPoint(
+                    bore_radius_m * math.cos(i * math.pi / 2),
+                    bore_radius_m * math.sin(i * math.pi / 2),
+                    0.0,
+                )
+                for i in range(4)
+            ]
+            bore_arcs = [geo.addCircleArc(bp[i], centre, bp[(i + 1) % 4]) for i in range(4)]
+            loop = geo.addCurveLoop([c for _, c in curves])
+            hole = geo.addCurveLoop(bore_arcs)
+            surf = geo.addPlaneSurface([loop, hole])
+            sides: list[int] = []
+        else:
+            start_xy, end_xy = pieces[0].xy[0], pieces[-1].xy[-1]
+            a_r = math.atan2(end_xy[1], end_xy[0])
+            a_l = math.atan2(start_xy[1], start_xy[0])
+            if a_l < a_r:
+                a_l += 2 * math.pi
+            a_m = (a_r + a_l) / 2
+            bores = [
+                geo.addPoint(bore_radius_m * math.cos(a), bore_radius_m * math.sin(a), 0.0)
+                for a in (a_r, a_m, a_l)
+            ]
+            side_r = geo.addLine(last_tag, bores[0])
+            bore_arcs = [
+                geo.addCircleArc(bores[0], centre, bores[1]),
+                geo.addCircleArc(bores[1], centre, bores[2]),
+            ]
+            side_l = geo.addLine(bores[2], first_tag)
+            loop = geo.addCurveLoop([c for _, c in curves] + [side_r, *bore_arcs, side_l])
+            surf = geo.addPlaneSurface([loop])
+            sides = [side_l, side_r]
         geo.synchronize()
 
         groups: dict[str, list[int]] = {}
@@ -459,13 +478,14 @@ def mesh_sector(
             groups.setdefault(piece.name, []).append(c)
             if piece.gauge:
                 gauge_curves.setdefault(piece.gauge, []).append(c)
-        groups["bore"] = [bore1, bore2]
-        groups["sides"] = [side_l, side_r]
+        groups["bore"] = bore_arcs
+        if sides:
+            groups["sides"] = sides
         for name, cs in groups.items():
             gmsh.model.addPhysicalGroup(1, cs, name=name)
         for name, cs in gauge_curves.items():
             gmsh.model.addPhysicalGroup(1, cs, name=f"gauge:{name}")
-        gmsh.model.addPhysicalGroup(2, [surf], name="sector")
+        gmsh.model.addPhysicalGroup(2, [surf], name="body")
 
         fine = [
             c
@@ -495,12 +515,12 @@ def mesh_sector(
         gmsh.option.setNumber("Mesh.MeshSizeFromCurvature", 0)
         gmsh.option.setNumber("Mesh.Algorithm", 6)
         gmsh.model.mesh.generate(2)
-        mesh, tag_to_index, _ = _to_meshtri()
+        mesh, tag_to_index = current_meshtri()
         boundaries = {
-            name: _facets_of_curves(mesh, tag_to_index, cs) for name, cs in groups.items()
+            name: facets_of_curves(mesh, tag_to_index, cs) for name, cs in groups.items()
         }
         gauge_facets = {
-            name: _facets_of_curves(mesh, tag_to_index, cs) for name, cs in gauge_curves.items()
+            name: facets_of_curves(mesh, tag_to_index, cs) for name, cs in gauge_curves.items()
         }
     finally:
         try:

@@ -118,7 +118,7 @@ def test_gauge_on_left_fillet_of_its_tooth(pair, meshes):
             {"gauges": [{"tooth": 0, "tangent_angle_deg": 89.0}]},
             r"tangent_angle_deg = 89\.0 is not on the fillet",
         ),
-        ({"gauges": [{"tooth": 3}]}, r"tooth = 3 is not a tooth of the sector"),
+        ({"gauges": [{"tooth": 3}]}, r"tooth = 3 is not a tooth of the body"),
         ({"gauges": [{"tooth": 0, "length_m": 0.0}]}, r"length_m = 0\.0 is not allowed"),
         ({"gauges": [{"tooth": 0, "length_m": 12e-3}]}, r"reaches onto tip_"),
     ],
