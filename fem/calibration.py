@@ -42,6 +42,13 @@ def interpolate_target(v: np.ndarray, k: np.ndarray, target: float) -> float:
 def calibrate(fem, pair_path, model_path, out_csv, out_json, out_png, make_pair, make_settings):
     cal = fem["calibration"]
     target = cal["target_k_midrange_MN_per_m"]
+    if target is None:
+        from pipeline.config import ConfigError
+
+        raise ConfigError(
+            "config key fem.calibration.target_k_midrange_MN_per_m = None: the calibration is "
+            "off; set a target stiffness in MN/m to run it"
+        )
     v = np.array(sorted(cal["v_max_um"]), float)
     rows = [midrange_for(fem, pair_path, model_path, x, make_pair, make_settings) for x in v]
     k = np.array([r["k_midrange_MN_per_m"] for r in rows])

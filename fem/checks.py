@@ -35,7 +35,7 @@ def check_config(section: dict[str, Any]) -> None:
 
 
 def check_against_geometry(section: dict[str, Any], pair) -> None:
-    """Checks that need the gear pair (before meshing): mesh size, sector coverage."""
+    """Checks that need the gear pair (before meshing): mesh size, rim, sector coverage."""
     check_config(section)
     hc = section["mesh"]["h_contact_mm"]
     for g in (pair.a, pair.b):
@@ -52,11 +52,24 @@ def check_against_geometry(section: dict[str, Any], pair) -> None:
     hf = section["mesh"]["h_coarse_mm"]
     if hf >= tooth:
         _fail("mesh.h_coarse_mm", hf, f"must be < the tooth thickness ({tooth:.3f} mm)")
+    bore = float(pair.params["bore_radius_mm"])
+    for g in (pair.a, pair.b):
+        # two coarse elements across the rim between the bore and the root circle
+        limit = g.root_radius_m * 1e3 - 2 * hf
+        if bore > limit:
+            raise ConfigError(
+                f"config key geometry.bore_radius_mm = {bore!r} is not allowed: it leaves a rim "
+                f"of {g.root_radius_m * 1e3 - bore:.4f} mm under the root radius "
+                f"{g.root_radius_m * 1e3:.4f} mm of gear {g.name}; must be <= {limit:.4f} mm "
+                f"(two coarse elements, fem.mesh.h_coarse_mm = {hf!r}, across the rim)"
+            )
+    if section.get("body", "whole") != "sector":
+        return
     n = int(pair.params["sector_teeth"])
     need = math.ceil(pair.transverse_contact_ratio) + 2
     if n < need:
         raise ConfigError(
-            f"config key geometry.sector_teeth = {n} is not allowed: the FE sector must hold "
-            f"every pair that can touch over a mesh cycle (contact ratio "
+            f"config key geometry.sector_teeth = {n} is not allowed with fem.body = sector: the "
+            f"FE sector must hold every pair that can touch over a mesh cycle (contact ratio "
             f"{pair.transverse_contact_ratio:.3f}) plus a neighbour on each side: >= {need}"
         )

@@ -38,20 +38,20 @@ def make_summary(
         out["torques"][label] = st
     gm = fem["gauges"]
     nominal = f"{float(fem['nominal_torque_Nm']):g}"
+    target = fem["calibration"]["target_k_midrange_MN_per_m"]  # None: no calibration
     meas = {
         "torque_Nm": fem["nominal_torque_Nm"],
         "gauge_pp_microstrain": gm["measured_pp_microstrain"],
         "published_fe_gauge_pp_microstrain": gm["published_fe_pp_microstrain"],
-        "k_midrange_MN_per_m_published": fem["calibration"]["target_k_midrange_MN_per_m"],
+        "k_midrange_MN_per_m_published": target,
     }
     if nominal in out["torques"]:
         t = out["torques"][nominal]
         meas["gauge_pp_relative_difference"] = (
             t["gauge_pp_microstrain"] / gm["measured_pp_microstrain"] - 1
         )
-        meas["k_midrange_relative_difference"] = (
-            t["k_midrange_MN_per_m"] / fem["calibration"]["target_k_midrange_MN_per_m"] - 1
-        )
+        if target is not None:
+            meas["k_midrange_relative_difference"] = t["k_midrange_MN_per_m"] / target - 1
     out["measured"] = meas
     z = np.load(model_path, allow_pickle=False)
     meta = json.loads(str(z["meta"]))
@@ -61,6 +61,7 @@ def make_summary(
         "v_max_um": pair.a.relief.v_max_m * 1e6,
         "friction_coef": fem["contact"]["friction_coef"],
         "analysis": fem["analysis"],
+        "body": fem.get("body", "whole"),
     }
     if unloaded_te:
         geo = np.genfromtxt(unloaded_te, delimiter=",", names=True)

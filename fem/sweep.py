@@ -231,3 +231,28 @@ def force_approach(
                 q = r.q
             buf.write(f"{xi:.10g},{M / rb:.6f},{rb * q * 1e6:.6f}\n")
     return buf.getvalue()
+
+
+def pitch_point_phase(pair) -> float:
+    """Mesh phase (0..1) at which pair 0 touches at the pitch point.
+
+    The pitch point lies ``rb_a tan(alpha_w)`` along the line of action from
+    gear a's tangent point; the phase runs over one base pitch from the start
+    of contact.
+    """
+    s_pitch = pair.a.base_radius_m * math.tan(pair.working_pressure_angle_rad)
+    return float(((s_pitch - pair.contact_start_m) / pair.base_pitch_m) % 1.0)
+
+
+def single_pair_stiffness(model: GearModel, torque_Nm: float) -> tuple[float, int]:
+    """Secant mesh stiffness (N/m) at the pitch-point phase and the number of loaded pairs.
+
+    With no tip relief and friction 0 this is the single-pair stiffness of the
+    bodies, ``k = M / (rb^2 q)`` as in the ltca tables (the rigid gap at the
+    contact point is zero up to the contact grid, < 0.1 um).
+    """
+    prob = setup_position(model, pitch_point_phase(model.pair))
+    res = solve_position(model, prob, torque_Nm)
+    total = sum(res.pair_force_N.values())
+    loaded = sum(f > 1e-6 * total for f in res.pair_force_N.values())
+    return torque_Nm / (model.rb**2 * res.q), int(loaded)

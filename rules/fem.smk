@@ -7,6 +7,9 @@
 FEM_PAIR = "results/geometry/pair.json"
 FEM_TORQUES = [f"{float(t):g}" for t in config["fem"]["torques_Nm"]]
 FEM_CHUNKS = int(config["fem"]["position_chunks"])
+# the tip-relief calibration runs only when a target stiffness is set (null = off)
+FEM_CALIBRATE = config["fem"]["calibration"]["target_k_midrange_MN_per_m"] is not None
+FEM_CALIBRATION = ["results/fem/calibration.json"] if FEM_CALIBRATE else []
 
 
 wildcard_constraints:
@@ -152,7 +155,7 @@ rule fem_summary:
         model="results/fem/compliance.npz",
         ltca=expand("results/fem/ltca_{torque}Nm.npz", torque=FEM_TORQUES),
         gauges=expand("results/fem/gauges_{torque}Nm.csv", torque=FEM_TORQUES),
-        calibration="results/fem/calibration.json",
+        calibration=FEM_CALIBRATION,
         fa="results/fem/force_approach.csv",
         te="results/geometry/unloaded_te.csv",
         src=src("fem"),
@@ -160,6 +163,7 @@ rule fem_summary:
         "results/fem/summary.json",
     params:
         p=lambda wc: as_json(config["fem"]),
+        cal=lambda wc, input: f"--calibration {input.calibration}" if FEM_CALIBRATE else "",
     threads: 1
     resources:
         mem_mb=500,
@@ -168,7 +172,7 @@ rule fem_summary:
         "results/logs/fem/summary.log",
     shell:
         "{PY} -m fem summary --params {params.p:q} --pair {input.pair} --model {input.model} "
-        "--ltca {input.ltca} --gauges {input.gauges} --calibration {input.calibration} "
+        "--ltca {input.ltca} --gauges {input.gauges} {params.cal} "
         "--unloaded-te {input.te} --out {output} > {log} 2>&1"
 
 
@@ -207,7 +211,7 @@ rule fem_figures:
 ALL_TARGETS += [
     "results/fem/summary.json",
     "results/fem/force_approach.csv",
-    "results/fem/calibration.json",
+    *FEM_CALIBRATION,
     *expand("results/fem/ltca_{torque}Nm.csv", torque=FEM_TORQUES),
     *[f"results/fem/figures/{name}.png" for name in FEM_FIGURES],
 ]

@@ -52,14 +52,37 @@ def test_mesh_size_just_too_large_for_the_fillet(no_meshing):
 
 def test_sector_too_small_for_the_mesh_cycle(no_meshing):
     pair = pair_from_params({"sector_teeth": 3})
-    with pytest.raises(ConfigError, match=r"geometry.sector_teeth = 3 .*>= 4"):
+    with pytest.raises(ConfigError, match=r"geometry.sector_teeth = 3 .*fem.body = sector.*>= 4"):
+        check_against_geometry(fem_section(body="sector"), pair)
+    # the whole gear (default body) does not use the key
+    check_against_geometry(fem_section(), pair)
+
+
+def test_thin_rim_names_the_bore_key_in_mm(no_meshing):
+    """Root radius 67.9006 mm, h_coarse 2 mm: the bore may reach 63.9006 mm."""
+    pair = pair_from_params({"bore_radius_mm": 65.0})
+    with pytest.raises(
+        ConfigError,
+        match=r"geometry.bore_radius_mm = 65.0 is not allowed: it leaves a rim of 2.9006 mm "
+        r"under the root radius 67.9006 mm of gear a; must be <= 63.9006 mm .*h_coarse_mm = 2.0",
+    ):
         check_against_geometry(fem_section(), pair)
+    # a finer coarse size allows the thinner rim
+    check_against_geometry(fem_section(mesh={"h_coarse_mm": 1.0}), pair)
 
 
 def test_cli_condense_checks_before_meshing(tmp_path, no_meshing, capsys):
     write_all(pair_from_params({"sector_teeth": 3}), tmp_path)
     rc = cli.main(
-        ["condense", "--pair", str(tmp_path / "pair.json"), "--out", str(tmp_path / "c.npz")]
+        [
+            "condense",
+            "--params",
+            json.dumps({"body": "sector"}),
+            "--pair",
+            str(tmp_path / "pair.json"),
+            "--out",
+            str(tmp_path / "c.npz"),
+        ]
     )
     assert rc == 2
     assert "sector_teeth" in capsys.readouterr().err

@@ -154,3 +154,51 @@ def test_other_pair_and_time(pair):
     assert set(sm.boundaries) >= {"flank_left_-1", "flank_left_2", "root_2", "bore", "sides"}
     assert sm.quality["min_angle_deg"] > 20
     assert not math.isnan(sm.quality["h_flank_mean_m"])
+
+
+@pytest.fixture(scope="module")
+def whole(pair):
+    from fem.mesh import mesh_body
+
+    gauges = [{"tooth": 0, "tangent_angle_deg": 38.0, "length_m": 1e-3}]
+    return {g: mesh_body(pair, g, 45e-3, H, 2e-3, gauges=gauges) for g in ("a", "b")}
+
+
+def test_whole_gear_body(pair, whole):
+    """All z teeth, the bore as the only inner boundary, fine only where contact can be.
+
+    Area = z one-pitch tooth polygons (they tile the gear); measured ~1.0 s per gear.
+    """
+    from geometry.polygons import tooth_polygon
+
+    for g, sm in whole.items():
+        gear = pair.gear(g)
+        z = gear.teeth
+        assert sm.teeth == list(range(-((z - 1) // 2), z // 2 + 1))
+        assert "sides" not in sm.boundaries
+        assert {f"tip_{k}" for k in sm.teeth} <= set(sm.boundaries)
+        allf = np.concatenate([f for f in sm.boundaries.values()])
+        assert allf.size == np.unique(allf).size
+        assert np.array_equal(np.sort(allf), np.sort(sm.mesh.boundary_facets()))
+        # the bore is a full circle
+        nodes = np.unique(sm.mesh.facets[:, sm.boundaries["bore"]])
+        r = np.linalg.norm(sm.mesh.p[:, nodes], axis=0)
+        assert np.allclose(r, 45e-3, rtol=1e-9)
+        ang = np.sort(np.arctan2(*sm.mesh.p[:, nodes][::-1]))
+        assert np.max(np.diff(np.concatenate([ang, [ang[0] + 2 * np.pi]]))) < 0.1
+        m = sm.mesh
+        a, b, c = m.p[:, m.t[0]], m.p[:, m.t[1]], m.p[:, m.t[2]]
+        area = 0.5 * np.abs((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])).sum()
+        # the one-pitch tooth polygons tile the gear; the mesh's chords of up to 2 mm on
+        # the curved outline of the far teeth and on the bore cut ~4e-4 of the area
+        ref = z * tooth_polygon(gear, 45e-3).area
+        assert area == pytest.approx(ref, rel=1e-3)
+        # fine only on the contact flanks: a far tooth's flank is coarse
+        for k in contact_teeth(pair, g, None):
+            assert _facet_lengths(m, sm.boundaries[f"flank_left_{k}"]).max() < 1.5 * H
+        far = z // 2  # the tooth opposite tooth 0
+        assert _facet_lengths(m, sm.boundaries[f"flank_left_{far}"]).mean() > 4 * H
+        assert sm.quality["min_angle_deg"] > 20
+    assert _facet_lengths(whole["a"].mesh, whole["a"].gauges["gauge_0"]).sum() == pytest.approx(
+        1e-3, rel=0.01
+    )

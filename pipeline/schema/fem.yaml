@@ -1,5 +1,5 @@
 type: object
-description: "fem stage: static frictional contact of the two gear sectors (scikit-fem P2), mesh stiffness, transmission error and gauge strains"
+description: "fem stage: static frictional contact of the two gear bodies (scikit-fem P2), mesh stiffness, transmission error and gauge strains"
 additionalProperties: false
 default: {}
 properties:
@@ -26,6 +26,11 @@ properties:
     minimum: 1
     maximum: 64
     default: 1
+  body:
+    type: string
+    description: "FE body of each gear: whole = the whole gear, all teeth from the bore to the tips (converged in body size); sector = a free-cut sector of geometry.sector_teeth teeth, the paper's method, kept for comparison (its free radial cuts let it bend as a wedge clamped at the bore and soften the mesh by a third with 5 teeth; README)"
+    enum: ["whole", "sector"]
+    default: "whole"
   analysis:
     type: string
     description: "2-D analysis type (thickness = face width)"
@@ -46,7 +51,7 @@ properties:
       nu: {type: number, description: "Poisson's ratio, -", minimum: 0, exclusiveMaximum: 0.5, default: 0.3}
   mesh:
     type: object
-    description: "sector meshes (sector teeth and bore radius are geometry keys)"
+    description: "gear-body meshes (bore radius and sector teeth are geometry keys)"
     additionalProperties: false
     default: {}
     properties:
@@ -93,7 +98,7 @@ properties:
         items: {type: number, minimum: 0, maximum: 500}
         minItems: 2
         default: [40, 60, 80, 100, 120, 140]
-      target_k_midrange_MN_per_m: {type: number, description: "target secant midrange stiffness, MN/m (paper)", exclusiveMinimum: 0, default: 30.8}
+      target_k_midrange_MN_per_m: {type: ["number", "null"], description: "target secant midrange stiffness at the nominal torque, MN/m; null = no calibration (the workflow does not schedule it); the paper's 30.8 is the secant stiffness of its own 5-tooth sector model, relief gap included (README)", exclusiveMinimum: 0, default: null}
       positions_per_period: {type: integer, description: "roll positions per mesh period of the calibration runs, -", minimum: 8, maximum: 4096, default: 64}
   figures:
     type: object

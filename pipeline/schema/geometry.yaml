@@ -34,13 +34,13 @@ properties:
     default: 0.075
   sector_teeth:
     type: integer
-    description: "number of teeth in each FE sector (teeth -(n-1)//2 .. n//2, tooth 0 on +y)"
+    description: "number of teeth in each FE sector (teeth -(n-1)//2 .. n//2, tooth 0 on +y); used only with fem.body = sector"
     minimum: 3
     maximum: 15
     default: 5
   bore_radius_mm:
     type: number
-    description: "radius of the sector's bore (where the FE fixes gear a / ties gear b to the hub), mm"
+    description: "radius of the gears' bore (where the FE fixes gear a / ties gear b to the rigid hub), mm; the rim under the root circle must hold two coarse elements (fem.mesh.h_coarse_mm)"
     exclusiveMinimum: 0
     default: 45.0
   min_top_land_coef:
