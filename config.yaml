@@ -6,7 +6,7 @@ geometry:
   face_width_mm: 3.0
   center_distance_mm: null           # null = zero-backlash centre distance of the shifts
   backlash_mm: 0.075                 # normal backlash along the line of action
-  sector_teeth: 5
+  sector_teeth: 5                    # only with fem.body: sector
   bore_radius_mm: 45.0
   gear_a:                            # element 11 (drives; fixed at its bore in the FE)
     teeth: 56
@@ -14,25 +14,26 @@ geometry:
     addendum_coef: 1.0
     dedendum_coef: 1.25
     cutter_tip_radius_coef: 0.3
-    relief: {shape: parabolic, v_max_um: 91.5, start_roll_angle_deg: null}  # null = pitch point
+    relief: {shape: parabolic, v_max_um: 30.0, start_roll_angle_deg: null}  # null = pitch point; 30 = least loaded TE at 150 N m (README)
   gear_b:                            # element 12
     teeth: 56
     profile_shift_coef: 0.0
     addendum_coef: 1.0
     dedendum_coef: 1.25
     cutter_tip_radius_coef: 0.3
-    relief: {shape: parabolic, v_max_um: 91.5, start_roll_angle_deg: null}
+    relief: {shape: parabolic, v_max_um: 30.0, start_roll_angle_deg: null}
   figure: {relief_magnification: 20.0}
 fem:
   torques_Nm: [150, 500, 1000]       # one ltca_{torque}Nm.csv each
   nominal_torque_Nm: 150             # calibration target torque; force-approach up to 3x this
+  body: whole                        # whole gear; sector = the paper's free-cut sector (README)
   positions_per_period: 64
   position_chunks: 1                 # > 1 splits each torque's positions into independent jobs
   analysis: plane_strain             # or plane_stress, generalized_plane_strain (thickness = face width)
   mesh: {h_contact_mm: 0.125, h_coarse_mm: 2.0}
   contact: {friction_coef: 0.2}
-  gauges: {tangent_angle_deg: 38.0, length_mm: 1.0, count: 3}   # loaded-side fillet; position fitted to 1017 ue (README)
-  calibration: {v_max_um: [40, 60, 80, 100, 120, 140], target_k_midrange_MN_per_m: 30.8}
+  gauges: {tangent_angle_deg: 38.9, length_mm: 1.0, count: 3}   # loaded-side fillet; position fitted to 1017 ue (README)
+  calibration: {v_max_um: [40, 60, 80, 100, 120, 140], target_k_midrange_MN_per_m: null}  # null = off; 30.8 = paper's sector model (README)
 dynamics:
   rig_file: data/rig_table4.yaml     # lumped 17-DOF rig (paper's table 4)
   torque_Nm: 150                     # torque locked into the loop by the servo

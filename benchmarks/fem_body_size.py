@@ -51,6 +51,7 @@ def body_stiffness(
     """Single-pair (pitch, no relief, friction 0) and midrange stiffness of one body, MN/m."""
     fem = copy.deepcopy(fem)
     fem["body"] = body
+
     def pair_of(v_max_um):
         pair = _pair(geo, v_max_um)
         if n_teeth is not None:  # through the API: the config key stops at 15 teeth

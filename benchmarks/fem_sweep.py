@@ -1,14 +1,16 @@
 """Benchmark: the default FE stage (mesh + factorise + condense, 3 torques x 64 positions,
 full-turn gauge signals, force-approach law) and the sparse solver choice.
 
-Prints the wall time of each part, the DOFs per body and the time per position,
-then the multi-right-hand-side solve of one body with each available sparse
-direct solver against SciPy's SuperLU baseline, measured in this process
+Prints the wall time of each part (the fastest of ``--repeats`` runs, and the
+median total), the DOFs per body and the time per position; with
+``--baseline-sector`` the same stage with the paper's 5-tooth sector body, and
+the ratio. Then the multi-right-hand-side solve of one body with each available
+sparse direct solver against SciPy's SuperLU baseline, measured in this process
 (medians of ``--repeats``).
 
 Usage::
 
-    .venv/bin/python benchmarks/fem_sweep.py [--repeats 3] [--v-max-um 90.9]
+    .venv/bin/python benchmarks/fem_sweep.py [--repeats 3] [--v-max-um 30] [--baseline-sector]
 """
 
 from __future__ import annotations
@@ -39,18 +41,9 @@ from geometry.gear import pair_from_params  # noqa: E402
 from pipeline.config import section_defaults  # noqa: E402
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--repeats", type=int, default=3)
-    ap.add_argument("--v-max-um", type=float, default=None, help="tip relief (default: geometry's)")
-    args = ap.parse_args()
-    fem = section_defaults("fem")
-    geo = {}
-    if args.v_max_um is not None:
-        geo = {g: {"relief": {"v_max_um": args.v_max_um}} for g in ("gear_a", "gear_b")}
-    pair = pair_from_params(geo)
+def stage(fem: dict, pair) -> tuple[dict, object]:
+    """Run the default FE stage once in this process; return its timings and the model."""
     st = FemSettings.from_config(fem)
-
     t0 = time.perf_counter()
     model = build_model(pair, st)
     t_build = time.perf_counter() - t0
@@ -68,8 +61,20 @@ def main() -> None:
     t = time.perf_counter()
     force_approach(model, phases(n_pos), loads, progress=False)
     t_fa = time.perf_counter() - t
-    total = t_build + t_sweep + t_fa
-    print("default FE stage (one process, 1 core)")
+    out = {
+        "build_s": t_build,
+        "sweep_s": t_sweep,
+        "force_approach_s": t_fa,
+        "total_s": t_build + t_sweep + t_fa,
+        "per_torque": per_torque,
+    }
+    return out, model
+
+
+def report(fem: dict, r: dict, model) -> None:
+    n_pos = fem["positions_per_period"]
+    fa = fem["force_approach"]
+    print(f"default FE stage, body = {model.settings.body} (one process, 1 core)")
     print(f"  solver backend          {model.timings['solver']}")
     print(f"  DOFs per body           a: {model.timings['dofs_a']}, b: {model.timings['dofs_b']}")
     print(f"  mesh                    {model.timings['mesh_s']:.2f} s")
@@ -77,13 +82,45 @@ def main() -> None:
         f"  assemble+factor+condense {model.timings['fe_s']:.2f} s "
         f"({model.comp['a'].timings['n_rhs']} + {model.comp['b'].timings['n_rhs']} RHS)"
     )
-    for M, (dt, k) in per_torque.items():
+    for M, (dt, k) in r["per_torque"].items():
         print(
             f"  sweep {M:>6g} N m        {dt:.2f} s = {1e3 * dt / n_pos:.1f} ms/position "
             f"(3 contact solves each), k_midrange {k:.2f} MN/m"
         )
-    print(f"  force-approach          {t_fa:.2f} s ({n_pos} phases x {fa['n_loads']} loads)")
-    print(f"  TOTAL                   {total:.2f} s")
+    print(
+        f"  force-approach          {r['force_approach_s']:.2f} s "
+        f"({n_pos} phases x {fa['n_loads']} loads)"
+    )
+    print(f"  TOTAL                   {r['total_s']:.2f} s")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--v-max-um", type=float, default=None, help="tip relief (default: geometry's)")
+    ap.add_argument(
+        "--baseline-sector",
+        action="store_true",
+        help="also run the stage with fem.body = sector and print the time ratio",
+    )
+    args = ap.parse_args()
+    fem = section_defaults("fem")
+    geo = {}
+    if args.v_max_um is not None:
+        geo = {g: {"relief": {"v_max_um": args.v_max_um}} for g in ("gear_a", "gear_b")}
+    pair = pair_from_params(geo)
+    runs = [stage(fem, pair) for _ in range(args.repeats)]
+    r, model = min(runs, key=lambda x: x[0]["total_s"])
+    report(fem, r, model)
+    totals = [x[0]["total_s"] for x in runs]
+    print(f"  median TOTAL of {args.repeats}: {statistics.median(totals):.2f} s")
+    if args.baseline_sector:
+        sec = dict(fem, body="sector")
+        base = [stage(sec, pair)[0]["total_s"] for _ in range(args.repeats)]
+        print(
+            f"  sector baseline median  {statistics.median(base):.2f} s; whole / sector = "
+            f"{statistics.median(totals) / statistics.median(base):.2f}x"
+        )
 
     # sparse solver comparison on body a: factorisation + the condensation's RHS
     body = model.bodies["a"]

@@ -516,9 +516,7 @@ def mesh_body(
         gmsh.option.setNumber("Mesh.Algorithm", 6)
         gmsh.model.mesh.generate(2)
         mesh, tag_to_index = current_meshtri()
-        boundaries = {
-            name: facets_of_curves(mesh, tag_to_index, cs) for name, cs in groups.items()
-        }
+        boundaries = {name: facets_of_curves(mesh, tag_to_index, cs) for name, cs in groups.items()}
         gauge_facets = {
             name: facets_of_curves(mesh, tag_to_index, cs) for name, cs in gauge_curves.items()
         }

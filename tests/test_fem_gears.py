@@ -113,10 +113,10 @@ def iso_c_prime(z1: int, z2: int, alpha_deg: float, hfp_over_m: float) -> float:
 def test_single_pair_stiffness_against_iso_6336(unrelieved):
     """FE single-pair stiffness per unit face width within 30 % of ISO 6336-1 c'.
 
-    With z = 56/56, 25 deg and h_fP = 1.25 m, c' = 15.71 N/(mm um); the 2-D FE
-    gives 11.7 N/(mm um) at 150 N m (-26 %, stable under mesh refinement): the 2-D model has the
-    45 mm bore clamped instead of a solid shaft and ISO's c' is an empirical fit
-    for solid wheels of typical proportions.
+    With z = 56/56, 25 deg and h_fP = 1.25 m, c' = 15.71 N/(mm um); the whole-gear
+    FE gives 19.0 N/(mm um) at 150 N m (+21 %): ISO's c' is an empirical fit that
+    includes the measured-vs-theoretical factor C_M = 0.8 (the 5-tooth free-cut
+    sector gave 11.7, -26 %, from its wedge compliance).
     """
     m = unrelieved
     xi = _single_pair_phase(m.pair)

@@ -81,7 +81,7 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      tangent_angle_deg: {type: number, description: "gauge centre: fillet point whose tangent makes this angle with the tooth centre line, deg (30 = ISO 6336-3 critical section; default 38 fitted to the measured 1017 microstrain at 150 N m since the rig gauge position is not published)", minimum: 5, maximum: 85, default: 38.0}
+      tangent_angle_deg: {type: number, description: "gauge centre: fillet point whose tangent makes this angle with the tooth centre line, deg (30 = ISO 6336-3 critical section; default 38.9 fitted to the measured 1017 microstrain at 150 N m with the whole-gear body, since the rig gauge position is not published)", minimum: 5, maximum: 85, default: 38.9}
       length_mm: {type: number, description: "gauge grid length along the root surface, mm", exclusiveMinimum: 0, maximum: 5, default: 1.0}
       count: {type: integer, description: "gauges on adjacent teeth, -", minimum: 1, maximum: 9, default: 3}
       measured_pp_microstrain: {type: number, description: "measured peak-to-peak at the nominal torque, 140 Hz (paper), microstrain", exclusiveMinimum: 0, default: 1017.0}

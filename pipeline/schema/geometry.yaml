@@ -134,10 +134,10 @@ properties:
             default: "parabolic"
           v_max_um:
             type: number
-            description: "relief at the tip circle, um (default calibrated by the FE stage: secant midrange mesh stiffness 30.8 MN/m at 150 N m, see results/fem/calibration.json)"
+            description: "relief at the tip circle, um (default 30: the least loaded transmission error of the whole-gear FE at 150 N m, a typical relief for this size; the paper's sector model needs 91.5 for its 30.8 MN/m, README)"
             minimum: 0
             maximum: 500
-            default: 91.5
+            default: 30.0
           start_roll_angle_deg:
             type: ["number", "null"]
             description: "roll angle where the relief starts, deg; null = the operating pitch point (tan of the working pressure angle)"
