@@ -1,8 +1,9 @@
-"""FE contact stage: elastic gear sectors, frictional contact, mesh stiffness, gauge strains.
+"""FE contact stage: elastic gear bodies, frictional contact, mesh stiffness, gauge strains.
 
 Method (``python -m fem --help``)
 ---------------------------------
-- Bodies: the two gmsh sectors of :mod:`fem.mesh` (geometry helper), scikit-fem
+- Bodies: the two gmsh gear bodies of :mod:`fem.mesh` (``fem.body``: the whole
+  gear by default, or the paper's free-cut sector for comparison), scikit-fem
   ``ElementVector(ElementTriP2())``, plane strain (default; plane stress and
   generalized plane strain with a uniform axial strain and zero axial force are
   options), thickness = face width. Gear a is clamped at its bore; gear b is
@@ -32,21 +33,23 @@ Method (``python -m fem --help``)
   share per pair, pairs in contact, peak pressure; the force-approach law
   (0 .. 3x the nominal torque); gauge hoop strain over a full turn by
   superposition of the contact loads' influences (teeth beyond +-1 of the gauge
-  tooth contribute nothing: the far field of the clamped sector).
+  tooth are left out: the influence is computed only on the contact teeth).
 - Gauges (default, documented choice): hoop strain about the gear axis averaged
   over a 1 mm grid centred at the loaded-side (left) root-fillet point of gear
-  a whose tangent makes 38 deg with the tooth centre line, tooth 0; three
+  a whose tangent makes 38.9 deg with the tooth centre line, tooth 0; three
   gauges on adjacent teeth = the same signal shifted by one pitch. The rig's
   gauge position is not published and the hoop strain there is a
   near-cancellation of the surface strain and the Poisson strain normal to the
-  surface, so the reading is very sensitive to the position (150 N m: 444
-  microstrain peak-to-peak at the ISO 6336-3 30-deg point, 801 at 35, 1026 at
-  38, 1564 at 45 deg). 38 deg is the position that reproduces the measured
-  1017: the static gauge comparison is a fit, the dynamic one (K_V) is not.
-- Calibration: tip relief v_max sweep at the nominal torque reusing one
-  condensed model (the relief changes the gaps, not the compliance).
+  surface, so the reading is very sensitive to the position (whole gear, 30 um
+  relief, 150 N m: 416 microstrain peak-to-peak at the ISO 6336-3 30-deg
+  point, 683 at 34, 955 at 38, 1026 at 39 deg). 38.9 deg is the position that
+  reproduces the measured 1017: the static gauge comparison is a fit, the
+  dynamic one (K_V) is not.
+- Calibration (optional, ``fem.calibration.target_k_midrange_MN_per_m``): tip
+  relief v_max sweep at the nominal torque reusing one condensed model (the
+  relief changes the gaps, not the compliance).
 
 Verification: tests/test_fem_*.py (NAFEMS FENET D3613 and two-cylinder Hertz,
-fast vs direct FE, mesh convergence, kinematic e0, ISO 6336-1 c', linearity,
+fast vs direct FE, mesh and body-size convergence, kinematic e0, ISO 6336-1 c', linearity,
 bad input). Performance: benchmarks/fem_sweep.py.
 """

@@ -147,7 +147,7 @@ def build_parser() -> argparse.ArgumentParser:
         return s
 
     s = add(
-        "condense", cmd_condense, "mesh both sectors, factorise once, condense on the contact grids"
+        "condense", cmd_condense, "mesh both gears, factorise once, condense on the contact grids"
     )
     s.add_argument("--out", required=True, help="compliance .npz")
     s = add("sweep", cmd_sweep, "LTCA over the roll positions of one chunk at one torque")
@@ -199,7 +199,7 @@ def main(argv: list[str] | None = None) -> int:
     except Exception as exc:  # a clear one-line message for config errors
         from pipeline.config import ConfigError
 
-        try:  # the sector mesher's own input check (raised before meshing)
+        try:  # the mesher's own input check (raised before meshing)
             from fem.mesh import MeshInputError
         except ImportError:  # pragma: no cover
             MeshInputError = ConfigError  # noqa: N806

@@ -156,7 +156,9 @@ def test_analysis_types_order_the_stiffness():
     pair = pair_from_params(relief(V_MAX_UM))
     k = {}
     for analysis in ("plane_strain", "generalized_plane_strain", "plane_stress"):
-        model = build_model(pair, FemSettings(h_contact_m=0.25e-3, analysis=analysis))
+        # a property of the constitutive law: the cheaper sector body shows it as well
+        st = FemSettings(h_contact_m=0.25e-3, analysis=analysis, body="sector")
+        model = build_model(pair, st)
         res = run_positions(model, 150.0, phases(8), progress=False)
         k[analysis] = stiffness_stats(res, model.rb)["k_midrange_MN_per_m"]
     assert k["plane_stress"] < k["generalized_plane_strain"] < k["plane_strain"]
