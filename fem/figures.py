@@ -83,7 +83,9 @@ def all_figures(fem, pair, model_path, ltca, gauges, out_dir):
         )
         axes[1].plot(r["xi"], rb * r["q"] * 1e6, color=line.get_color(), label=f"lste {M:g} N m")
     axes[1].plot(res[0]["xi"], res[0]["e0"] * 1e6, "k--", label="e0 (unloaded)")
-    axes[0].axhline(fem["calibration"]["target_k_midrange_MN_per_m"], color="gray", lw=0.8)
+    target = fem["calibration"]["target_k_midrange_MN_per_m"]
+    if target is not None:  # null: no calibration target to show
+        axes[0].axhline(target, color="gray", lw=0.8, label=f"calibration target {target:g}")
     axes[0].set_ylabel("mesh stiffness (MN/m)")
     axes[1].set_ylabel("transmission error (um)")
     axes[1].set_xlabel("mesh phase xi")

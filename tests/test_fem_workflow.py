@@ -17,7 +17,11 @@ import yaml
 from tests.conftest import ROOT
 from tests.workflow_utils import copy_project, planned_jobs, snakemake
 
-TARGETS = ("results/fem/summary.json", "results/dynamics/modal.csv")
+TARGETS = (
+    "results/fem/summary.json",
+    "results/fem/figures/fem_stiffness_te.png",
+    "results/dynamics/modal.csv",
+)
 
 
 def _config() -> dict:
