@@ -46,35 +46,44 @@ def current_meshtri(scale: float = 1.0) -> tuple[MeshTri, np.ndarray]:
 
 def facets_of_curves(mesh: MeshTri, tag_to_index: np.ndarray, curves: list[int]) -> np.ndarray:
     """Indices into ``mesh.facets`` of the gmsh line elements on the given curve entities."""
+    return facets_of_groups(mesh, tag_to_index, {"": curves})[""]
+
+
+def facets_of_groups(
+    mesh: MeshTri, tag_to_index: np.ndarray, groups: dict[str, list[int]]
+) -> dict[str, np.ndarray]:
+    """:func:`facets_of_curves` for many named curve groups (the facet keys sorted once)."""
     n = mesh.p.shape[1]
     f = np.sort(mesh.facets, axis=0)
     keys = f[0].astype(np.int64) * n + f[1]
     order = np.argsort(keys)
     sorted_keys = keys[order]
-    out = []
-    for c in curves:
-        etypes, _, enodes = gmsh.model.mesh.getElements(1, c)
-        for et, nodes in zip(etypes, enodes, strict=True):
-            if et != 1:
-                continue
-            e = tag_to_index[np.asarray(nodes, dtype=np.int64).reshape(-1, 2)]
-            e.sort(axis=1)
-            k = e[:, 0] * n + e[:, 1]
-            pos = np.searchsorted(sorted_keys, k)
-            if np.any(pos >= len(sorted_keys)) or np.any(
-                sorted_keys[np.minimum(pos, len(keys) - 1)] != k
-            ):
-                raise RuntimeError(f"gmsh line elements of curve {c} do not match mesh facets")
-            out.append(order[pos])
-    return np.unique(np.concatenate(out)) if out else np.zeros(0, dtype=np.int64)
+    result = {}
+    for name, curves in groups.items():
+        out = []
+        for c in curves:
+            etypes, _, enodes = gmsh.model.mesh.getElements(1, c)
+            for et, nodes in zip(etypes, enodes, strict=True):
+                if et != 1:
+                    continue
+                e = tag_to_index[np.asarray(nodes, dtype=np.int64).reshape(-1, 2)]
+                e.sort(axis=1)
+                k = e[:, 0] * n + e[:, 1]
+                pos = np.searchsorted(sorted_keys, k)
+                if np.any(pos >= len(sorted_keys)) or np.any(
+                    sorted_keys[np.minimum(pos, len(keys) - 1)] != k
+                ):
+                    raise RuntimeError(f"gmsh line elements of curve {c} do not match mesh facets")
+                out.append(order[pos])
+        result[name] = np.unique(np.concatenate(out)) if out else np.zeros(0, dtype=np.int64)
+    return result
 
 
 def model_to_meshtri(scale: float = 1.0) -> tuple[MeshTri, dict[str, np.ndarray]]:
     """Linear triangles of the current gmsh model; physical curves become facet index sets."""
     mesh, tag_to_index = current_meshtri(scale)
-    boundaries: dict[str, np.ndarray] = {}
+    groups: dict[str, list[int]] = {}
     for dim, ptag in gmsh.model.getPhysicalGroups(1):
         name = gmsh.model.getPhysicalName(dim, ptag) or f"curve_{ptag}"
-        ents = [int(e) for e in gmsh.model.getEntitiesForPhysicalGroup(dim, ptag)]
-        boundaries[name] = facets_of_curves(mesh, tag_to_index, ents)
-    return mesh, boundaries
+        groups[name] = [int(e) for e in gmsh.model.getEntitiesForPhysicalGroup(dim, ptag)]
+    return mesh, facets_of_groups(mesh, tag_to_index, groups)

@@ -44,7 +44,7 @@ import gmsh
 import numpy as np
 from skfem import MeshTri
 
-from fem.gmsh_io import current_meshtri, facets_of_curves
+from fem.gmsh_io import current_meshtri, facets_of_groups
 from geometry.gear import GearPair
 from geometry.profile import (
     flank_points,
@@ -160,10 +160,14 @@ def _tooth_pieces(
     # Enough profile points that the splines follow the curves closely between nodes.
     n_flank = max(int(pts.get("flank", 80)), int(6e-3 / h_contact_m))
     prof = tooth_profile(g, n_flank=n_flank, n_fillet=max(int(pts.get("fillet", 40)), 60), n_root=5)
+    # teeth beyond +-2 carry neither contact nor gauges and get h_coarse elements: a
+    # lighter spline is enough there (fewer gmsh points for a whole gear)
+    far = tooth_profile(g, n_flank=24, n_fillet=20, n_root=3)
     pieces: list[_Piece] = []
     for k in body_teeth(pair, gear, n_teeth):
-        xy = rotate(prof.xy, tooth_rotation(g, k))
-        seg = prof.segment
+        p_k = prof if abs(k) <= 2 else far
+        xy = rotate(p_k.xy, tooth_rotation(g, k))
+        seg = p_k.segment
 
         def part(*names, xy=xy, seg=seg):
             p = np.vstack([xy[seg == n] for n in names])
@@ -448,7 +452,7 @@ def mesh_body(
             bore_arcs = [geo.addCircleArc(bp[i], centre, bp[(i + 1) % 4]) for i in range(4)]
             loop = geo.addCurveLoop([c for _, c in curves])
             hole = geo.addCurveLoop(bore_arcs)
-            surf = geo.addPlaneSurface([loop, hole])
+            geo.addPlaneSurface([loop, hole])
             sides: list[int] = []
         else:
             start_xy, end_xy = pieces[0].xy[0], pieces[-1].xy[-1]
@@ -468,7 +472,7 @@ def mesh_body(
             ]
             side_l = geo.addLine(bores[2], first_tag)
             loop = geo.addCurveLoop([c for _, c in curves] + [side_r, *bore_arcs, side_l])
-            surf = geo.addPlaneSurface([loop])
+            geo.addPlaneSurface([loop])
             sides = [side_l, side_r]
         geo.synchronize()
 
@@ -481,11 +485,8 @@ def mesh_body(
         groups["bore"] = bore_arcs
         if sides:
             groups["sides"] = sides
-        for name, cs in groups.items():
-            gmsh.model.addPhysicalGroup(1, cs, name=name)
-        for name, cs in gauge_curves.items():
-            gmsh.model.addPhysicalGroup(1, cs, name=f"gauge:{name}")
-        gmsh.model.addPhysicalGroup(2, [surf], name="body")
+        # no gmsh physical groups: the facets are collected from the curve tags directly
+        # (adding ~230 named groups cost a fifth of the whole-gear meshing time)
 
         fine = [
             c
@@ -516,10 +517,8 @@ def mesh_body(
         gmsh.option.setNumber("Mesh.Algorithm", 6)
         gmsh.model.mesh.generate(2)
         mesh, tag_to_index = current_meshtri()
-        boundaries = {name: facets_of_curves(mesh, tag_to_index, cs) for name, cs in groups.items()}
-        gauge_facets = {
-            name: facets_of_curves(mesh, tag_to_index, cs) for name, cs in gauge_curves.items()
-        }
+        boundaries = facets_of_groups(mesh, tag_to_index, groups)
+        gauge_facets = facets_of_groups(mesh, tag_to_index, gauge_curves)
     finally:
         try:
             gmsh.model.remove()
