@@ -1,5 +1,5 @@
 type: object
-description: "fem stage: static frictional contact of the two gear sectors (scikit-fem P2), mesh stiffness, transmission error and gauge strains"
+description: "fem stage: static frictional contact of the two gear bodies (scikit-fem P2), mesh stiffness, transmission error and gauge strains"
 additionalProperties: false
 default: {}
 properties:
@@ -26,6 +26,11 @@ properties:
     minimum: 1
     maximum: 64
     default: 1
+  body:
+    type: string
+    description: "FE body of each gear: whole = the whole gear, all teeth from the bore to the tips (converged in body size); sector = a free-cut sector of geometry.sector_teeth teeth, the paper's method, kept for comparison (its free radial cuts let it bend as a wedge clamped at the bore and soften the mesh by a third with 5 teeth; README)"
+    enum: ["whole", "sector"]
+    default: "whole"
   analysis:
     type: string
     description: "2-D analysis type (thickness = face width)"
@@ -46,7 +51,7 @@ properties:
       nu: {type: number, description: "Poisson's ratio, -", minimum: 0, exclusiveMaximum: 0.5, default: 0.3}
   mesh:
     type: object
-    description: "sector meshes (sector teeth and bore radius are geometry keys)"
+    description: "gear-body meshes (bore radius and sector teeth are geometry keys)"
     additionalProperties: false
     default: {}
     properties:
@@ -76,7 +81,7 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      tangent_angle_deg: {type: number, description: "gauge centre: fillet point whose tangent makes this angle with the tooth centre line, deg (30 = ISO 6336-3 critical section; default 38 fitted to the measured 1017 microstrain at 150 N m since the rig gauge position is not published)", minimum: 5, maximum: 85, default: 38.0}
+      tangent_angle_deg: {type: number, description: "gauge centre: fillet point whose tangent makes this angle with the tooth centre line, deg (30 = ISO 6336-3 critical section; default 38.9 fitted to the measured 1017 microstrain at 150 N m with the whole-gear body, since the rig gauge position is not published)", minimum: 5, maximum: 85, default: 38.9}
       length_mm: {type: number, description: "gauge grid length along the root surface, mm", exclusiveMinimum: 0, maximum: 5, default: 1.0}
       count: {type: integer, description: "gauges on adjacent teeth, -", minimum: 1, maximum: 9, default: 3}
       measured_pp_microstrain: {type: number, description: "measured peak-to-peak at the nominal torque, 140 Hz (paper), microstrain", exclusiveMinimum: 0, default: 1017.0}
@@ -93,7 +98,7 @@ properties:
         items: {type: number, minimum: 0, maximum: 500}
         minItems: 2
         default: [40, 60, 80, 100, 120, 140]
-      target_k_midrange_MN_per_m: {type: number, description: "target secant midrange stiffness, MN/m (paper)", exclusiveMinimum: 0, default: 30.8}
+      target_k_midrange_MN_per_m: {type: ["number", "null"], description: "target secant midrange stiffness at the nominal torque, MN/m; null = no calibration (the workflow does not schedule it); the paper's 30.8 is the secant stiffness of its own 5-tooth sector model, relief gap included (README)", exclusiveMinimum: 0, default: null}
       positions_per_period: {type: integer, description: "roll positions per mesh period of the calibration runs, -", minimum: 8, maximum: 4096, default: 64}
   figures:
     type: object
