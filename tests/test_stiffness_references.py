@@ -44,14 +44,14 @@ def relief(v_max_um: float) -> dict:
 def fe_comparison_model(v_max_um: float = 0.0, h_contact_mm: float = 0.25):
     """The FE body of the comparisons below: the default pair, friction 0.
 
-    A half gear (z/2 teeth) built through the API, clamped at the bore; with a
-    whole-gear default body, drop ``sector_teeth`` below (the one line to change).
+    The default body, the whole gear clamped at the bore (converged in body
+    size, tests/test_fem_convergence.py).
     """
     from fem.gears import FemSettings, build_model
 
-    z = cfg.validate({"geometry": {}})["geometry"]["gear_a"]["teeth"]
-    pair = default_pair(relief(v_max_um), sector_teeth=z // 2)
-    return build_model(pair, FemSettings(h_contact_m=h_contact_mm * 1e-3, friction=0.0))
+    pair = default_pair(relief(v_max_um))
+    settings = FemSettings(h_contact_m=h_contact_mm * 1e-3, friction=0.0, body="whole")
+    return build_model(pair, settings)
 
 
 # ---------------------------------------------------------------- closed forms
