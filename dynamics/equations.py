@@ -1,4 +1,4 @@
-"""Right-hand side of the rig's vibratory equations of motion (SPEC section 4).
+"""Right-hand side of the rig's vibratory equations of motion (docs/model.md, section 4).
 
 Coordinates
 -----------
@@ -33,7 +33,7 @@ gears; elements 4-5 in table 4). Two servo laws and the published pair,
     there is statically determinate, so in static equilibrium every element
     of the loop carries the loop torque scaled by the gear ratios and the test
     mesh carries ``F0 = M / r_b`` *exactly, at every phase, whatever the
-    transmission error* -- SPEC section 4's requirement ("the locked-in loop
+    transmission error* -- the requirement of docs/model.md section 4.3 ("the locked-in loop
     torque M must appear in every element of the loop ... the test mesh then
     carries M / r_b"), and the reason the quasi-static run reproduces
     ``lste(xi)``. The pair must act on the slave shaft: the paper's pair on

@@ -3,7 +3,7 @@
 The rig is a list of rotating elements (inertia, and a base radius for gears)
 and a list of connections between them (shafts/joints and external gear
 meshes), as in ``data/rig_table4.yaml``. All angles are positive in the same
-sense (SPEC section 4), so
+sense (docs/model.md, section 4.1), so
 
 - a shaft or joint between ``a`` and ``b`` stores ``k (theta_a - theta_b)^2 / 2``
   (coupling vector ``v = (1, -1)`` at ``(a, b)``);

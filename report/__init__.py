@@ -1,5 +1,5 @@
 """Analysis and report stage: K_V, FRF and stabilization, Poincare maps, waterfall, sensitivity,
-predicted versus measured gauge strain, and results/summary.md (SPEC section 5, issue 6).
+predicted versus measured gauge strain, and results/summary.md (docs/model.md, section 5).
 
 Modules
 -------
@@ -17,7 +17,7 @@ Modules
 - :mod:`report.gauges`: user gauge records (robust CSV reader), the rig's K_V
   (peak-to-peak at speed / at the 140 Hz reference), and the predicted dynamic gauge
   signal (FE signal scaled by F_dyn / F_static along the gauge tooth's passage).
-- :mod:`report.iso6336`: ISO 6336-1 Method B K_V (written by the geometry helper).
+- :mod:`report.iso6336`: ISO 6336-1 Method B stiffness and K_V.
 - :mod:`report.summary`: results/summary.md.
 - :mod:`report.synthetic`: fake upstream results in the contract formats (tests, dry runs).
 

@@ -1,4 +1,4 @@
-"""Predicted versus measured root strain-gauge signals (SPEC section 5, issue 6 item 8).
+"""Predicted versus measured root strain-gauge signals (docs/model.md, section 5).
 
 Measured K_V the rig's way: peak-to-peak gauge signal at speed / peak-to-peak at
 the quasi-static 140 Hz reference.

@@ -1,4 +1,4 @@
-"""Readers of the upstream stages' result files (the contracts in CONVENTIONS.md).
+"""Readers of the upstream stages' result files (the file formats of docs/model.md, section 6).
 
 Each reader checks the columns / datasets it needs and raises :class:`ContractError`
 naming the file and what is missing, so that a change in an upstream format fails

@@ -1,4 +1,4 @@
-"""Dynamic overload factor K_V and contact loss (SPEC section 5).
+"""Dynamic overload factor K_V and contact loss (docs/model.md, section 5).
 
 K_V = peak mesh force / static mesh force M / r_b, evaluated in consecutive
 windows of a few mesh periods so that a survey gives a curve against mesh

@@ -1,4 +1,4 @@
-"""Poincare maps: (transmission error, its rate) sampled once per mesh period (SPEC section 5)."""
+"""Poincare maps: (transmission error, its rate) once per mesh period (docs/model.md, 5)."""
 
 from __future__ import annotations
 

@@ -10,7 +10,7 @@ import yaml
 from report.io import read_json, read_kv, read_modal, read_table
 
 #: Single-DOF resonance of the test pair quoted by the paper (ISO 6336 mesh stiffness, rig
-#: inertias), SPEC section 2; not in published_results.yaml.
+#: inertias), the paper's section on the test gears; not in published_results.yaml.
 PAPER_SDOF_RESONANCE_HZ = 1307.0
 #: A run and a measurement closer than this in mesh frequency are at the same speed.
 SAME_SPEED_HZ = 5.0
@@ -280,7 +280,7 @@ def build_summary(
         f_res = iso_d["resonance_mesh_frequency_Hz"]
         lines.append(
             f"| ISO 6336-1 single-DOF resonance of the test pair (mesh frequency), Hz | "
-            f"{f_res:.0f} | {PAPER_SDOF_RESONANCE_HZ} | paper (SPEC section 2) | "
+            f"{f_res:.0f} | {PAPER_SDOF_RESONANCE_HZ} | paper | "
             f"{_rel(f_res, PAPER_SDOF_RESONANCE_HZ)} |"
         )
         for f, k in iso_d.get("kv_at_steady", {}).items():

@@ -86,7 +86,7 @@ def test_harmonic_balance_static_limit_and_truncation(pair):
 
 @pytest.mark.parametrize("preload", ["twist", "torque"])
 def test_140_hz_deviation_is_the_periodic_solution(pair, preload):
-    """SPEC's "140 Hz is quasi-static" against the FE table, decided by the reference.
+    """The paper's "140 Hz is quasi-static" against the FE table, decided by the reference.
 
     The periodic solution itself (no integrator) deviates from ``M / r_b`` by
     4.9 % (twist servo: 2.5 % static through the loop compliance plus the 6th-8th

@@ -3,12 +3,12 @@ description: "dynamics stage settings"
 additionalProperties: false
 default: {}
 properties:
-  # --- rig model and modal analysis (owned by the rig helper: dynamics/rig.py, modal.py, campbell.py)
+  # --- rig model and modal analysis (dynamics/rig.py, modal.py, campbell.py)
   rig_file:
     type: string
     description: "path of the lumped rig YAML (table-4 units: inertia kg m^2, base radius mm, torsional stiffness MN m/rad, mesh stiffness MN/m), relative to the repo root"
     default: "data/rig_table4.yaml"
-  # --- time integration: surveys and steady runs (owned by dynamics/runs.py, integrator.py)
+  # --- time integration: surveys and steady runs (dynamics/runs.py, integrator.py)
   mesh_model:
     type: string
     description: "test-mesh law of the steady runs without a case in their name: linear (k_tangent(xi) and e(xi) = lste - F0/k_tangent at torque_Nm, the consistent reformulation), nonlinear (FE force-approach law F(xi, approach) over loads) or paper (the published law: k_secant(xi) with e(xi) = lste(xi), the FE deflection in the spring and in the excitation) (-)"
@@ -16,7 +16,7 @@ properties:
     default: linear
   preload:
     type: string
-    description: "servo law locking the torque into the loop at the 4-5 slave shaft (-): torque = force-controlled, a constant torque pair replaces that shaft's elasticity, so the static test-mesh force is M / r_b exactly at every phase (SPEC section 4); twist = position-controlled, a fixed imposed twist of that shaft (the static mesh force then follows the TE through the loop compliance, ~2.5 % with the FE tables). Default twist: it keeps the closed loop whose modes match the published ones, while torque frees the 5..11 branch (an extra ~100 Hz mode) and makes the test mesh alone accelerate it during a ramp"
+    description: "servo law locking the torque into the loop at the 4-5 slave shaft (-): torque = force-controlled, a constant torque pair replaces that shaft's elasticity, so the static test-mesh force is M / r_b exactly at every phase (docs/model.md, section 4.3); twist = position-controlled, a fixed imposed twist of that shaft (the static mesh force then follows the TE through the loop compliance, ~2.5 % with the FE tables). Default twist: it keeps the closed loop whose modes match the published ones, while torque frees the 5..11 branch (an extra ~100 Hz mode) and makes the test mesh alone accelerate it during a ramp"
     enum: [torque, twist, pair]
     default: twist
   paper_preload:
