@@ -70,13 +70,26 @@ def _scipy_reference(model, t1, t_eval, rtol):
     return np.array([o[0] for o in out]), np.array([o[1] for o in out])
 
 
+def _ramp_matters(m, t1, alpha):
+    """The ramp's phase term alpha t^2 / 2 reaches a sizeable part of a mesh cycle."""
+    if alpha:
+        assert m.system.alpha == alpha and 0.5 * alpha * t1**2 > 0.05
+
+
+@pytest.mark.parametrize("alpha", [0.0, 2.0e4], ids=["constant", "ramp"])
 @pytest.mark.parametrize("model_name", ["linear", "nonlinear"])
-def test_matches_scipy_dop853_in_contact(tables, model_name):
+def test_matches_scipy_dop853_in_contact(tables, model_name, alpha):
+    """Drive contact throughout, at constant speed and during a fast speed ramp
+    (6533 -> 6613 Hz in 4 ms: the ramp's phase term alpha t^2 / 2 is 0.16 cycles)."""
     ltca, fa = tables
     F0 = 150.0 / R_B
     law = linear_law(ltca, F0) if model_name == "linear" else nonlinear_law(fa, F0)
-    m = rig_model(load_rig(RIG), law, 56, 40e-6, 0.05, 6533.0)
-    t1 = 0.004 if model_name == "linear" else 0.0015
+    # the twist servo's stiff slave shaft carries the ramp's inertia load (the torque
+    # servo leaves it to the test mesh, which then lands on its back flank)
+    preload = "twist" if alpha else "torque"
+    m = rig_model(load_rig(RIG), law, 56, 40e-6, 0.05, 6533.0, alpha, preload=preload)
+    t1 = 0.004 if model_name == "linear" else (0.0025 if alpha else 0.0015)
+    _ramp_matters(m, t1, alpha)
     sol = _run(m, t1, 1e-10)
     F_ref, state_ref = _scipy_reference(m, t1, sol.time_s, 1e-10)
     assert np.all(state_ref == 1) and np.all(sol.contact_state == 1)
@@ -84,20 +97,32 @@ def test_matches_scipy_dop853_in_contact(tables, model_name):
     assert np.max(np.abs(sol.mesh_force_N - F_ref)) < 1e-4 * F0
 
 
-def test_matches_scipy_dop853_with_contact_loss(tables):
+@pytest.mark.parametrize("alpha", [0.0, 1.0e4], ids=["constant", "ramp"])
+@pytest.mark.parametrize("model_name", ["linear", "nonlinear"])
+def test_matches_scipy_dop853_with_contact_loss(tables, model_name, alpha):
+    """Separations and back-side impacts near the mesh resonance, at constant speed and
+    during a ramp through it (1150 -> 1350 Hz in 20 ms), linear and table mesh laws."""
     _, fa = tables
     F0 = 30.0 / R_B  # light preload, amplified excitation, near the mesh resonance
-    law = linear_law(linear_from_force_approach(fa, F0), F0, te_scale=3.0)
-    m = rig_model(load_rig(RIG), law, 56, 40e-6, 0.05, 1250.0)
-    t1 = 0.02
+    if model_name == "linear":
+        law = linear_law(linear_from_force_approach(fa, F0), F0, te_scale=3.0)
+    else:
+        law = nonlinear_law(fa, F0, te_scale=3.0)
+    f0 = 1250.0 if alpha == 0 else 1150.0
+    m = rig_model(load_rig(RIG), law, 56, 40e-6, 0.05, f0, alpha)
+    t1 = 0.02 if model_name == "linear" else 0.008  # the table law's reference is slow
+    _ramp_matters(m, t1, alpha)
     sol = _run(m, t1, 1e-10)
     F_ref, state_ref = _scipy_reference(m, t1, sol.time_s, 1e-10)
     assert {-1, 0, 1} <= set(np.unique(sol.contact_state))  # separations and back impacts
-    assert sol.n_events > 20
+    assert {-1, 0, 1} <= set(np.unique(state_ref))
+    assert sol.n_events > (20 if model_name == "linear" else 8)
     same = state_ref == sol.contact_state
     assert same.mean() > 0.995
-    both = same & (state_ref == 1)
-    assert np.max(np.abs(sol.mesh_force_N - F_ref)[both]) < 1e-4 * F0
+    for side in (1, -1):  # drive and back-side contact both agree
+        both = same & (state_ref == side)
+        assert both.sum() > 10
+        assert np.max(np.abs(sol.mesh_force_N - F_ref)[both]) < 1e-4 * F0
 
 
 def _constant_law(k: float, e: np.ndarray | None = None) -> MeshLaw:

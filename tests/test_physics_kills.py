@@ -1,0 +1,284 @@
+"""Quantities that plausible one-line bugs change, asserted directly.
+
+Each test pins a number that a small slip in the physics moves while leaving
+every output finite and monotone: the direction of the gauge strain, the radius
+of the stiffness statistics, the free play handed to the rig model, the
+mesh-phase term of a speed ramp and the FRF estimator. README "Testing"
+describes the mutation run these tests came from.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from skfem import MeshTri
+
+from dynamics import runs
+from dynamics.equations import NumpyRHS, rig_model
+from dynamics.integrator import integrate
+from dynamics.meshtable import linear_law, load_ltca, write_synthetic_tables
+from dynamics.rig import load_rig
+from fem.elastic import hoop_strain_functional, make_body, rigid_field
+from fem.material import Material
+from pipeline.config import section_defaults
+from report.frf import h1_estimate
+from tests.conftest import ROOT
+
+RIG = str(ROOT / "data" / "rig_table4.yaml")
+FE_LTCA = ROOT / "tests" / "data" / "fe_ltca_150Nm.csv"
+
+
+# --------------------------------------------------------------------------- gauge strain
+
+
+@pytest.fixture(scope="module")
+def strip_body():
+    """A P2 body on the rectangle [0, 0.2] x [0.9, 1.0] (m), centre of the hoop at the origin."""
+    mesh = MeshTri.init_tensor(np.linspace(0.0, 0.2, 9), np.linspace(0.9, 1.0, 5))
+    body = make_body(mesh, np.array([], int), Material())
+    top = mesh.facets_satisfying(lambda x: np.isclose(x[1], 1.0), boundaries_only=True)
+    return body, top
+
+
+def _field(body, fn):
+    return rigid_field(body, fn)  # P2 interpolation of any field (exact for linear ones)
+
+
+def test_hoop_strain_functional_on_known_displacement_fields(strip_body):
+    """Average of e_tt, t = (-y, x) / r, along y = 1, 0 <= x <= 0.2, for exact linear fields.
+
+    Uniaxial u = (eps x, 0): e_tt = eps / (1 + x^2) (the radial strain would be
+    eps x^2 / (1 + x^2), ~1 % of it); shear u = (g y, 0): e_tt = -g x / (1 + x^2);
+    a uniform dilatation is eps in every direction; a small rotation strains nothing.
+    """
+    body, top = strip_body
+    row = hoop_strain_functional(body, top)
+    L, eps, g = 0.2, 1e-3, 1e-3
+    uni = row @ _field(body, lambda p: np.array([eps * p[0], 0 * p[0]]))
+    assert uni == pytest.approx(eps * np.arctan(L) / L, rel=1e-9)
+    shear = row @ _field(body, lambda p: np.array([g * p[1], 0 * p[0]]))
+    assert shear == pytest.approx(-g * np.log(1 + L**2) / (2 * L), rel=1e-9)
+    dil = row @ _field(body, lambda p: eps * p)
+    assert dil == pytest.approx(eps, rel=1e-9)
+    rot = row @ _field(body, lambda p: 1e-3 * np.array([-p[1], p[0]]))
+    assert abs(rot) < 1e-15
+    # an off-origin centre: the same uniaxial field seen about (0.1, 0) is eps/(1 + x'^2)
+    # with x' = x - 0.1 in [-0.1, 0.1]
+    row_c = hoop_strain_functional(body, top, centre=np.array([0.1, 0.0]))
+    uni_c = row_c @ _field(body, lambda p: np.array([eps * p[0], 0 * p[0]]))
+    assert uni_c == pytest.approx(eps * np.arctan(0.1) / 0.1, rel=1e-9)
+
+
+@pytest.fixture(scope="module")
+def gauge_signal_150():
+    """The 150 N m gauge signal over one turn, default gauge and relief, 0.25 mm contact mesh."""
+    from fem.gears import FemSettings, build_model
+    from fem.sweep import gauge_signal, phases, run_positions
+    from geometry.gear import pair_from_params
+
+    fem = section_defaults("fem")
+    pair = pair_from_params({})
+    settings = FemSettings.from_config(fem)
+    settings = type(settings)(**{**settings.__dict__, "h_contact_m": 0.25e-3})
+    model = build_model(pair, settings)
+    res = run_positions(model, 150.0, phases(16), progress=False)
+    _, sig = gauge_signal(res, pair.a.teeth, 1)
+    return sig[:, 0] * 1e6, fem["gauges"]["measured_pp_microstrain"]
+
+
+def test_gauge_signal_has_compressive_lobe_and_measured_peak_to_peak(gauge_signal_150):
+    """Hoop strain at the loaded-side fillet: tension when the gauge tooth is loaded,
+    compression when the neighbour ahead of it is; peak-to-peak close to the 1017 ue measured.
+
+    A radial (instead of hoop) gauge direction keeps the peak-to-peak (1033 ue) but
+    loses the compressive lobe (min 0) and moves the maximum from ~720 to ~1030 ue.
+    """
+    sig, measured = gauge_signal_150
+    smax, smin = float(sig.max()), float(sig.min())
+    pp = smax - smin
+    assert pp == pytest.approx(measured, rel=0.10)
+    assert smin < -0.2 * smax  # the compressive lobe (measured ~ -0.4 of the maximum)
+    assert smax < 0.85 * pp  # the maximum is not the whole peak-to-peak
+    # the far field (gauge tooth away from the mesh) reads zero: most of the turn
+    assert np.mean(np.abs(sig) < 1e-3 * pp) > 0.8
+
+
+# --------------------------------------------------------------------------- FE summary
+
+
+def test_fem_summary_recomputed_from_the_ltca_csv(tmp_path):
+    """summary.json's stiffness statistics equal those of the CSV's k_secant and lste columns.
+
+    ``k = M / (r_b^2 q)`` needs the base radius; the pitch radius gives 25 instead of 31 MN/m.
+    """
+    from fem.summary import make_summary
+    from fem.sweep import gauge_table
+    from geometry.gear import pair_from_params
+
+    csv = np.genfromtxt(FE_LTCA, delimiter=",", names=True)
+    res = {
+        "torque_Nm": np.array(150.0),
+        "xi": csv["mesh_phase"],
+        "q": csv["hub_rotation_rad"],
+        "e0": csv["e0_um"] * 1e-6,
+        "pmax": csv["max_contact_pressure_MPa"] * 1e6,
+    }
+    ltca = tmp_path / "ltca_150Nm.npz"
+    np.savez(ltca, **res)
+    ang = np.linspace(0.0, 360.0, 9)[:-1]
+    sig = np.column_stack([np.sin(np.radians(ang)), np.cos(np.radians(ang))]) * 500e-6
+    gauges = tmp_path / "gauges_150Nm.csv"
+    gauges.write_text(gauge_table(ang, sig))
+    model = tmp_path / "model.npz"
+    np.savez(model, meta=np.array(json.dumps({"timings": {"mesh_s": 1.0}})))
+    fem = section_defaults("fem")
+    pair = pair_from_params({})
+    assert pair.b.base_radius_m == pytest.approx(0.0645, abs=1e-4)  # the published r_b
+    out = make_summary(fem, pair, [str(ltca)], [str(gauges)], str(model))
+    st = out["torques"]["150"]
+    k = csv["k_secant_N_per_m"] / 1e6
+    assert st["k_midrange_MN_per_m"] == pytest.approx((k.max() + k.min()) / 2, rel=1e-5)
+    assert st["k_min_MN_per_m"] == pytest.approx(k.min(), rel=1e-5)
+    assert st["k_max_MN_per_m"] == pytest.approx(k.max(), rel=1e-5)
+    assert st["k_mean_MN_per_m"] == pytest.approx(k.mean(), rel=1e-5)
+    assert st["lste_pp_um"] == pytest.approx(np.ptp(csv["lste_um"]), abs=1e-4)
+    assert st["lste_mean_um"] == pytest.approx(csv["lste_um"].mean(), abs=1e-4)
+    assert st["max_contact_pressure_MPa"] == pytest.approx(csv["max_contact_pressure_MPa"].max())
+    assert st["gauge_max_microstrain"] == pytest.approx(500.0, rel=1e-6)
+    assert st["gauge_min_microstrain"] == pytest.approx(-500.0, rel=1e-6)
+    assert st["gauge_pp_each_microstrain"] == pytest.approx([1000.0, 1000.0], rel=1e-6)
+    meas = out["measured"]
+    target = fem["calibration"]["target_k_midrange_MN_per_m"]
+    assert meas["k_midrange_relative_difference"] == pytest.approx(
+        st["k_midrange_MN_per_m"] / target - 1
+    )
+    assert meas["gauge_pp_relative_difference"] == pytest.approx(
+        1000.0 / fem["gauges"]["measured_pp_microstrain"] - 1
+    )
+
+
+# --------------------------------------------------------------------------- backlash
+
+
+@pytest.fixture(scope="module")
+def dyn_inputs(tmp_path_factory):
+    d = tmp_path_factory.mktemp("kills_dyn")
+    ltca, fa = write_synthetic_tables(d, lste_ripple_m=3e-6)
+    pair = d / "pair.json"
+    pair.write_text(json.dumps({"gears": {"a": {"teeth": 56}}, "backlash_mm": 0.08}))
+    return {"ltca": str(ltca), "fa": str(fa), "pair": str(pair)}
+
+
+def _dyn_params(**over):
+    p = section_defaults("dynamics")
+    p.update(over)
+    return p
+
+
+def _static_compression(setup) -> float:
+    m = setup.model
+    P = m.system
+    return float(P.mr @ m.y0[P.mi] - m.law.excitation(P.pgain * m.y0[P.pidx]))
+
+
+def test_prepare_hands_the_model_half_the_geometry_backlash(dyn_inputs):
+    """pair.json's 80 um of free play: b = 40 um in the run record and in the model."""
+    setup = runs.prepare(
+        _dyn_params(), dyn_inputs["ltca"], None, dyn_inputs["pair"], RIG, 6533.0, 0.0, 6533.0, 1e-6
+    )
+    assert setup.half_backlash_m == pytest.approx(40e-6)
+    assert setup.model.system.half_backlash == pytest.approx(40e-6)
+    over = runs.prepare(
+        _dyn_params(backlash_mm=0.03),
+        dyn_inputs["ltca"],
+        None,
+        dyn_inputs["pair"],
+        RIG,
+        6533.0,
+        0.0,
+        6533.0,
+        1e-6,
+    )
+    assert over.half_backlash_m == pytest.approx(15e-6)
+    assert over.model.system.half_backlash == pytest.approx(15e-6)
+    # the reference right-hand side of that model: back-side contact after 80 um of free play
+    m = setup.model
+    ref = NumpyRHS(m.system, m.law, m.M, m.K, m.C)
+    s0 = _static_compression(setup)
+    d12, r12 = int(m.system.mi[1]), float(m.system.mr[1])
+    for shift_um, state in ((0.5, 1), (-79.5, 0), (-80.5, -1)):
+        y = m.y0.copy()
+        y[d12] += (shift_um * 1e-6 - s0) / r12
+        F, st = ref.force(0.0, y)
+        assert st == state
+        if state == -1:
+            k = float(m.law.stiffness(0.0))
+            assert F == pytest.approx(-k * 0.5e-6, rel=1e-3)
+
+
+@pytest.mark.parametrize(("shift_um", "state"), [(-70.0, 0), (-90.0, -1)])
+def test_back_side_impact_through_prepare_starts_at_the_free_play(dyn_inputs, shift_um, state):
+    """A steady run started with the drive flank ``shift`` away: 70 um is inside the 80 um
+    free play (no force), 90 um is 10 um into the back flank (force -k 10 um)."""
+    p = _dyn_params(steady={**section_defaults("dynamics")["steady"], "transient_s": 0.0})
+    p["steady"]["record_s"] = 2e-5
+    setup = runs.prepare(
+        p, dyn_inputs["ltca"], None, dyn_inputs["pair"], RIG, 6533.0, 0.0, 6533.0, 1e-6
+    )
+    s0 = _static_compression(setup)
+    res = runs.steady(
+        p,
+        dyn_inputs["ltca"],
+        None,
+        dyn_inputs["pair"],
+        RIG,
+        6533.0,
+        progress=False,
+        initial_offset_m=shift_um * 1e-6 - s0,
+    )
+    sol = res.solution
+    assert sol.contact_state[0] == state
+    k = float(setup.model.law.stiffness(0.0))
+    expect = 0.0 if state == 0 else -k * (-shift_um - 80.0) * 1e-6
+    assert sol.mesh_force_N[0] == pytest.approx(expect, rel=1e-3, abs=1e-9)
+
+
+# --------------------------------------------------------------------------- speed ramp
+
+
+def test_mesh_phase_during_a_ramp_is_the_integral_of_the_mesh_frequency(dyn_inputs):
+    """xi_rigid(t) = f0 t + alpha t^2 / 2: the compiled run's phase, less gear 11's vibration."""
+    law = linear_law(load_ltca(dyn_inputs["ltca"]), 150.0 / 0.0645)
+    f0, alpha = 3000.0, 2.0e5  # 3000 -> 3400 Hz in 2 ms: 0.4 cycles of ramp term
+    m = rig_model(load_rig(RIG), law, 56, 40e-6, 0.05, f0, alpha)
+    P = m.system
+    n = P.n
+    atol = np.concatenate([np.full(n, 1e-14), np.full(n, 1e-10)])
+    sol = integrate(P, m.y0, m.mode0, 0.0, 2e-3, 1e-8, atol, 0.0, 1e-4, keep_state=True)
+    t = sol.time_s
+    rigid = (sol.mesh_phase - P.pgain * sol.y[:, P.pidx]) % 1.0
+    exact = (f0 * t + 0.5 * alpha * t**2) % 1.0
+    d = (rigid - exact + 0.5) % 1.0 - 0.5
+    assert np.max(np.abs(d)) < 1e-9
+
+
+# --------------------------------------------------------------------------- FRF
+
+
+def test_frf_is_h1_under_output_noise():
+    """y = 2 x + n, n independent of x with the power of 2 x: H1 = 2, coherence 1/2 (H2 = 4)."""
+    rng = np.random.default_rng(7)
+    fs = 1000.0
+    x = rng.standard_normal(200_000)
+    y = 2.0 * x + 2.0 * rng.standard_normal(x.size)
+    frf = h1_estimate(x, y, fs, resolution_Hz=10.0)
+    band = (frf.frequency_Hz > 10) & (frf.frequency_Hz < 490)
+    h = frf.h1[band]
+    assert np.median(np.abs(h)) == pytest.approx(2.0, rel=0.01)
+    assert np.max(np.abs(h - 2.0)) < 0.15
+    assert np.median(frf.coherence[band]) == pytest.approx(0.5, abs=0.02)
+    # input noise instead: H1 is biased low by the input's noise ratio (1 / (1 + 1))
+    frf_in = h1_estimate(x + rng.standard_normal(x.size), 2.0 * x, fs, resolution_Hz=10.0)
+    assert np.median(np.abs(frf_in.h1[band])) == pytest.approx(1.0, rel=0.02)
