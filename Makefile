@@ -6,7 +6,7 @@ VENV ?= .venv
 BIN := $(VENV)/bin
 CORES ?= 2
 
-.PHONY: setup run test test-fast report lint format bench clean
+.PHONY: setup run test test-fast report lint format bench mutation clean
 
 setup: $(VENV)/.installed
 
@@ -39,6 +39,16 @@ format: setup
 
 bench: setup
 	for b in benchmarks/*.py; do $(BIN)/python $$b || exit 1; done
+
+# Mutation score of the physics core (cosmic-ray; a benchmark, not part of CI): the
+# modules, tests and sample sizes are in mutation/targets.toml; README "Tests and benchmarks".
+MUTATION_ARGS ?=
+mutation: $(VENV)/.mutation-installed
+	nice -n 15 $(BIN)/python mutation/run.py $(MUTATION_ARGS)
+
+$(VENV)/.mutation-installed: $(VENV)/.installed
+	$(BIN)/python -m pip install --quiet -e '.[test,mutation]'
+	touch $@
 
 clean:
 	rm -rf results .snakemake

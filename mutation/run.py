@@ -8,14 +8,21 @@ runs every mutant against them. Prints the score per module (equivalent
 mutants listed in ``mutation/equivalent.toml`` left out) and lists the
 survivors.
 
-Usage: ``python mutation/run.py [--work DIR] [--only MODULE ...] [--report-only]``
+With ``--sample N`` (default: ``sample`` in targets.toml, else all) a seeded random
+sample of N mutants per module is run (the rest are marked skipped), so that the
+run fits its time budget; the printed interval is the 95 % binomial (Wilson)
+interval of the score. Modules run ``--jobs`` at a time, each in its own copy.
+
+Usage: ``python mutation/run.py [--work DIR] [--only MODULE ...] [--jobs 2] [--report-only]``
 """
 
 from __future__ import annotations
 
 import argparse
 import ast
+import math
 import os
+import random
 import shlex
 import shutil
 import subprocess
@@ -94,20 +101,37 @@ def function_lines(path: Path, names: list[str] | None) -> list[tuple[int, int]]
     return out
 
 
-def keep_functions(db_path: Path, ranges: list[tuple[int, int]]) -> None:
+def keep_functions(
+    db_path: Path, ranges: list[tuple[int, int]], sample: int | None, seed: str
+) -> int:
+    """Skip the mutants outside ``ranges`` and, with ``sample``, all but a seeded sample."""
     from cosmic_ray.work_db import WorkDB, use_db
     from cosmic_ray.work_item import WorkerOutcome, WorkResult
 
     with use_db(str(db_path), WorkDB.Mode.open) as db:
-        for item in db.pending_work_items:
-            line = item.mutations[0].start_pos[0]
-            if not any(a <= line <= b for a, b in ranges):
-                db.set_result(
-                    item.job_id,
-                    WorkResult(
-                        output="outside the physics functions", worker_outcome=WorkerOutcome.SKIPPED
-                    ),
-                )
+        pending = sorted(db.pending_work_items, key=lambda it: it.job_id)
+        inside = [
+            it for it in pending if any(a <= it.mutations[0].start_pos[0] <= b for a, b in ranges)
+        ]
+        keep = inside
+        if sample is not None and sample < len(inside):
+            keep = random.Random(seed).sample(inside, sample)
+        keep_ids = {it.job_id for it in keep}
+        skip = [it.job_id for it in pending if it.job_id not in keep_ids]
+        db.set_multiple_results(
+            skip, WorkResult(output="not in the run", worker_outcome=WorkerOutcome.SKIPPED)
+        )
+        return len(keep)
+
+
+def wilson(k: int, n: int, z: float = 1.96) -> tuple[float, float]:
+    """95 % Wilson score interval of a proportion ``k / n``."""
+    if n == 0:
+        return 0.0, 1.0
+    p = k / n
+    c = (p + z * z / (2 * n)) / (1 + z * z / n)
+    h = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    return c - h, c + h
 
 
 def write_config(path: Path, module: str, command: str, timeout: float) -> None:
@@ -141,7 +165,8 @@ def report(work: Path, modules: list[str]) -> list[tuple[str, int, int, int]]:
     eq = equivalents()
     rows = []
     for module in modules:
-        db_path = work / "mutation-sessions" / (module.replace("/", "__") + ".sqlite")
+        stem = module.replace("/", "__")
+        db_path = work / stem / "mutation-sessions" / (stem + ".sqlite")
         if not db_path.exists():
             continue
         with use_db(str(db_path), WorkDB.Mode.open) as db:
@@ -153,7 +178,7 @@ def report(work: Path, modules: list[str]) -> list[tuple[str, int, int, int]]:
                 continue
             m = item.mutations[0]
             if res.test_outcome == TestOutcome.SURVIVED:
-                src = _source_line(work, module, m.start_pos[0])
+                src = _source_line(ROOT, module, m.start_pos[0])
                 op = m.operator_name.removeprefix("core/")
                 if any(
                     e["operator"] == op
@@ -179,55 +204,71 @@ def report(work: Path, modules: list[str]) -> list[tuple[str, int, int, int]]:
             print(f"  survived L{line} {op} #{occ}: {src}")
             for d in changed[:1]:
                 print(f"      -> {d[1:].strip()}")
-    print("\nmodule                         killed / total   score")
-    for module, k, t, e, p in rows:
+    print("\nmodule                         killed / run     score   95 % interval")
+    for module, k, t, _e, p in rows:
         flag = "" if p == 0 else f"  ({p} not run)"
-        print(f"{module:30s} {k:6d} / {t:<6d} {100 * k / max(t, 1):6.1f} %{flag}")
+        lo, hi = wilson(k, t)
+        print(
+            f"{module:30s} {k:6d} / {t:<6d} {100 * k / max(t, 1):6.1f} %"
+            f"  [{100 * lo:.0f}, {100 * hi:.0f}] %{flag}"
+        )
     return rows
+
+
+def run_module(work_root: Path, module: str, t: dict, sample: int | None) -> None:
+    """One module's session in its own copy of the tree (cosmic-ray edits files in place)."""
+    stem = module.replace("/", "__")
+    work = work_root / stem
+    copy_tree(work)
+    sessions = work / "mutation-sessions"
+    sessions.mkdir()
+    log = (sessions / "log.txt").open("w")
+    env = dict(os.environ, PYTHONPATH=str(work))
+    cmd = [sys.executable, "mutation/runtests.py"] + (["--no-jit"] if t.get("no_jit") else [])
+    command = shlex.join(cmd + list(t["tests"]))
+    t0 = time.perf_counter()
+    base = subprocess.run(shlex.split(command), cwd=work, env=env, capture_output=True, text=True)
+    t_base = time.perf_counter() - t0
+    if base.returncode != 0:
+        print(base.stdout[-2000:], base.stderr[-2000:])
+        raise SystemExit(f"{module}: the tests fail on the unmutated code")
+    cfg, db = sessions / f"{stem}.toml", sessions / f"{stem}.sqlite"
+    write_config(cfg, module, command, max(120.0, 4 * t_base))
+
+    def run(*c: str) -> None:
+        subprocess.run(list(c), cwd=work, env=env, check=True, stdout=log, stderr=log)
+
+    run(bin_path("cosmic-ray"), "init", str(cfg), str(db))
+    run(bin_path("cr-filter-operators"), str(db), str(cfg))
+    n = keep_functions(
+        db,
+        function_lines(work / module, t.get("functions")),
+        sample if sample is not None else t.get("sample"),
+        module,
+    )
+    print(f"{module}: {n} mutants, tests {t_base:.1f} s on the unmutated code", flush=True)
+    run(bin_path("cosmic-ray"), "exec", str(cfg), str(db))
+    report(work_root, [module])
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--work", default=os.path.join(tempfile.gettempdir(), "gear-rig-mutation"))
     ap.add_argument("--only", nargs="*", help="modules to run (default: all in targets.toml)")
+    ap.add_argument("--sample", type=int, default=None, help="mutants per module (default all)")
+    ap.add_argument("--jobs", type=int, default=2, help="modules run at the same time")
     ap.add_argument("--report-only", action="store_true", help="print the scores of a finished run")
     a = ap.parse_args(argv)
     targets = tomllib.loads((HERE / "targets.toml").read_text())["modules"]
     modules = a.only or list(targets)
     work = Path(a.work)
-    if a.report_only:
-        report(work, modules)
-        return 0
-    copy_tree(work)
-    sessions = work / "mutation-sessions"
-    sessions.mkdir()
-    env = dict(os.environ, PYTHONPATH=str(work))
-    for module in modules:
-        t = targets[module]
-        cmd = [sys.executable, "mutation/runtests.py"] + (["--no-jit"] if t.get("no_jit") else [])
-        command = shlex.join(cmd + list(t["tests"]))
-        t0 = time.perf_counter()
-        base = subprocess.run(
-            shlex.split(command), cwd=work, env=env, capture_output=True, text=True
-        )
-        t_base = time.perf_counter() - t0
-        if base.returncode != 0:
-            print(base.stdout[-2000:], base.stderr[-2000:])
-            raise SystemExit(f"{module}: the tests fail on the unmutated code")
-        stem = module.replace("/", "__")
-        cfg, db = sessions / f"{stem}.toml", sessions / f"{stem}.sqlite"
-        write_config(cfg, module, command, max(60.0, 4 * t_base))
-        run = lambda *c: subprocess.run(list(c), cwd=work, env=env, check=True)  # noqa: E731
-        run(bin_path("cosmic-ray"), "init", str(cfg), str(db))
-        run(bin_path("cr-filter-operators"), str(db), str(cfg))
-        keep_functions(db, function_lines(work / module, t.get("functions")))
-        from cosmic_ray.work_db import WorkDB, use_db
+    if not a.report_only:
+        from concurrent.futures import ThreadPoolExecutor
 
-        with use_db(str(db), WorkDB.Mode.open) as d:
-            n = d.num_work_items - d.num_results
-        print(f"{module}: {n} mutants, tests {t_base:.1f} s on the unmutated code", flush=True)
-        run(bin_path("cosmic-ray"), "exec", str(cfg), str(db))
-        report(work, [module])
+        work.mkdir(parents=True, exist_ok=True)
+        with ThreadPoolExecutor(max_workers=a.jobs) as pool:
+            for f in [pool.submit(run_module, work, m, targets[m], a.sample) for m in modules]:
+                f.result()
     rows = report(work, modules)
     low = [m for m, k, t, _, _ in rows if t and k / t < 0.85]
     return 1 if low else 0
