@@ -195,3 +195,40 @@ def test_compiled_spline_value_and_slope(degree):
         assert spline_value(sp.coef, sp.x0, x) == pytest.approx(
             np.sin(2 * np.pi * x) + 0.3 * np.cos(6 * np.pi * x), abs=0.01
         )
+
+
+def test_bilateral_contact_law_ignores_the_mode(tables):
+    """``contact = 0`` (always in contact, the tests' linear reference): F = k s + c a' in
+    every mode and for s < 0 too, as in the NumPy reference."""
+    from dynamics.equations import make_system
+
+    ltca, _ = tables
+    law = linear_law(ltca, F0)
+    m = rig_model(load_rig(RIG), law, 56, B, 0.05, 3000.0)
+    P0 = m.system
+    P = make_system(
+        m.M,
+        m.K,
+        m.C,
+        P0.load,
+        tuple(P0.mi),
+        tuple(P0.mr),
+        law,
+        P0.c_mesh,
+        B,
+        contact=0,
+        f0=P0.f0,
+        phase_dof=int(P0.pidx),
+        phase_gain=P0.pgain,
+    )
+    Q = pack(P)
+    ref = NumpyRHS(P, law, m.M, m.K, m.C)
+    _, states = _states(m, np.random.default_rng(13), n=6)
+    for t, y in states:
+        F_ref, st = ref.force(t, y)
+        assert st == 1
+        for mode in (-1, 0, 1):
+            F, s, _, xi = mesh_eval(t, y, mode, *Q)
+            assert F == pytest.approx(F_ref, rel=1e-9, abs=1e-9)
+            k = float(law.stiffness(xi))
+            assert F == pytest.approx(k * s + P.c_mesh * float(P.mr @ y[P.n + P.mi]), rel=1e-9)
