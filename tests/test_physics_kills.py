@@ -282,3 +282,14 @@ def test_frf_is_h1_under_output_noise():
     # input noise instead: H1 is biased low by the input's noise ratio (1 / (1 + 1))
     frf_in = h1_estimate(x + rng.standard_normal(x.size), 2.0 * x, fs, resolution_Hz=10.0)
     assert np.median(np.abs(frf_in.h1[band])) == pytest.approx(1.0, rel=0.02)
+
+
+def test_frf_segment_length_limits():
+    """8 samples per segment up to the whole record are accepted; 7 or more than the record not."""
+    x = np.random.default_rng(2).standard_normal(64)
+    fs = 80.0
+    assert h1_estimate(x, 2 * x, fs, resolution_Hz=10.0).h1.size == 5  # nperseg 8
+    assert h1_estimate(x, 2 * x, fs, resolution_Hz=fs / 64).h1.size == 33  # the whole record
+    for res in (fs / 7, fs / 65):
+        with pytest.raises(ValueError, match="samples per segment"):
+            h1_estimate(x, 2 * x, fs, resolution_Hz=res)
