@@ -293,3 +293,18 @@ def test_frf_segment_length_limits():
     for res in (fs / 7, fs / 65):
         with pytest.raises(ValueError, match="samples per segment"):
             h1_estimate(x, 2 * x, fs, resolution_Hz=res)
+
+
+@pytest.mark.parametrize("nperseg", [64, 25])
+def test_frf_is_welch_with_hann_and_half_overlap(nperseg):
+    """The documented estimator: Welch, Hann window, 50 % overlap (scipy's own coherence)."""
+    from scipy import signal
+
+    rng = np.random.default_rng(4)
+    x = rng.standard_normal(4000)
+    y = np.convolve(x, [0.5, 1.0, -0.3], mode="same") + 0.5 * rng.standard_normal(x.size)
+    fs = 1000.0
+    frf = h1_estimate(x, y, fs, resolution_Hz=fs / nperseg)
+    f, coh = signal.coherence(x, y, fs, window="hann", nperseg=nperseg, noverlap=nperseg // 2)
+    assert np.allclose(frf.frequency_Hz, f)
+    assert np.allclose(frf.coherence, coh, rtol=1e-10, atol=1e-12)
