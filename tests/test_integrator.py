@@ -98,7 +98,11 @@ def test_matches_scipy_dop853_in_contact(tables, model_name, alpha):
 
 
 @pytest.mark.parametrize("alpha", [0.0, 1.0e4], ids=["constant", "ramp"])
-@pytest.mark.parametrize("model_name", ["linear", "nonlinear"])
+@pytest.mark.parametrize(
+    "model_name",
+    # the table law's Python reference takes ~15 s per run on 2 busy cores
+    ["linear", pytest.param("nonlinear", marks=pytest.mark.slow)],
+)
 def test_matches_scipy_dop853_with_contact_loss(tables, model_name, alpha):
     """Separations and back-side impacts near the mesh resonance, at constant speed and
     during a ramp through it (1150 -> 1350 Hz in 20 ms), linear and table mesh laws."""
