@@ -308,3 +308,99 @@ def test_frf_is_welch_with_hann_and_half_overlap(nperseg):
     f, coh = signal.coherence(x, y, fs, window="hann", nperseg=nperseg, noverlap=nperseg // 2)
     assert np.allclose(frf.frequency_Hz, f)
     assert np.allclose(frf.coherence, coh, rtol=1e-10, atol=1e-12)
+
+
+# --------------------------------------------------------------------------- K_V windows
+
+
+def test_kv_windows_count_contact_loss_and_back_side_entries_by_hand():
+    """Windows of one mesh period (64 samples at 1 Hz, exact in binary), states set by hand."""
+    from report.kv import windowed_kv
+
+    t = np.arange(257) / 64.0
+    fm = np.ones(t.size)
+    F = np.full(t.size, 1000.0)
+    F[100] = 1500.0
+    state = np.ones(t.size, int)
+    state[0:3] = -1  # starts on the back flank: not an entry (no sample before it)
+    state[80:96] = 0  # window 1: 12 samples separated ...
+    state[88:92] = -1  # ... and one back-side entry
+    state[124:132] = -1  # an entry in window 1 that lasts into window 2 (not a new one there)
+    state[160:168] = 0  # window 2: 8 samples separated
+    state[192:194] = -1  # an entry on the first sample of window 3
+    kv = windowed_kv(t, fm, F, 1000.0, periods=1, contact_state=state)
+    assert kv.kv == pytest.approx([1.0, 1.5, 1.0, 1.0])
+    assert kv.contact_loss == pytest.approx([0.0, 12 / 64, 8 / 64, 0.0])
+    assert list(kv.back_side_impacts) == [0, 2, 0, 1]
+    assert kv.mesh_frequency_Hz == pytest.approx([1.0] * 4)
+    none = windowed_kv(t, fm, F, 1000.0, periods=2)
+    assert list(none.back_side_impacts) == [0, 0] and list(none.contact_loss) == [0.0, 0.0]
+    assert none.kv == pytest.approx([1.5, 1.0])
+
+
+def test_separations_and_bands_by_hand():
+    """Intervals of lost drive contact on a ramp (f = 1000 + 1000 t), then bands 20 Hz apart."""
+    from report.kv import separation_bands, separations
+
+    t = np.arange(1000) * 1e-3
+    fm = 1000.0 + 1000.0 * t
+    state = np.ones(t.size, int)
+    state[100:110] = 0  # 1100-1110 Hz, free flight only
+    state[120:125] = 0  # 1120 Hz: within 20 Hz of the first, merged
+    state[122:124] = -1  # ... with a back-side impact
+    state[500:510] = -1  # 1500 Hz: a band of its own, on the back flank
+    state[990:] = 0  # lost until the end of the record
+    seps = separations(t, fm, state)
+    assert [(s.start_s, s.state) for s in seps] == [
+        (0.100, 0),
+        (0.120, -1),
+        (0.500, -1),
+        (0.990, 0),
+    ]
+    assert seps[0].end_s == pytest.approx(0.110)
+    assert seps[0].duration_s == pytest.approx(0.010)
+    assert seps[1].mesh_frequency_end_Hz == pytest.approx(1125.0)
+    assert seps[3].end_s == pytest.approx(0.999)  # clipped to the record
+    bands = separation_bands(seps, gap_Hz=20.0)
+    assert len(bands) == 3
+    (lo, hi, dur, imp), (lo2, hi2, dur2, imp2), (_, _, _, imp3) = bands
+    assert (lo, hi) == pytest.approx((1100.0, 1125.0)) and dur == pytest.approx(0.015)
+    assert imp == 1
+    assert (lo2, hi2) == pytest.approx((1500.0, 1510.0)) and dur2 == pytest.approx(0.010)
+    assert imp2 == 1 and imp3 == 0
+    assert separations(t, fm, np.ones(t.size, int)) == []
+
+
+# --------------------------------------------------------------------------- involute, quadrature
+
+
+def test_inverse_involute_round_trip_over_its_whole_domain():
+    """inv(alpha) = tan(alpha) - alpha inverted to 1e-15 from 0 to 89 deg (pressure angles,
+    roll angles at the tip and the near-vertical corner of a pointed tooth)."""
+    from geometry.involute import inv, inv_inverse
+
+    assert inv_inverse(0.0) == 0.0
+    for a in (1e-3, 0.01, 0.1, 0.349, 0.436, 0.8, 1.2, 1.5, 1.55):
+        # tan(a) - a loses digits as a -> 0 (a^3 / 3 next to a): 1e-8 at a = 1 mrad
+        rel = 1e-8 if a < 0.05 else 1e-12
+        assert inv_inverse(float(inv(a))) == pytest.approx(a, rel=rel)
+    with pytest.raises(ValueError, match=">= 0"):
+        inv_inverse(-1e-3)
+
+
+def test_composite_gauss_rule_of_the_hat_loads():
+    """3-point Gauss-Legendre on k equal parts of [0, 1]: exact to degree 5 on each part,
+    so the kinked hat integrates exactly when its kinks fall on part edges."""
+    from fem.elastic import _composite_gauss
+
+    pts, wts = _composite_gauss(8)
+    x = pts[0]
+    assert x.size == wts.size == 24
+    assert np.all((x > 0) & (x < 1)) and np.all(np.diff(x) > 0)
+    for p in range(6):
+        assert np.sum(wts * x**p) == pytest.approx(1 / (p + 1), rel=1e-13)
+    hat = np.clip(1 - np.abs(x - 0.5) / 0.25, 0, None)
+    assert np.sum(wts * hat) == pytest.approx(0.25, rel=1e-13)
+    # each part carries 1/8 of the weight, at its own points
+    assert np.allclose(wts.reshape(8, 3).sum(axis=1), 1 / 8)
+    assert np.all(np.floor(x.reshape(8, 3) * 8) == np.arange(8)[:, None])

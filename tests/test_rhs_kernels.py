@@ -232,3 +232,23 @@ def test_bilateral_contact_law_ignores_the_mode(tables):
             assert F == pytest.approx(F_ref, rel=1e-9, abs=1e-9)
             k = float(law.stiffness(xi))
             assert F == pytest.approx(k * s + P.c_mesh * float(P.mr @ y[P.n + P.mi]), rel=1e-9)
+
+
+def test_rhs_with_cubic_mesh_law_splines(tables):
+    """The generic (non-quintic) spline evaluation of the kernels: cubic e(xi) and k(xi)."""
+    from dynamics.meshtable import MeshLaw
+
+    ltca, _ = tables
+    ph = ltca.phase
+    e = PeriodicSpline.fit(ph, ltca.lste_m - F0 / ltca.k_tangent_N_per_m, degree=3)
+    k = PeriodicSpline.fit(ph, ltca.k_tangent_N_per_m, degree=3)
+    law = MeshLaw("linear", e, k, F0, e.scaled(1.0, 0.0))
+    assert law.excitation.coef.shape[1] == 4
+    m = rig_model(load_rig(RIG), law, 56, B, 0.05, 3000.0, 4.0e4, preload="twist")
+    Q = pack(m.system)
+    ref, states = _states(m, np.random.default_rng(17), n=6)
+    for t, y in states:
+        F_ref, mode = ref.force(t, y)
+        dy = np.empty_like(y)
+        assert rhs(t, y, mode, *Q, dy) == pytest.approx(F_ref, rel=1e-9, abs=1e-9 * F0)
+        assert np.allclose(dy, ref(t, y), rtol=1e-9, atol=0.0)
