@@ -404,3 +404,21 @@ def test_composite_gauss_rule_of_the_hat_loads():
     # each part carries 1/8 of the weight, at its own points
     assert np.allclose(wts.reshape(8, 3).sum(axis=1), 1 / 8)
     assert np.all(np.floor(x.reshape(8, 3) * 8) == np.arange(8)[:, None])
+
+
+@pytest.mark.parametrize("side", ["right", "left"])
+def test_base_tangent_point_is_where_the_flank_normal_touches_the_base_circle(side):
+    """|T| = r_b, the normal line P - T is tangent to the base circle at T (T . (P - T) = 0)
+    and as long as the unwound string, |P - T| = r_b u; the left flank mirrors the right."""
+    from geometry.involute import base_tangent_point, involute_normal, involute_xy
+
+    rb, psi_b, u = 0.0645, 0.031, np.linspace(0.05, 0.6, 7)
+    T = base_tangent_point(rb, psi_b, u, side)
+    P = involute_xy(rb, psi_b, u, side)
+    n = involute_normal(psi_b, u, side)
+    assert np.allclose(np.linalg.norm(T, axis=1), rb, rtol=1e-14)
+    assert np.allclose(np.einsum("ij,ij->i", T, P - T), 0.0, atol=1e-16)
+    assert np.allclose(np.linalg.norm(P - T, axis=1), rb * u, rtol=1e-12)
+    assert np.allclose(P - T, (rb * u)[:, None] * n, atol=1e-15)
+    right = base_tangent_point(rb, psi_b, u, "right")
+    assert np.allclose(T, right * ([1.0, 1.0] if side == "right" else [-1.0, 1.0]))
