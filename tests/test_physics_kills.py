@@ -422,3 +422,46 @@ def test_base_tangent_point_is_where_the_flank_normal_touches_the_base_circle(si
     assert np.allclose(P - T, (rb * u)[:, None] * n, atol=1e-15)
     right = base_tangent_point(rb, psi_b, u, "right")
     assert np.allclose(T, right * ([1.0, 1.0] if side == "right" else [-1.0, 1.0]))
+
+
+def test_kv_windows_edge_cases():
+    """A back-side entry inside the first window, windows without samples, too short a run."""
+    from report.kv import windowed_kv
+
+    t = np.arange(129) / 64.0
+    fm = np.ones(t.size)
+    F = np.full(t.size, 1000.0)
+    state = np.ones(t.size, int)
+    state[10:13] = -1  # one entry of three samples in window 0
+    kv = windowed_kv(t, fm, F, 1000.0, periods=1, contact_state=state)
+    assert list(kv.back_side_impacts) == [1, 0]
+    # sampled more coarsely than the windows: the windows without a sample are left out
+    coarse = windowed_kv(
+        np.array([0.0, 1.0, 2.0]), np.full(3, 2.5), np.array([1.0, 2.0, 3.0]), 1.0, periods=1
+    )
+    assert coarse.kv.size == 2
+    assert coarse.kv == pytest.approx([1.0, 2.0])
+    with pytest.raises(ValueError, match=r"run of 0\.50 mesh periods is shorter than one window"):
+        windowed_kv(t[:33], fm[:33], F[:33], 1000.0, periods=1)
+
+
+def test_peak_frequency_band_is_inclusive():
+    from report.kv import peak_frequency
+
+    table = {"mesh_frequency_Hz": np.array([100.0, 200.0, 300.0]), "kv": np.array([1.1, 1.3, 1.2])}
+    assert peak_frequency(table) == 200.0
+    assert peak_frequency(table, 100.0, 200.0) == 200.0  # both ends included
+    assert peak_frequency(table, 200.0, 300.0) == 200.0
+    assert peak_frequency(table, 250.0, 300.0) == 300.0
+    with pytest.raises(ValueError, match="no K_V values between"):
+        peak_frequency(table, 310.0, 400.0)
+
+
+def test_roll_at_radius_inverts_the_involute_radius():
+    """|P(u)| = r_b sqrt(1 + u^2) on the involute, so roll_at_radius(|P(u)|) = u; 0 at r_b."""
+    from geometry.involute import involute_xy, roll_at_radius
+
+    rb, u = 0.0645, np.linspace(0.0, 0.7, 8)
+    r = np.linalg.norm(involute_xy(rb, 0.03, u), axis=1)
+    assert np.allclose(roll_at_radius(rb, r), u, atol=1e-7)
+    assert roll_at_radius(rb, 0.9 * rb) == 0.0  # inside the base circle: no involute
