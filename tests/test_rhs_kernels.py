@@ -187,7 +187,8 @@ def test_compiled_spline_value_and_slope(degree):
     phase = np.arange(n) / n + 0.01
     vals = np.sin(2 * np.pi * phase) + 0.3 * np.cos(6 * np.pi * phase)
     sp = PeriodicSpline.fit(phase, vals, degree=degree)
-    for x in (-0.73, 0.0, 0.01, 0.2, 0.5 + 1e-9, 0.999, 1.0, 3.41):
+    # x0 - 1e-17 wraps to u = 1.0 of the last segment in floating point (index n, clamped)
+    for x in (-0.73, 0.0, 0.01, 0.01 - 1e-17, 0.2, 0.5 + 1e-9, 0.999, 1.0, 3.41):
         assert spline_value(sp.coef, sp.x0, x) == pytest.approx(float(sp(x)), rel=1e-12, abs=1e-14)
         assert spline_slope(sp.coef, sp.x0, x) == pytest.approx(float(sp(x, 1)), rel=1e-10)
         exact = 2 * np.pi * np.cos(2 * np.pi * x) - 1.8 * np.pi * np.sin(6 * np.pi * x)
