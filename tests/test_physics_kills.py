@@ -10,6 +10,7 @@ describes the mutation run these tests came from.
 from __future__ import annotations
 
 import json
+import math
 
 import numpy as np
 import pytest
@@ -465,3 +466,33 @@ def test_roll_at_radius_inverts_the_involute_radius():
     r = np.linalg.norm(involute_xy(rb, 0.03, u), axis=1)
     assert np.allclose(roll_at_radius(rb, r), u, atol=1e-7)
     assert roll_at_radius(rb, 0.9 * rb) == 0.0  # inside the base circle: no involute
+
+
+# --------------------------------------------------------------------------- ISO 6336
+
+
+def test_iso_blank_factor_limits():
+    """C_R = 1 + ln(b_s/b) / (5 exp(s_R / (5 m))), b_s/b clipped to [0.2, 1.2], s_R/m >= 1."""
+    from report import iso6336 as iso
+
+    lo = 1 + math.log(0.2) / (5 * math.exp(0.2))  # 0.736 (b_s/b = 0.1 -> 0.2, s_R/m = 1)
+    hi = 1 + math.log(1.2) / (5 * math.exp(0.2))
+    assert iso.blank_factor(0.1, 1.0) == pytest.approx(lo, rel=1e-12)
+    assert iso.blank_factor(0.1, 0.5) == pytest.approx(lo, rel=1e-12)  # s_R/m below 1
+    assert iso.blank_factor(0.1) == pytest.approx(lo, rel=1e-12)
+    assert iso.blank_factor(1.5, 1.0) == pytest.approx(hi, rel=1e-12)
+
+
+def test_iso_overlay_default_accuracy_grade_is_5(tmp_path):
+    from geometry.gear import build_pair, pair_summary
+    from pipeline.atomic import write_json
+    from report import iso6336 as iso
+
+    params = {k: v for k, v in section_defaults("geometry").items() if k != "figure"}
+    write_json(tmp_path / "pair.json", pair_summary(build_pair(params)))
+    f = [500.0, 1490.0, 6000.0]
+    _, kv5, r5 = iso.report_overlay(tmp_path / "pair.json", {"accuracy_grade": 5}, f)
+    _, kv6, _ = iso.report_overlay(tmp_path / "pair.json", {"accuracy_grade": 6}, f)
+    _, kvd, rd = iso.report_overlay(tmp_path / "pair.json", {}, f)
+    assert np.array_equal(kvd, kv5) and rd == r5
+    assert not np.allclose(kv6, kv5)
