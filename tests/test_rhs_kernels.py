@@ -253,3 +253,13 @@ def test_rhs_with_cubic_mesh_law_splines(tables):
         dy = np.empty_like(y)
         assert rhs(t, y, mode, *Q, dy) == pytest.approx(F_ref, rel=1e-9, abs=1e-9 * F0)
         assert np.allclose(dy, ref(t, y), rtol=1e-9, atol=0.0)
+
+
+def test_linear_law_kernel_is_k_times_s(tables):
+    ltca, _ = tables
+    law = linear_law(ltca, F0)
+    Q = pack(rig_model(load_rig(RIG), law, 56, B, 0.05, 3000.0).system)
+    for xi in (0.0, 0.31, 0.77):
+        k = float(law.stiffness(xi))
+        for s in (-4e-6, 2.5e-5, 8e-5):
+            assert mesh_g(*Q, xi, s) == pytest.approx(k * s, rel=1e-12)
