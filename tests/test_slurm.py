@@ -1,0 +1,107 @@
+"""The workflow through ``profiles/slurm`` on a real single-node SLURM cluster.
+
+``scripts/slurm-single-node.sh`` (the README's recipe) installs Debian's
+``slurm-wlm`` and ``munge`` when missing and starts munged, slurmctld and slurmd
+as root in a temporary state directory, without accounting storage. The tiny
+workflow then runs once locally and once with every job submitted by ``sbatch``;
+every result table must be identical. The daemons are stopped by their process
+ids in the fixture's teardown whatever the outcome (and by the script's watchdog
+if this process dies). Skips, saying why, where SLURM cannot be installed.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from tests.conftest import ROOT
+from tests.test_e2e import tiny_config
+from tests.workflow_utils import copy_project, planned_jobs, snakemake
+
+SCRIPT = ROOT / "scripts" / "slurm-single-node.sh"
+# Exit status of the script when SLURM is not installed and cannot be.
+CANNOT_INSTALL = 3
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    # A zombie is dead for our purpose (its parent has not reaped it yet).
+    stat = Path(f"/proc/{pid}/stat")
+    return not (stat.exists() and stat.read_text().rsplit(")", 1)[1].split()[0] == "Z")
+
+
+@pytest.fixture(scope="module")
+def slurm_conf(tmp_path_factory) -> Path:
+    """``slurm.conf`` of a running single-node cluster; stopped after the module."""
+    if not sys.platform.startswith("linux"):
+        pytest.skip("a single-node SLURM needs Linux")
+    if os.geteuid() != 0:
+        pytest.skip("a single-node SLURM needs root (slurmd starts jobs as any user)")
+    state = tmp_path_factory.mktemp("slurm")
+    env = dict(
+        os.environ,
+        # The script's watchdog stops the cluster if this process dies, and in any
+        # case after 40 min.
+        SLURM_SINGLE_NODE_OWNER_PID=str(os.getpid()),
+        SLURM_SINGLE_NODE_MAX_S="2400",
+    )
+    pids: list[int] = []
+    try:
+        start = subprocess.run(
+            [str(SCRIPT), "start", str(state)],
+            env=env,
+            capture_output=True,
+            text=True,
+            timeout=1800,  # apt-get update + install, then at most 60 s for the node
+        )
+        if start.returncode == CANNOT_INSTALL:
+            pytest.skip(start.stderr.strip().splitlines()[-1])
+        assert start.returncode == 0, start.stderr[-4000:]
+        pids = [int(line.split()[1]) for line in (state / "pids").read_text().splitlines()]
+        yield state / "slurm.conf"
+    finally:
+        subprocess.run([str(SCRIPT), "stop", str(state)], timeout=180, check=False)
+        left = [pid for pid in pids if _alive(pid)]
+        assert not left, f"daemons still running after stop: {left}"
+
+
+def _tables(results: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(results)): p.read_bytes() for p in sorted(results.rglob("*.csv"))}
+
+
+@pytest.mark.slow
+def test_tiny_workflow_on_slurm_gives_the_local_tables(slurm_conf, tmp_path, monkeypatch):
+    config = tiny_config()
+    local = copy_project(tmp_path / "local", config)
+    snakemake(local, "--cores", "2", timeout=1500)
+
+    monkeypatch.setenv("SLURM_CONF", str(slurm_conf))
+    remote = copy_project(tmp_path / "slurm", config)
+    submitted = sum(n for rule, n in planned_jobs(remote).items() if rule != "all")
+    proc = snakemake(
+        remote,
+        "--profile",
+        "profiles/slurm",
+        # A status check every few seconds instead of the plugin's 40 s: the jobs
+        # here take seconds. Everything else is the profile as users get it.
+        "--slurm-init-seconds-before-status-checks",
+        "3",
+        timeout=1500,
+    )
+    n_sbatch = proc.stdout.count("has been submitted with SLURM jobid")
+    assert n_sbatch == submitted, proc.stdout[-4000:]
+    assert "Slurm accounting storage is disabled" not in proc.stdout
+
+    want, got = _tables(local / "results"), _tables(remote / "results")
+    assert len(want) >= 20, sorted(want)
+    assert sorted(got) == sorted(want)
+    differ = [name for name in want if got[name] != want[name]]
+    assert not differ, f"tables that differ between the SLURM and the local run: {differ}"
+    assert planned_jobs(remote) == {}, "after the SLURM run nothing is left to do"
