@@ -16,9 +16,13 @@
 # suite passes its own pid) or after SLURM_SINGLE_NODE_MAX_S seconds (default 3600),
 # so a killed caller leaves no daemons behind.
 #
+# While it runs, /etc/slurm/slurm.conf is a link to DIR/slurm.conf (job steps read
+# the default path); `start` refuses if that file exists already.
+#
 # Debian/Ubuntu packages slurm-wlm and munge are installed with apt-get when missing
-# (needs root). Exit status 3: SLURM is not installed and cannot be installed here
-# (the reason is printed); any other non-zero status is a real failure.
+# (needs root). Exit status 3: SLURM is not installed and cannot be installed here,
+# or this host has a SLURM configuration of its own (the reason is printed); any
+# other non-zero status is a real failure.
 set -euo pipefail
 
 usage() {
@@ -31,11 +35,12 @@ state="$(mkdir -p "$2" && cd "$2" && pwd)"
 conf="$state/slurm.conf"
 pids="$state/pids"
 wait_s="${SLURM_SINGLE_NODE_WAIT_S:-60}"
+default_conf=/etc/slurm/slurm.conf
 
 log() { echo "slurm-single-node: $*" >&2; }
 
-cannot_install() {
-    log "cannot install SLURM: $*"
+cannot_run() {
+    log "cannot set up a single-node SLURM here: $*"
     exit 3
 }
 
@@ -45,15 +50,15 @@ install_if_missing() {
         command -v "$tool" >/dev/null || missing=1
     done
     [ "$missing" -eq 0 ] && return 0
-    [ "$(id -u)" -eq 0 ] || cannot_install "not root (run as root, or install slurm-wlm and munge)"
-    command -v apt-get >/dev/null || cannot_install "no apt-get (install slurm-wlm and munge by hand)"
+    [ "$(id -u)" -eq 0 ] || cannot_run "not root (run as root, or install slurm-wlm and munge)"
+    command -v apt-get >/dev/null || cannot_run "no apt-get (install slurm-wlm and munge by hand)"
     log "installing slurm-wlm and munge with apt-get"
     export DEBIAN_FRONTEND=noninteractive
     timeout 600 apt-get update -qq >"$state/apt.log" 2>&1 ||
-        cannot_install "apt-get update failed (see $state/apt.log)"
+        cannot_run "apt-get update failed (see $state/apt.log)"
     timeout 900 apt-get install -y -qq --no-install-recommends slurm-wlm munge \
         >>"$state/apt.log" 2>&1 ||
-        cannot_install "apt-get install slurm-wlm munge failed (see $state/apt.log)"
+        cannot_run "apt-get install slurm-wlm munge failed (see $state/apt.log)"
 }
 
 free_port() {
@@ -108,6 +113,9 @@ stop_cluster() {
             kill -KILL "$pid" 2>/dev/null || true
         fi
     done
+    if [ "$(readlink "$default_conf" 2>/dev/null)" = "$conf" ]; then
+        rm -f "$default_conf"
+    fi
     rm -f "$pids"
 }
 
@@ -165,6 +173,18 @@ PartitionName=local Nodes=$host Default=YES MaxTime=INFINITE State=UP
 EOF
     export SLURM_CONF="$conf"
     : >"$pids"
+    # The job step inside each sbatch job (Snakemake's slurm-jobstep executor) runs
+    # `srun` with every SLURM_* variable removed, SLURM_CONF too, so srun reads the
+    # default path: link it to this cluster's file for as long as the cluster runs.
+    if [ -L "$default_conf" ] && [ ! -e "$default_conf" ]; then
+        rm -f "$default_conf" # left by a cluster that was killed hard
+    fi
+    if [ -e "$default_conf" ] || [ -L "$default_conf" ]; then
+        rm -f "$pids"
+        cannot_run "$default_conf exists (this host has a SLURM configuration of its own)"
+    fi
+    mkdir -p "$(dirname "$default_conf")"
+    ln -s "$conf" "$default_conf"
     spawn munged munged --foreground --force --socket="$state/munge/munge.socket" \
         --key-file="$state/munge/munge.key" --pid-file="$state/munge/munged.pid" \
         --log-file="$state/log/munged.log" --seed-file="$state/munge/munged.seed"

@@ -83,6 +83,10 @@ def test_tiny_workflow_on_slurm_gives_the_local_tables(slurm_conf, tmp_path, mon
     snakemake(local, "--cores", "2", timeout=1500)
 
     monkeypatch.setenv("SLURM_CONF", str(slurm_conf))
+    # A cluster without accounting, where the plugin's default status command
+    # (sacct) fails: the profile's squeue must carry the run.
+    sacct = subprocess.run(["sacct"], capture_output=True, text=True, timeout=30)
+    assert "accounting storage is disabled" in sacct.stdout + sacct.stderr
     remote = copy_project(tmp_path / "slurm", config)
     submitted = sum(n for rule, n in planned_jobs(remote).items() if rule != "all")
     proc = snakemake(
@@ -93,7 +97,7 @@ def test_tiny_workflow_on_slurm_gives_the_local_tables(slurm_conf, tmp_path, mon
         # here take seconds. Everything else is the profile as users get it.
         "--slurm-init-seconds-before-status-checks",
         "3",
-        timeout=1500,
+        timeout=900,
     )
     n_sbatch = proc.stdout.count("has been submitted with SLURM jobid")
     assert n_sbatch == submitted, proc.stdout[-4000:]
