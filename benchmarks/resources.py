@@ -14,6 +14,7 @@ margin: memory 2x, time 5x (cluster nodes may be slower or busier than this
 machine), CPU: mean cores in use at most ``threads`` + 0.25.
 
 Usage: ``.venv/bin/python benchmarks/resources.py [--overrides YAML] [--keep DIR]``
+(``--recheck DIR`` checks a kept measurement again without rerunning.)
 """
 
 from __future__ import annotations
@@ -101,7 +102,7 @@ def check(records: list[dict]) -> list[str]:
     for r in records:
         by_rule.setdefault(r["rule"], []).append(r)
     head = (
-        f"{'rule':30s} {'jobs':>4s} {'wall s':>7s} {'decl min':>8s} {'x':>5s}"
+        f"{'rule':30s} {'jobs':>4s} {'wall s':>7s} {'CPU s':>6s} {'decl min':>8s} {'x':>5s}"
         f" {'RSS MB':>7s} {'decl MB':>7s} {'x':>5s} {'cores':>5s} {'thr':>3s}"
     )
     print(head)
@@ -123,7 +124,8 @@ def check(records: list[dict]) -> list[str]:
         if cores > c["threads"] + CPU_SLACK:
             why.append(f"threads {c['threads']} < {cores:.2f} cores in use")
         print(
-            f"{rule:30s} {len(jobs):4d} {t['wall_s']:7.1f} {t['runtime_min']:8.0f} {t_ratio:5.0f}"
+            f"{rule:30s} {len(jobs):4d} {t['wall_s']:7.1f} {t['cpu_s']:6.1f}"
+            f" {t['runtime_min']:8.0f} {t_ratio:5.0f}"
             f" {m['peak_rss_mb']:7.0f} {m['mem_mb']:7.0f} {m_ratio:5.1f} {cores:5.2f}"
             f" {c['threads']:3d}" + ("   TOO LOW: " + "; ".join(why) if why else "")
         )
@@ -137,7 +139,10 @@ def main() -> int:
     ap.add_argument("--overrides", help="YAML merged over config.yaml (e.g. a smaller config)")
     ap.add_argument("--keep", help="run in this folder and keep it")
     ap.add_argument("--jobs", type=int, default=1, help="jobs at once (1: no contention)")
+    ap.add_argument("--recheck", help="only check the measurements of an earlier --keep DIR")
     args = ap.parse_args()
+    if args.recheck:
+        return report(Path(args.recheck))
     work = Path(args.keep or tempfile.mkdtemp(prefix="gear-rig-res-"))
     config = yaml.safe_load((ROOT / "config.yaml").read_text())
     if args.overrides:
@@ -173,7 +178,12 @@ def main() -> int:
         env=env,
         check=True,
     )
-    records = [json.loads(p.read_text()) for p in sorted(out.glob("*.json"))]
+    return report(work)
+
+
+def report(work: Path) -> int:
+    """Check the measurements kept in ``work``; 1 if any rule declares too little."""
+    records = [json.loads(p.read_text()) for p in sorted((work / "job_resources").glob("*.json"))]
     failed = [r for r in records if r["returncode"] != 0]
     if failed:
         print(f"{len(failed)} jobs failed: {sorted({r['rule'] for r in failed})}")

@@ -95,6 +95,7 @@ stop_cluster() {
     local name pid
     # Stop in reverse start order: slurmd, slurmctld, munged (then the watchdog).
     tac "$pids" | while read -r name pid; do
+        [ "$pid" = "$$" ] && continue # the watchdog, running this stop itself
         kill -TERM "$pid" 2>/dev/null || continue
         for _ in $(seq 50); do
             kill -0 "$pid" 2>/dev/null || break
