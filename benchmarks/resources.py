@@ -172,6 +172,7 @@ def main() -> int:
             str(args.jobs),
             "--latency-wait",
             "10",
+            "--rerun-incomplete",
             "--quiet",
         ],
         cwd=work,
