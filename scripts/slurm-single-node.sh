@@ -124,8 +124,10 @@ start_cluster() {
     [ -f "$pids" ] && { log "already started (see $pids); stop it first"; exit 1; }
     install_if_missing
     [ "$(id -u)" -eq 0 ] || { log "run as root (slurmd must start jobs as any user)"; exit 1; }
-    mkdir -p "$state"/{munge,ctld,spool,log}
+    mkdir -p "$state"/{munge,munge-socket,ctld,spool,log}
+    # Key private to root; the socket reachable by every user who submits jobs.
     chmod 700 "$state/munge"
+    chmod 755 "$state/munge-socket"
     local host node ctld_port d_port
     host="$(hostname -s)"
     # This host's CPUs, sockets, cores, threads and memory, as slurmd sees them.
@@ -148,7 +150,7 @@ SlurmUser=root
 SlurmdUser=root
 AuthType=auth/munge
 CredType=cred/munge
-AuthInfo=socket=$state/munge/munge.socket
+AuthInfo=socket=$state/munge-socket/munge.socket
 StateSaveLocation=$state/ctld
 SlurmdSpoolDir=$state/spool
 SlurmctldPidFile=$state/slurmctld.pid
@@ -186,14 +188,14 @@ EOF
     fi
     mkdir -p "$(dirname "$default_conf")"
     ln -s "$conf" "$default_conf"
-    spawn munged munged --foreground --force --socket="$state/munge/munge.socket" \
+    spawn munged munged --foreground --force --socket="$state/munge-socket/munge.socket" \
         --key-file="$state/munge/munge.key" --pid-file="$state/munge/munged.pid" \
         --log-file="$state/log/munged.log" --seed-file="$state/munge/munged.seed"
     for _ in $(seq 50); do
-        [ -S "$state/munge/munge.socket" ] && break
+        [ -S "$state/munge-socket/munge.socket" ] && break
         sleep 0.1
     done
-    [ -S "$state/munge/munge.socket" ] || { log "munged did not start (see $state/log)"; stop_cluster; exit 1; }
+    [ -S "$state/munge-socket/munge.socket" ] || { log "munged did not start (see $state/log)"; stop_cluster; exit 1; }
     spawn slurmctld slurmctld -D -f "$conf"
     spawn slurmd slurmd -D -f "$conf" -N "$host"
     # Watchdog: stop everything when the owner exits or the lifetime is over.
