@@ -20,7 +20,7 @@ import pytest
 
 from tests.conftest import ROOT
 from tests.test_e2e import tiny_config
-from tests.workflow_utils import copy_project, planned_jobs, snakemake
+from tests.workflow_utils import SNAKEMAKE, copy_project, planned_jobs, snakemake
 
 SCRIPT = ROOT / "scripts" / "slurm-single-node.sh"
 # Exit status of the script when SLURM is not installed and cannot be.
@@ -79,26 +79,41 @@ def _tables(results: Path) -> dict[str, bytes]:
 @pytest.mark.slow
 def test_tiny_workflow_on_slurm_gives_the_local_tables(slurm_conf, tmp_path, monkeypatch):
     config = tiny_config()
-    local = copy_project(tmp_path / "local", config)
-    snakemake(local, "--cores", "2", timeout=1500)
-
     monkeypatch.setenv("SLURM_CONF", str(slurm_conf))
     # A cluster without accounting, where the plugin's default status command
     # (sacct) fails: the profile's squeue must carry the run.
     sacct = subprocess.run(["sacct"], capture_output=True, text=True, timeout=30)
     assert "accounting storage is disabled" in sacct.stdout + sacct.stderr
+
+    local = copy_project(tmp_path / "local", config)
     remote = copy_project(tmp_path / "slurm", config)
     submitted = sum(n for rule, n in planned_jobs(remote).items() if rule != "all")
-    proc = snakemake(
-        remote,
-        "--profile",
-        "profiles/slurm",
-        # A status check every few seconds instead of the plugin's 40 s: the jobs
-        # here take seconds. Everything else is the profile as users get it.
-        "--slurm-init-seconds-before-status-checks",
-        "3",
-        timeout=900,
-    )
+    # The local run goes on while the SLURM run waits between status checks.
+    log = tmp_path / "local.log"
+    with log.open("w") as out:
+        local_run = subprocess.Popen(
+            [*SNAKEMAKE, "--cores", "2"],
+            cwd=local,
+            env=dict(os.environ, PYTHONPATH=str(local)),
+            stdout=out,
+            stderr=subprocess.STDOUT,
+        )
+    try:
+        proc = snakemake(
+            remote,
+            "--profile",
+            "profiles/slurm",
+            # A status check every few seconds instead of the plugin's 40 s: the
+            # jobs here take seconds. Everything else is the profile as users get it.
+            "--slurm-init-seconds-before-status-checks",
+            "3",
+            timeout=1500,
+        )
+        assert local_run.wait(timeout=1500) == 0, log.read_text()[-6000:]
+    finally:
+        if local_run.poll() is None:
+            local_run.kill()
+            local_run.wait()
     n_sbatch = proc.stdout.count("has been submitted with SLURM jobid")
     assert n_sbatch == submitted, proc.stdout[-4000:]
     assert "Slurm accounting storage is disabled" not in proc.stdout
