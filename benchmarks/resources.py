@@ -10,8 +10,9 @@ script, so they are the values the scheduler would receive.
 
 Prints per rule the worst job beside its declared values and fails (exit 1),
 naming the rules, where a declared value is below the measurement times a
-margin: memory 2x, time 5x (cluster nodes may be slower or busier than this
-machine), CPU: mean cores in use at most ``threads`` + 0.25.
+margin: memory 2x; time 5x the job's CPU time per declared thread (cluster
+nodes may be slower; wall time here also counts waiting for a busy machine, so
+it is printed but not judged); CPU: mean cores in use at most ``threads`` + 0.25.
 
 Usage: ``.venv/bin/python benchmarks/resources.py [--overrides YAML] [--keep DIR]``
 (``--recheck DIR`` checks a kept measurement again without rerunning.)
@@ -96,13 +97,22 @@ def _merge(base: dict, over: dict) -> dict:
     return out
 
 
+def _busy_s(r: dict) -> float:
+    """Seconds the job needs on its own cores: CPU time per declared thread.
+
+    Wall time on a shared workstation also counts waiting for other processes'
+    CPU; on a cluster node the job has its cores to itself.
+    """
+    return r["cpu_s"] / max(r["threads"], 1)
+
+
 def check(records: list[dict]) -> list[str]:
     """Print the per-rule table; return the rules whose declaration is too small."""
     by_rule: dict[str, list[dict]] = {}
     for r in records:
         by_rule.setdefault(r["rule"], []).append(r)
     head = (
-        f"{'rule':30s} {'jobs':>4s} {'wall s':>7s} {'CPU s':>6s} {'decl min':>8s} {'x':>5s}"
+        f"{'rule':30s} {'jobs':>4s} {'wall s':>7s} {'CPU s':>6s} {'decl min':>8s} {'x CPU':>5s}"
         f" {'RSS MB':>7s} {'decl MB':>7s} {'x':>5s} {'cores':>5s} {'thr':>3s}"
     )
     print(head)
@@ -110,15 +120,15 @@ def check(records: list[dict]) -> list[str]:
     for rule in sorted(by_rule):
         jobs = by_rule[rule]
         # The worst job of the rule for each quantity (declarations may differ per job).
-        t = min(jobs, key=lambda r: r["runtime_min"] * 60 / max(r["wall_s"], 1e-3))
+        t = min(jobs, key=lambda r: r["runtime_min"] * 60 / max(_busy_s(r), 1e-3))
         m = min(jobs, key=lambda r: r["mem_mb"] / max(r["peak_rss_mb"], 1e-3))
         c = max(jobs, key=lambda r: r["cpu_s"] / max(r["wall_s"], 1e-3) - r["threads"])
-        t_ratio = t["runtime_min"] * 60 / max(t["wall_s"], 1e-3)
+        t_ratio = t["runtime_min"] * 60 / max(_busy_s(t), 1e-3)
         m_ratio = m["mem_mb"] / max(m["peak_rss_mb"], 1e-3)
         cores = c["cpu_s"] / max(c["wall_s"], 1e-3)
         why = []
         if t_ratio < TIME_MARGIN:
-            why.append(f"runtime {t['runtime_min']} min < {TIME_MARGIN:g} x {t['wall_s']:.1f} s")
+            why.append(f"runtime {t['runtime_min']} min < {TIME_MARGIN:g} x {_busy_s(t):.1f} s")
         if m_ratio < MEM_MARGIN:
             why.append(f"mem_mb {m['mem_mb']} < {MEM_MARGIN:g} x {m['peak_rss_mb']:.0f} MB")
         if cores > c["threads"] + CPU_SLACK:
