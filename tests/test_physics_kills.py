@@ -151,9 +151,12 @@ def test_fem_summary_recomputed_from_the_ltca_csv(tmp_path):
     assert st["gauge_min_microstrain"] == pytest.approx(-500.0, rel=1e-6)
     assert st["gauge_pp_each_microstrain"] == pytest.approx([1000.0, 1000.0], rel=1e-6)
     meas = out["measured"]
-    target = fem["calibration"]["target_k_midrange_MN_per_m"]
+    assert fem["calibration"]["target_k_midrange_MN_per_m"] is None  # default: no calibration
+    assert "k_midrange_relative_difference" not in meas
+    fem["calibration"]["target_k_midrange_MN_per_m"] = 30.8  # with a target it is compared
+    meas = make_summary(fem, pair, [str(ltca)], [str(gauges)], str(model))["measured"]
     assert meas["k_midrange_relative_difference"] == pytest.approx(
-        st["k_midrange_MN_per_m"] / target - 1
+        st["k_midrange_MN_per_m"] / 30.8 - 1
     )
     assert meas["gauge_pp_relative_difference"] == pytest.approx(
         1000.0 / fem["gauges"]["measured_pp_microstrain"] - 1
