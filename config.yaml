@@ -14,7 +14,7 @@ geometry:
     addendum_coef: 1.0
     dedendum_coef: 1.25
     cutter_tip_radius_coef: 0.3
-    relief: {shape: parabolic, v_max_um: 30.0, start_roll_angle_deg: null}  # null = pitch point; 30 = least loaded TE at 150 N m (README)
+    relief: {shape: parabolic, v_max_um: 30.0, start_roll_angle_deg: null}  # null = pitch point; 30 = least loaded TE at 150 N m (docs/choices.md)
   gear_b:                            # element 12
     teeth: 56
     profile_shift_coef: 0.0
@@ -26,21 +26,21 @@ geometry:
 fem:
   torques_Nm: [150, 500, 1000]       # one ltca_{torque}Nm.csv each
   nominal_torque_Nm: 150             # calibration target torque; force-approach up to 3x this
-  body: whole                        # whole gear; sector = the paper's free-cut sector (README)
+  body: whole                        # whole gear; sector = the paper's free-cut sector (docs/choices.md)
   positions_per_period: 64
   position_chunks: 1                 # > 1 splits each torque's positions into independent jobs
   analysis: plane_strain             # or plane_stress, generalized_plane_strain (thickness = face width)
   mesh: {h_contact_mm: 0.125, h_coarse_mm: 2.0}
   contact: {friction_coef: 0.2}
-  gauges: {tangent_angle_deg: 38.9, length_mm: 1.0, count: 3}   # loaded-side fillet; position fitted to 1017 ue (README)
-  calibration: {v_max_um: [40, 60, 80, 100, 120, 140], target_k_midrange_MN_per_m: null}  # null = off; 30.8 = paper's sector model (README)
+  gauges: {tangent_angle_deg: 38.9, length_mm: 1.0, count: 3}   # loaded-side fillet; position fitted to 1017 ue (docs/choices.md)
+  calibration: {v_max_um: [40, 60, 80, 100, 120, 140], target_k_midrange_MN_per_m: null}  # null = off; 30.8 = paper's sector model (docs/choices.md)
 dynamics:
   rig_file: data/rig_table4.yaml     # lumped 17-DOF rig (paper's table 4)
   torque_Nm: 150                     # torque locked into the loop by the servo
-  preload: twist                     # servo: twist (closed loop, the paper's modes) | torque (README)
+  preload: twist                     # servo: twist (closed loop, the paper's modes) | torque (docs/model.md)
   mesh_model: linear                 # law of the steady runs without a case name
   cases: [linear, nonlinear, paper]  # per law: survey, steady runs (+ harmonic balance: linear, paper)
-  paper_preload: pair                # the published loading: M on each test gear (README)
+  paper_preload: pair                # the published loading: M on each test gear (docs/published-model.md)
   mesh_tables: {ltca: null, force_approach: null}   # null = the FE stage's tables
   mesh_damping_ratio: null           # null = the rig file's 0.05
   survey: {mesh_frequency_start_Hz: 1400, mesh_frequency_end_Hz: 9800, ramp_duration_s: 15, rtol: 1.0e-6}
@@ -70,7 +70,7 @@ analysis:
     turn_marks: signal               # once-per-turn marks from the passages (follows speed drift)
 report:
   published_file: data/published_results.yaml
-sweeps:                              # design of experiments: one job per point (README "Design sweeps")
+sweeps:                              # design of experiments: one job per point (docs/sweeps.md)
   designs: []                        # [] = no sweep; example (relief x torque, coarse FE):
   # - name: relief_x_torque
   #   grid:                          # full factorial over dotted config keys ('*' = both gears)

@@ -1,6 +1,6 @@
 """Test-mesh tables (FE stage or outside): loading, validation, periodic interpolation.
 
-Three dynamic mesh laws are built here (README), each as a force
+Three dynamic mesh laws are built here (docs/model.md, section 4.4), each as a force
 ``G(xi, s) >= 0`` of the mesh phase ``xi`` and of the drive-flank compression
 ``s = a - e(xi)``, where ``a = r_b11 theta_11 + r_b12 theta_12`` is the approach
 of the teeth relative to the rigid, perfect-involute conjugate position (the FE
@@ -57,8 +57,8 @@ from scipy.interpolate import CubicSpline, PchipInterpolator, PPoly, make_interp
 
 #: Columns of results/fem/ltca_{torque}Nm.csv that the dynamics stage needs.
 LTCA_COLUMNS = ("mesh_phase", "lste_um", "e0_um", "k_tangent_N_per_m")
-#: The least an LTCA table from outside the FE stage must have (README "Mesh tables
-#: from outside"): the phase, the loaded static TE and one of the two stiffnesses.
+#: The least an LTCA table from outside the FE stage must have (docs/mesh-tables.md):
+#: the phase, the loaded static TE and one of the two stiffnesses.
 LTCA_MINIMAL = ("mesh_phase", "lste_um")
 #: Stiffness columns, at least one of them required.
 LTCA_STIFFNESS = ("k_secant_N_per_m", "k_tangent_N_per_m")
@@ -389,7 +389,7 @@ def read_ltca_table(path: str | Path, required: tuple[str, ...] = LTCA_MINIMAL) 
     Parameters
     ----------
     path
-        CSV with a header row. Columns (README "Mesh tables from outside"):
+        CSV with a header row. Columns (docs/mesh-tables.md):
         ``mesh_phase`` (fraction of the mesh period, [0, 1), strictly increasing,
         one period without gaps; a closing row at phase 1 equal to the first row
         is dropped), ``lste_um`` (loaded static transmission error along the line
@@ -523,7 +523,7 @@ def linear_law(ltca: LtcaTable, static_force_N: float, te_scale: float = 1.0) ->
 
 
 def tangent_stiffness(ltca: LtcaTable) -> np.ndarray:
-    """``k_tangent`` of the table; a table with only ``k_secant`` uses that (README)."""
+    """``k_tangent`` of the table, else its ``k_secant`` (docs/mesh-tables.md)."""
     if ltca.k_tangent_N_per_m is not None:
         return ltca.k_tangent_N_per_m
     return ltca.k_secant_N_per_m

@@ -9,7 +9,7 @@ Two bodies (config key ``fem.body``):
 - ``sector``: ``n`` teeth (``k = -(n-1)//2 .. n//2``) bounded by two free
   radial cuts through the middles of the outer tooth spaces and the bore arc:
   the paper's model, kept for comparison (its free cuts let the sector bend
-  as a wedge clamped at the bore, which softens the mesh; see the README).
+  as a wedge clamped at the bore, which softens the mesh; see docs/choices.md).
 
 Tooth 0 is on +y, tooth ``k`` is tooth 0 turned clockwise by ``k`` pitches.
 The outline is made of the tooth outlines of :mod:`geometry.profile`; each

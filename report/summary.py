@@ -452,7 +452,7 @@ def published_vs_model(cmp: dict) -> list[str]:
         "`linear`: tangent stiffness with the excitation that reproduces the FE TE, "
         "`nonlinear`: the FE force-approach law (both with `dynamics.preload`). K_V = peak "
         "mesh force / (M / r_b) for all. Published values from `data/published_results.yaml` "
-        'where it has them (README "Published model vs this model").',
+        "where it has them (docs/published-model.md).",
         "",
         "| quantity | " + " | ".join(names) + " | published |",
         "|---|" + "---|" * len(names) + "---|",

@@ -3,8 +3,7 @@
 A root gauge sees its tooth pass through the mesh once per gear turn. The raw
 peak-to-peak of a noisy record grows with its length and with the noise, and
 at speed the peak falls between samples; the rig's way is to average the
-passages first and read the peak of the average. Steps (README, "Your own gauge
-records"):
+passages first and read the peak of the average. Steps (docs/gauge-records.md):
 
 1. **Turn marks.** The passage itself is the once-per-turn mark: a smoothed
    envelope of the signal gives one rough mark per turn (the nominal turn

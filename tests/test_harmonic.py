@@ -92,7 +92,7 @@ def test_140_hz_deviation_is_the_periodic_solution(pair, preload):
     4.9 % (twist servo: 2.5 % static through the loop compliance plus the 6th-8th
     mesh harmonics on the ~900 Hz mesh mode) and 6.7 % (torque servo: the
     fundamental above the freed branch's 100 Hz mode), so the 2 % requirement
-    cannot hold at 140 Hz for this TE (README, "Quasi-static check"); the
+    cannot hold at 140 Hz for this TE (docs/published-model.md, "The quasi-static check"); the
     steady run, started from rest and after its 1 s transient, agrees with it.
     """
     setup, m = _model(pair, preload, 140.0, rtol=1e-7)

@@ -3,7 +3,7 @@
 Each test pins a number that a small slip in the physics moves while leaving
 every output finite and monotone: the direction of the gauge strain, the radius
 of the stiffness statistics, the free play handed to the rig model, the
-mesh-phase term of a speed ramp and the FRF estimator. README "Tests and benchmarks"
+mesh-phase term of a speed ramp and the FRF estimator. docs/testing.md
 describes the mutation run these tests came from.
 """
 

@@ -21,7 +21,7 @@ properties:
     default: twist
   paper_preload:
     type: string
-    description: "preload of the paper mesh model's runs (-): pair (default) = the published loading, the torque M on each test gear with the loop closed (the mesh and the loop share M as parallel springs: with the paper law and the FE tables ~64 % of M passes through the test mesh, the rest around the loop; the motor reacts nothing statically; README); torque or twist as for dynamics.preload"
+    description: "preload of the paper mesh model's runs (-): pair (default) = the published loading, the torque M on each test gear with the loop closed (the mesh and the loop share M as parallel springs: with the paper law and the FE tables ~79 % of M passes through the test mesh with the default tables, the rest around the loop; the motor reacts nothing statically; docs/published-model.md); torque or twist as for dynamics.preload"
     enum: [torque, twist, pair]
     default: pair
   torque_Nm:
@@ -68,7 +68,7 @@ properties:
     default: 140.0
   mesh_tables:
     type: object
-    description: "mesh tables from outside the FE stage (another LTCA tool, a digitized curve) for the dynamics; null = the FE stage's results/fem tables (README 'Mesh tables from outside')"
+    description: "mesh tables from outside the FE stage (another LTCA tool, a digitized curve) for the dynamics; null = the FE stage's results/fem tables (docs/mesh-tables.md)"
     additionalProperties: false
     default: {}
     properties:

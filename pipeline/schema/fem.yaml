@@ -28,7 +28,7 @@ properties:
     default: 1
   body:
     type: string
-    description: "FE body of each gear: whole = the whole gear, all teeth from the bore to the tips (converged in body size); sector = a free-cut sector of geometry.sector_teeth teeth, the paper's method, kept for comparison (its free radial cuts let it bend as a wedge clamped at the bore and soften the mesh by a third with 5 teeth; README)"
+    description: "FE body of each gear: whole = the whole gear, all teeth from the bore to the tips (converged in body size); sector = a free-cut sector of geometry.sector_teeth teeth, the paper's method, kept for comparison (its free radial cuts let it bend as a wedge clamped at the bore and soften the mesh by a third with 5 teeth; docs/choices.md)"
     enum: ["whole", "sector"]
     default: "whole"
   analysis:
@@ -98,7 +98,7 @@ properties:
         items: {type: number, minimum: 0, maximum: 500}
         minItems: 2
         default: [40, 60, 80, 100, 120, 140]
-      target_k_midrange_MN_per_m: {type: ["number", "null"], description: "target secant midrange stiffness at the nominal torque, MN/m; null = no calibration (the workflow does not schedule it); the paper's 30.8 is the secant stiffness of its own 5-tooth sector model, relief gap included (README)", exclusiveMinimum: 0, default: null}
+      target_k_midrange_MN_per_m: {type: ["number", "null"], description: "target secant midrange stiffness at the nominal torque, MN/m; null = no calibration (the workflow does not schedule it); the paper's 30.8 is the secant stiffness of its own 5-tooth sector model, relief gap included (docs/choices.md)", exclusiveMinimum: 0, default: null}
       positions_per_period: {type: integer, description: "roll positions per mesh period of the calibration runs, -", minimum: 8, maximum: 4096, default: 64}
   figures:
     type: object

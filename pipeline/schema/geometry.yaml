@@ -134,7 +134,7 @@ properties:
             default: "parabolic"
           v_max_um:
             type: number
-            description: "relief at the tip circle, um (default 30: the least loaded transmission error of the whole-gear FE at 150 N m, a typical relief for this size; the paper's sector model needs 91.5 for its 30.8 MN/m, README)"
+            description: "relief at the tip circle, um (default 30: the least loaded transmission error of the whole-gear FE at 150 N m, a typical relief for this size; the paper's sector model needs 91.5 for its 30.8 MN/m, docs/choices.md)"
             minimum: 0
             maximum: 500
             default: 30.0

@@ -1,6 +1,6 @@
 # Snakemake profile for a SLURM cluster (snakemake-executor-plugin-slurm 2.x).
-# Use: snakemake --profile profiles/slurm   (the README's "Running on a SLURM
-# cluster" section: partition, account, resources per rule, logs).
+# Use: snakemake --profile profiles/slurm   (docs/cluster.md: partition, account,
+# resources per rule, logs).
 # Each rule declares threads, mem_mb and runtime; the plugin turns them into the
 # sbatch request (--cpus-per-task, --mem, --time).
 executor: slurm
