@@ -3,30 +3,50 @@
 from __future__ import annotations
 
 import argparse
+import importlib
 import sys
 
-from dynamics import campbell, modal, runs
-from dynamics.modal import TableError
-from dynamics.rig import RigError
-from pipeline.config import ConfigError
+#: The module implementing each subcommand. Only that module is imported for a run (the
+#: integrator's numba kernels are not loaded for a modal table, and a rule's code inputs,
+#: the import closure of its command, stay narrow).
+COMMAND_MODULES = {
+    "modal": "dynamics.modal",
+    "modal-table": "dynamics.modal",
+    "modal-frf": "dynamics.modal",
+    "campbell": "dynamics.campbell",
+    "survey": "dynamics.runs",
+    "steady": "dynamics.runs",
+    "periodic": "dynamics.runs",
+    "kv-figure": "dynamics.runs",
+}
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The ``dynamics`` argument parser with every stage subcommand."""
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The ``dynamics`` argument parser: every subcommand, or only ``command``'s module's."""
     parser = argparse.ArgumentParser(prog="python -m dynamics", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
-    modal.register(sub)
-    campbell.register(sub)
-    runs.register(sub)
+    names = [COMMAND_MODULES[command]] if command in COMMAND_MODULES else COMMAND_MODULES.values()
+    for name in dict.fromkeys(names):
+        importlib.import_module(name).register(sub)
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
     """Parse ``argv`` and run the chosen subcommand; bad input exits with status 2."""
-    args = build_parser().parse_args(argv)
+    from pipeline.config import ConfigError
+
+    argv = sys.argv[1:] if argv is None else argv
+    first = next((a for a in argv if not a.startswith("-")), None)
+    args = build_parser(first).parse_args(argv)
+    # the input errors of the modules loaded for this subcommand (importing the others
+    # only to name their exceptions would load them for every run)
+    loaded = [sys.modules.get(m) for m in ("dynamics.modal", "dynamics.rig")]
+    errors = (ConfigError,) + tuple(
+        getattr(m, n) for m in loaded if m for n in ("TableError", "RigError") if hasattr(m, n)
+    )
     try:
         return int(args.func(args) or 0)
-    except (RigError, ConfigError, TableError) as err:
+    except errors as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
 

@@ -26,6 +26,9 @@ import numpy as np
 
 from dynamics.modal import TableError, rows_to_csv
 
+#: Config keys each subcommand reads; the rules pass exactly these (pipeline/params.py).
+PARAMS = {"campbell": {"run": "_cmd_campbell", "keys": ["dynamics"]}}
+
 #: Columns of results/dynamics/campbell_crossings.csv.
 CROSSING_COLUMNS = (
     "case",
@@ -244,10 +247,10 @@ def plot_campbell(
 
 def _cmd_campbell(args: argparse.Namespace) -> int:
     from pipeline.atomic import savefig, write_text
-    from pipeline.cli import parse_params
     from pipeline.config import ConfigError
+    from pipeline.params import parse
 
-    params = parse_params(args.params, "dynamics")
+    params = parse(args.params, "dynamics.campbell:campbell", "dynamics")
     modal = params["modal"]
     if not args.f_end > args.f_start > 0:
         raise ConfigError(

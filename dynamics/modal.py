@@ -41,6 +41,13 @@ import scipy.linalg
 from dynamics.rig import Rig, RigError, assemble, load_rig
 from pipeline.config import ConfigError
 
+#: Config keys each subcommand reads; the rules pass exactly these (pipeline/params.py).
+PARAMS = {
+    "modal": {"run": "_cmd_modal", "keys": ["dynamics"]},
+    "modal-table": {"run": "_cmd_modal_table", "keys": ["dynamics"]},
+    "modal-frf": {"run": "_cmd_modal_frf", "keys": ["dynamics"]},
+}
+
 #: Columns of results/dynamics/modal.csv.
 MODAL_COLUMNS = (
     "case",
@@ -509,9 +516,9 @@ def _load(rig_arg: str | None, params: dict) -> Rig:
 
 
 def _cmd_modal(args: argparse.Namespace) -> int:
-    from pipeline.cli import parse_params
+    from pipeline.params import parse
 
-    params = parse_params(args.params, "dynamics")
+    params = parse(args.params, f"dynamics.modal:{args.command}", "dynamics")
     rig = _load(args.rig, params)
     res = modal_analysis(rig, args.k_mesh)
     rows = [
@@ -528,9 +535,9 @@ def _cmd_modal(args: argparse.Namespace) -> int:
 
 def _cmd_modal_table(args: argparse.Namespace) -> int:
     from pipeline.atomic import savefig, write_json, write_text
-    from pipeline.cli import parse_params
+    from pipeline.params import parse
 
-    params = parse_params(args.params, "dynamics")
+    params = parse(args.params, f"dynamics.modal:{args.command}", "dynamics")
     modal = params["modal"]
     rig = _load(args.rig, params)
     cases = configured_cases(modal["k_mesh_cases_N_per_m"])
@@ -569,9 +576,9 @@ def _cmd_modal_table(args: argparse.Namespace) -> int:
 
 def _cmd_modal_frf(args: argparse.Namespace) -> int:
     from pipeline.atomic import savefig, write_text
-    from pipeline.cli import parse_params
+    from pipeline.params import parse
 
-    params = parse_params(args.params, "dynamics")
+    params = parse(args.params, f"dynamics.modal:{args.command}", "dynamics")
     modal = params["modal"]
     rig = _load(args.rig, params)
     k = float(modal["k_mesh_cases_N_per_m"][0]) if args.k_mesh is None else args.k_mesh

@@ -74,6 +74,14 @@ from dynamics.meshtable import (
 from dynamics.rig import Rig, RigError, load_rig
 from pipeline.config import ConfigError
 
+#: Config keys each subcommand reads; the rules pass exactly these (pipeline/params.py).
+PARAMS = {
+    "survey": {"run": "_cmd_survey", "keys": ["dynamics"]},
+    "steady": {"run": "_cmd_steady", "keys": ["dynamics"]},
+    "periodic": {"run": "_cmd_periodic", "keys": ["dynamics"]},
+    "kv-figure": {"run": "_cmd_kv_figure", "keys": []},
+}
+
 KV_COLUMNS = ("mesh_frequency_Hz", "kv", "contact_loss", "back_side_impacts")
 #: Absolute-tolerance scale of the vibratory angles (rad): 1 um along the line of
 #: action of the test gears; rates scale with 2 pi f_max. The error is measured
@@ -745,9 +753,9 @@ def _guard(fn):
 
 
 def _params(args: argparse.Namespace) -> dict[str, Any]:
-    from pipeline.cli import parse_params
+    from pipeline.params import parse
 
-    return parse_params(args.params, "dynamics")
+    return parse(args.params, f"dynamics.runs:{args.command}", "dynamics")
 
 
 def _cmd_survey(args: argparse.Namespace) -> int:

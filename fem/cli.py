@@ -11,7 +11,25 @@ from pathlib import Path
 
 import numpy as np
 
-from pipeline.cli import add_params_argument, parse_params
+from pipeline.cli import add_params_argument
+from pipeline.params import parse
+
+#: Config keys each subcommand reads; the rules pass exactly these (pipeline/params.py).
+PARAMS = {
+    "condense": {"run": "cmd_condense", "keys": ["fem"]},
+    "sweep": {"run": "cmd_sweep", "keys": ["fem"]},
+    "gather": {"run": "cmd_gather", "keys": []},
+    "gauges": {"run": "cmd_gauges", "keys": ["fem"]},
+    "force-approach": {"run": "cmd_force_approach", "keys": ["fem"]},
+    "summary": {"run": "cmd_summary", "keys": ["fem"]},
+    "calibrate": {"run": "cmd_calibrate", "keys": ["fem"]},
+    "figures": {"run": "cmd_figures", "keys": ["fem"]},
+}
+
+
+def parse_params(text: str | None, section: str, command: str = "") -> dict:
+    """``--params`` of one subcommand: exactly the keys it declares in PARAMS."""
+    return parse(text, f"fem.cli:{command}", section)
 
 
 def _pair(path: str, v_max_um: float | None = None):
@@ -53,7 +71,7 @@ def cmd_condense(a) -> None:
     from fem.gears import build_model
     from fem.store import save_model
 
-    fem = parse_params(a.params, "fem")
+    fem = parse_params(a.params, "fem", "condense")
     pair = _pair(a.pair)
     check_against_geometry(fem, pair)
     model = build_model(pair, _settings(fem))
@@ -65,7 +83,7 @@ def cmd_sweep(a) -> None:
     from fem.store import load_model
     from fem.sweep import chunk_phases, run_positions
 
-    fem = parse_params(a.params, "fem")
+    fem = parse_params(a.params, "fem", "sweep")
     pair = _pair(a.pair)
     model = load_model(a.model, pair, _settings(fem))
     xis = chunk_phases(fem["positions_per_period"], a.chunks, a.chunk)
@@ -89,7 +107,7 @@ def cmd_gauges(a) -> None:
     from fem.sweep import gauge_signal, gauge_table
     from pipeline.atomic import write_text
 
-    fem = parse_params(a.params, "fem")
+    fem = parse_params(a.params, "fem", "gauges")
     pair = _pair(a.pair)
     res = _load_npz(a.ltca)
     ang, sig = gauge_signal(res, pair.a.teeth, fem["gauges"]["count"])
@@ -101,7 +119,7 @@ def cmd_force_approach(a) -> None:
     from fem.sweep import force_approach, phases
     from pipeline.atomic import write_text
 
-    fem = parse_params(a.params, "fem")
+    fem = parse_params(a.params, "fem", "force-approach")
     pair = _pair(a.pair)
     model = load_model(a.model, pair, _settings(fem))
     fa = fem["force_approach"]
@@ -113,7 +131,7 @@ def cmd_summary(a) -> None:
     from fem.summary import make_summary
     from pipeline.atomic import write_json
 
-    fem = parse_params(a.params, "fem")
+    fem = parse_params(a.params, "fem", "summary")
     pair = _pair(a.pair)
     write_json(
         a.out, make_summary(fem, pair, a.ltca, a.gauges, a.model, a.calibration, a.unloaded_te)
@@ -123,14 +141,14 @@ def cmd_summary(a) -> None:
 def cmd_calibrate(a) -> None:
     from fem.calibration import calibrate
 
-    fem = parse_params(a.params, "fem")
+    fem = parse_params(a.params, "fem", "calibrate")
     calibrate(fem, a.pair, a.model, a.out_csv, a.out_json, a.out_png, _pair, _settings)
 
 
 def cmd_figures(a) -> None:
     from fem.figures import all_figures
 
-    fem = parse_params(a.params, "fem")
+    fem = parse_params(a.params, "fem", "figures")
     pair = _pair(a.pair)
     all_figures(fem, pair, a.model, a.ltca, a.gauges, a.out_dir)
 

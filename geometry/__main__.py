@@ -6,16 +6,22 @@ import argparse
 import sys
 from pathlib import Path
 
-from pipeline import cli
+from pipeline import cli, params
 from pipeline.config import ConfigError
+
+#: Config keys each subcommand reads; the rules pass exactly these (pipeline/params.py).
+PARAMS = {
+    "build": {"run": "_build", "keys": ["geometry", "-geometry.figure"]},
+    "figure": {"run": "_figure", "keys": ["geometry.figure"]},
+}
 
 
 def _build(args: argparse.Namespace) -> int:
     from geometry.gear import build_pair, strip_figure
     from geometry.outputs import write_all
 
-    params = strip_figure(cli.parse_params(args.params, "geometry"))
-    summary = write_all(build_pair(params), args.out_dir)
+    geo = strip_figure(params.parse(args.params, "geometry.__main__:build", "geometry"))
+    summary = write_all(build_pair(geo), args.out_dir)
     print(
         f"geometry: base radius {summary['base_radius_mm']:.4f} mm, contact ratio "
         f"{summary['transverse_contact_ratio']:.4f}, e0 peak-to-peak "
@@ -30,7 +36,7 @@ def _figure(args: argparse.Namespace) -> int:
     from geometry.gear import pair_from_json
     from pipeline.atomic import savefig
 
-    fig_params = cli.parse_params(args.params, "geometry")["figure"]
+    fig_params = params.parse(args.params, "geometry.__main__:figure", "geometry")["figure"]
     fig = tooth_pair_figure(pair_from_json(args.pair), fig_params)
     for out in args.out:
         savefig(fig, out, dpi=fig_params["dpi"])

@@ -16,11 +16,47 @@ import numpy as np
 
 log = logging.getLogger("report")
 
+#: Config keys each subcommand reads; the rules pass exactly these (pipeline/params.py).
+PARAMS = {
+    "kv": {
+        "run": "cmd_kv",
+        "keys": [
+            "analysis.kv_window_periods",
+            "analysis.steady_skip_fraction",
+            "analysis.contact_loss_merge_Hz",
+            "analysis.iso6336",
+            "analysis.gauges",
+            "dynamics.torque_Nm",
+        ],
+    },
+    "peak-frequency": {"run": "cmd_peak", "keys": ["analysis.poincare"]},
+    "frf": {"run": "cmd_frf", "keys": ["analysis.frf"]},
+    "poincare": {"run": "cmd_poincare", "keys": ["analysis.poincare"]},
+    # the steady run's keys, but those the Poincare settings replace
+    "poincare-run": {
+        "run": "cmd_poincare_run",
+        "keys": [
+            "analysis.poincare",
+            "@dynamics.runs:steady",
+            "-dynamics.mesh_damping_ratio",
+            "-dynamics.mesh_model",
+            "-dynamics.steady.sample_rate_Hz",
+            "-dynamics.steady.rtol",
+        ],
+        "runs": ["dynamics.runs:steady"],
+    },
+    "waterfall": {"run": "cmd_waterfall", "keys": ["analysis.waterfall"]},
+    "sensitivity": {"run": "cmd_sensitivity", "keys": []},
+    "gauges": {"run": "cmd_gauges", "keys": ["analysis.gauges"]},
+    "summary": {"run": "cmd_summary", "keys": []},
+    "synthetic": {"run": "cmd_synthetic", "keys": []},
+}
+
 
 def _params(args, section: str = "analysis") -> dict:
-    from pipeline.cli import parse_params
+    from pipeline.params import parse
 
-    return parse_params(args.params, section)
+    return parse(args.params, f"report.cli:{args.command}", section)
 
 
 def _labelled(items: list[str] | None) -> dict[str, str]:
@@ -311,9 +347,9 @@ def cmd_poincare_run(args) -> int:
         log.info("strongest survey peak of %s: %.2f Hz", args.kv, f)
     else:
         f = float(args.frequency)
-    from pipeline.cli import parse_params
+    from pipeline.params import parse
 
-    dyn = parse_params(args.dynamics_params, "dynamics")
+    dyn = parse(args.dynamics_params, "report.cli:poincare-run", "dynamics")
     dyn["mesh_damping_ratio"] = float(args.zeta)
     dyn["mesh_model"] = a["mesh_model"]
     dyn["steady"]["sample_rate_Hz"] = a["samples_per_period"] * f

@@ -1,12 +1,17 @@
-# Rules of the fem stage (owned by that stage). Append final outputs to ALL_TARGETS.
+# Rules of the fem stage. Append final outputs to ALL_TARGETS.
 #
 # condense (mesh + one factorisation per body) -> sweep chunks per torque ->
 # gather per torque -> gauges per torque -> summary; plus force-approach law,
 # tip-relief calibration and figures, all reusing results/fem/compliance.npz.
 
 FEM_PAIR = "results/geometry/pair.json"
-FEM_TORQUES = [f"{float(t):g}" for t in config["fem"]["torques_Nm"]]
-FEM_CHUNKS = int(config["fem"]["position_chunks"])
+FEM_TORQUES = [
+    num(t)
+    for t in dag_key(
+        "fem.torques_Nm", "fem_sweep_chunk", "fem_gather", "fem_gauges", "fem_summary", "fem_figures"
+    )
+]
+FEM_CHUNKS = int(dag_key("fem.position_chunks", "fem_sweep_chunk", "fem_gather"))
 
 
 wildcard_constraints:
@@ -18,11 +23,11 @@ wildcard_constraints:
 rule fem_condense:
     input:
         pair=FEM_PAIR,
-        src=src("fem"),
+        code=code("fem.cli:condense"),
     output:
         "results/fem/compliance.npz",
     params:
-        p=lambda wc: as_json(config["fem"]),
+        p=cfg_params("fem.cli:condense", "fem"),
     threads: 1
     resources:
         mem_mb=3000,
@@ -30,18 +35,18 @@ rule fem_condense:
     log:
         "results/logs/fem/condense.log",
     shell:
-        "{PY} -m fem condense --params {params.p:q} --pair {input.pair} --out {output} > {log} 2>&1"
+        "{PY:q} -m fem condense --params {params.p:q} --pair {input.pair:q} --out {output:q} > {log:q} 2>&1"
 
 
 rule fem_sweep_chunk:
     input:
         pair=FEM_PAIR,
         model="results/fem/compliance.npz",
-        src=src("fem"),
+        code=code("fem.cli:sweep"),
     output:
         "results/fem/chunks/ltca_{torque}Nm_{chunk}of{nchunks}.npz",
     params:
-        p=lambda wc: as_json(config["fem"]),
+        p=cfg_params("fem.cli:sweep", "fem"),
     threads: 1
     resources:
         mem_mb=1000,
@@ -49,9 +54,9 @@ rule fem_sweep_chunk:
     log:
         "results/logs/fem/sweep_{torque}Nm_{chunk}of{nchunks}.log",
     shell:
-        "{PY} -m fem sweep --params {params.p:q} --pair {input.pair} --model {input.model} "
+        "{PY:q} -m fem sweep --params {params.p:q} --pair {input.pair:q} --model {input.model:q} "
         "--torque {wildcards.torque} --chunk {wildcards.chunk} --chunks {wildcards.nchunks} "
-        "--out {output} > {log} 2>&1"
+        "--out {output:q} > {log:q} 2>&1"
 
 
 rule fem_gather:
@@ -63,12 +68,10 @@ rule fem_gather:
             chunk=range(FEM_CHUNKS),
             n=FEM_CHUNKS,
         ),
-        src=src("fem"),
+        code=code("fem.cli:gather"),
     output:
         csv="results/fem/ltca_{torque}Nm.csv",
         npz="results/fem/ltca_{torque}Nm.npz",
-    params:
-        p=lambda wc: as_json(config["fem"]),
     threads: 1
     resources:
         mem_mb=500,
@@ -76,19 +79,19 @@ rule fem_gather:
     log:
         "results/logs/fem/gather_{torque}Nm.log",
     shell:
-        "{PY} -m fem gather --params {params.p:q} --pair {input.pair} --chunks {input.chunks} "
-        "--out-csv {output.csv} --out-npz {output.npz} > {log} 2>&1"
+        "{PY:q} -m fem gather --pair {input.pair:q} --chunks {input.chunks:q} "
+        "--out-csv {output.csv:q} --out-npz {output.npz:q} > {log:q} 2>&1"
 
 
 rule fem_gauges:
     input:
         pair=FEM_PAIR,
         ltca="results/fem/ltca_{torque}Nm.npz",
-        src=src("fem"),
+        code=code("fem.cli:gauges"),
     output:
         "results/fem/gauges_{torque}Nm.csv",
     params:
-        p=lambda wc: as_json(config["fem"]),
+        p=cfg_params("fem.cli:gauges", "fem"),
     threads: 1
     resources:
         mem_mb=500,
@@ -96,19 +99,19 @@ rule fem_gauges:
     log:
         "results/logs/fem/gauges_{torque}Nm.log",
     shell:
-        "{PY} -m fem gauges --params {params.p:q} --pair {input.pair} --ltca {input.ltca} "
-        "--out {output} > {log} 2>&1"
+        "{PY:q} -m fem gauges --params {params.p:q} --pair {input.pair:q} --ltca {input.ltca:q} "
+        "--out {output:q} > {log:q} 2>&1"
 
 
 rule fem_force_approach:
     input:
         pair=FEM_PAIR,
         model="results/fem/compliance.npz",
-        src=src("fem"),
+        code=code("fem.cli:force-approach"),
     output:
         "results/fem/force_approach.csv",
     params:
-        p=lambda wc: as_json(config["fem"]),
+        p=cfg_params("fem.cli:force-approach", "fem"),
     threads: 1
     resources:
         mem_mb=1000,
@@ -116,15 +119,15 @@ rule fem_force_approach:
     log:
         "results/logs/fem/force_approach.log",
     shell:
-        "{PY} -m fem force-approach --params {params.p:q} --pair {input.pair} "
-        "--model {input.model} --out {output} > {log} 2>&1"
+        "{PY:q} -m fem force-approach --params {params.p:q} --pair {input.pair:q} "
+        "--model {input.model:q} --out {output:q} > {log:q} 2>&1"
 
 
 rule fem_calibrate:
     input:
         pair=FEM_PAIR,
         model="results/fem/compliance.npz",
-        src=src("fem"),
+        code=code("fem.cli:calibrate"),
     output:
         csv="results/fem/calibration.csv",
         json="results/fem/calibration.json",
@@ -134,7 +137,7 @@ rule fem_calibrate:
             caption="../report/captions/fem_calibration.rst",
         ),
     params:
-        p=lambda wc: as_json(config["fem"]),
+        p=cfg_params("fem.cli:calibrate", "fem"),
     threads: 1
     resources:
         mem_mb=1000,
@@ -142,8 +145,8 @@ rule fem_calibrate:
     log:
         "results/logs/fem/calibrate.log",
     shell:
-        "{PY} -m fem calibrate --params {params.p:q} --pair {input.pair} --model {input.model} "
-        "--out-csv {output.csv} --out-json {output.json} --out-png {output.png} > {log} 2>&1"
+        "{PY:q} -m fem calibrate --params {params.p:q} --pair {input.pair:q} --model {input.model:q} "
+        "--out-csv {output.csv:q} --out-json {output.json:q} --out-png {output.png:q} > {log:q} 2>&1"
 
 
 rule fem_summary:
@@ -155,11 +158,11 @@ rule fem_summary:
         calibration="results/fem/calibration.json",
         fa="results/fem/force_approach.csv",
         te="results/geometry/unloaded_te.csv",
-        src=src("fem"),
+        code=code("fem.cli:summary"),
     output:
         "results/fem/summary.json",
     params:
-        p=lambda wc: as_json(config["fem"]),
+        p=cfg_params("fem.cli:summary", "fem"),
     threads: 1
     resources:
         mem_mb=500,
@@ -167,9 +170,9 @@ rule fem_summary:
     log:
         "results/logs/fem/summary.log",
     shell:
-        "{PY} -m fem summary --params {params.p:q} --pair {input.pair} --model {input.model} "
-        "--ltca {input.ltca} --gauges {input.gauges} --calibration {input.calibration} "
-        "--unloaded-te {input.te} --out {output} > {log} 2>&1"
+        "{PY:q} -m fem summary --params {params.p:q} --pair {input.pair:q} --model {input.model:q} "
+        "--ltca {input.ltca:q} --gauges {input.gauges:q} --calibration {input.calibration:q} "
+        "--unloaded-te {input.te:q} --out {output:q} > {log:q} 2>&1"
 
 
 FEM_FIGURES = ["fem_meshes", "fem_pressure", "fem_stiffness_te", "fem_load_share", "fem_gauges"]
@@ -181,7 +184,7 @@ rule fem_figures:
         model="results/fem/compliance.npz",
         ltca=expand("results/fem/ltca_{torque}Nm.npz", torque=FEM_TORQUES),
         gauges=expand("results/fem/gauges_{torque}Nm.csv", torque=FEM_TORQUES),
-        src=src("fem"),
+        code=code("fem.cli:figures"),
     output:
         [
             report(
@@ -192,7 +195,7 @@ rule fem_figures:
             for name in FEM_FIGURES
         ],
     params:
-        p=lambda wc: as_json(config["fem"]),
+        p=cfg_params("fem.cli:figures", "fem"),
     threads: 1
     resources:
         mem_mb=1500,
@@ -200,8 +203,8 @@ rule fem_figures:
     log:
         "results/logs/fem/figures.log",
     shell:
-        "{PY} -m fem figures --params {params.p:q} --pair {input.pair} --model {input.model} "
-        "--ltca {input.ltca} --gauges {input.gauges} --out-dir results/fem/figures > {log} 2>&1"
+        "{PY:q} -m fem figures --params {params.p:q} --pair {input.pair:q} --model {input.model:q} "
+        "--ltca {input.ltca:q} --gauges {input.gauges:q} --out-dir results/fem/figures > {log:q} 2>&1"
 
 
 ALL_TARGETS += [

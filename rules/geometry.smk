@@ -1,9 +1,8 @@
-# Rules of the geometry stage (owned by that stage). Append final outputs to ALL_TARGETS.
+# Rules of the geometry stage. Append final outputs to ALL_TARGETS.
 #
-# geometry_build writes the pair (pair.json, profiles, unloaded TE, polygons) from the
-# geometry section without its `figure` subsection; geometry_figure gets only that
-# subsection, so a figure-only change reruns the figure and nothing else. figure.py is
-# kept out of the build's inputs for the same reason.
+# geometry_build writes the pair (pair.json, profiles, unloaded TE, polygons);
+# geometry_figure reads only the `figure` subsection, so a figure-only change reruns the
+# figure and nothing else.
 
 GEOM = f"{RESULTS}/geometry"
 GEOMETRY_OUTPUTS = {
@@ -20,11 +19,11 @@ GEOMETRY_OUTPUTS = {
 
 rule geometry_build:
     input:
-        src=[f for f in src("geometry") if not f.endswith("figure.py")],
+        code=code("geometry.__main__:build"),
     output:
         **GEOMETRY_OUTPUTS,
     params:
-        p=lambda wc: as_json({k: v for k, v in config["geometry"].items() if k != "figure"}),
+        p=cfg_params("geometry.__main__:build", "geometry"),
         out_dir=GEOM,
     threads: 1
     resources:
@@ -33,13 +32,13 @@ rule geometry_build:
     log:
         f"{RESULTS}/logs/geometry_build.log",
     shell:
-        "{PY} -m geometry build --params {params.p:q} --out-dir {params.out_dir} > {log} 2>&1"
+        "{PY:q} -m geometry build --params {params.p:q} --out-dir {params.out_dir:q} > {log:q} 2>&1"
 
 
 rule geometry_figure:
     input:
         pair=GEOMETRY_OUTPUTS["pair"],
-        src=src("geometry"),
+        code=code("geometry.__main__:figure"),
     output:
         report(
             f"{GEOM}/tooth_pair.png",
@@ -47,7 +46,7 @@ rule geometry_figure:
             caption="../report/captions/geometry_tooth_pair.rst",
         ),
     params:
-        p=lambda wc: as_json({"figure": config["geometry"]["figure"]}),
+        p=cfg_params("geometry.__main__:figure", "geometry"),
     threads: 1
     resources:
         mem_mb=1000,
@@ -55,7 +54,8 @@ rule geometry_figure:
     log:
         f"{RESULTS}/logs/geometry_figure.log",
     shell:
-        "{PY} -m geometry figure --params {params.p:q} --pair {input.pair} --out {output} > {log} 2>&1"
+        "{PY:q} -m geometry figure --params {params.p:q} --pair {input.pair:q} --out {output:q}"
+        " > {log:q} 2>&1"
 
 
 ALL_TARGETS.extend(list(GEOMETRY_OUTPUTS.values()) + [f"{GEOM}/tooth_pair.png"])

@@ -1,26 +1,14 @@
-import shlex
+# Rules of the rig model's modal analysis (dynamics/rig.py, modal.py, campbell.py).
+# Included by the Snakefile after rules/dynamics.smk.
 
-# Rules of the rig model's modal analysis (owned by the rig helper: dynamics/rig.py,
-# modal.py, campbell.py). Included by the Snakefile after rules/dynamics.smk.
-
-_MODAL = config["dynamics"]["modal"]
-# The survey range belongs to the integrator's keys (dynamics.survey); fall back to the
-# published 1400-9800 Hz until those keys exist.
-_SURVEY = config["dynamics"].get("survey", {})
-
-
-def _torque_label(t):
-    # Same spelling as rules/fem.smk (FEM_TORQUES), so the file names match.
-    return f"{float(t):g}"
-
-
+_MODAL_FE = dag_key("dynamics.modal.use_fe_tables", "dynamics_modal", "dynamics_campbell")
 # null (the default): every torque the FE stage tabulates.
-_MODAL_TORQUES = (
-    config["fem"]["torques_Nm"] if _MODAL["fe_torques_Nm"] is None else _MODAL["fe_torques_Nm"]
-)
-if _MODAL["use_fe_tables"]:
-    _fem_torques = {_torque_label(t) for t in config["fem"]["torques_Nm"]}
-    _missing = [t for t in _MODAL_TORQUES if _torque_label(t) not in _fem_torques]
+_MODAL_TORQUES = dag_key("dynamics.modal.fe_torques_Nm", "dynamics_modal")
+if _MODAL_FE and _MODAL_TORQUES is None:
+    _MODAL_TORQUES = dag_key("fem.torques_Nm", "dynamics_modal")
+if _MODAL_FE:
+    _fem_torques = {num(t) for t in config["fem"]["torques_Nm"]}
+    _missing = [t for t in _MODAL_TORQUES if num(t) not in _fem_torques]
     if _missing:
         raise SystemExit(
             f"config.yaml: dynamics.modal.fe_torques_Nm has {_missing}, not in fem.torques_Nm = "
@@ -31,26 +19,20 @@ if _MODAL["use_fe_tables"]:
 
 def _modal_fe_tables(wildcards):
     """The FE mesh tables whose min/midrange/max stiffness become extra modal cases."""
-    if not _MODAL["use_fe_tables"]:
+    if not _MODAL_FE:
         return []
-    return [f"{RESULTS}/fem/ltca_{_torque_label(t)}Nm.csv" for t in _MODAL_TORQUES]
+    return [f"{RESULTS}/fem/ltca_{num(t)}Nm.csv" for t in _MODAL_TORQUES]
 
 
 def _modal_pair(wildcards):
     # With the FE tables on, the geometry exists anyway; else use dynamics.modal.teeth.
-    return [f"{RESULTS}/geometry/pair.json"] if _MODAL["use_fe_tables"] else []
-
-
-def _optional(flag, paths):
-    """``flag path...`` (shell-quoted) when there are paths, else nothing."""
-    paths = list(paths)
-    return " ".join([flag] + [shlex.quote(p) for p in paths]) if paths else ""
+    return [f"{RESULTS}/geometry/pair.json"] if _MODAL_FE else []
 
 
 rule dynamics_modal:
     input:
-        src=src("dynamics"),
-        rig=config["dynamics"]["rig_file"],
+        code=code("dynamics.modal:modal-table"),
+        rig=_DYN_RIG,
         published="data/published_results.yaml",
         ltca=_modal_fe_tables,
     output:
@@ -68,8 +50,8 @@ rule dynamics_modal:
             caption="../report/captions/modal_stiffness_sweep.rst",
         ),
     params:
-        p=lambda wc: as_json({"rig_file": config["dynamics"]["rig_file"], "modal": _MODAL}),
-        ltca=lambda wc, input: _optional("--ltca", input.ltca),
+        p=cfg_params("dynamics.modal:modal-table", "dynamics"),
+        ltca=lambda wc, input: optional("--ltca", input.ltca),
     threads: 1
     resources:
         mem_mb=500,
@@ -77,7 +59,7 @@ rule dynamics_modal:
     log:
         f"{RESULTS}/logs/dynamics/modal.log",
     shell:
-        "{PY} -m dynamics modal-table --params {params.p:q} --rig {input.rig:q}"
+        "{PY:q} -m dynamics modal-table --params {params.p:q} --rig {input.rig:q}"
         " {params.ltca} --out {output.csv:q} --shapes-out {output.shapes:q}"
         " --summary-out {output.summary:q} --published {input.published:q}"
         " --figure {output.fig:q} --sweep-figure {output.sweep:q} > {log:q} 2>&1"
@@ -85,7 +67,7 @@ rule dynamics_modal:
 
 rule dynamics_campbell:
     input:
-        src=src("dynamics"),
+        code=code("dynamics.campbell:campbell"),
         modal=f"{RESULTS}/dynamics/modal.csv",
         pair=_modal_pair,
     output:
@@ -96,10 +78,10 @@ rule dynamics_campbell:
             caption="../report/captions/modal_campbell.rst",
         ),
     params:
-        p=lambda wc: as_json({"rig_file": config["dynamics"]["rig_file"], "modal": _MODAL}),
-        f_start=_SURVEY.get("mesh_frequency_start_Hz", 1400.0),
-        f_end=_SURVEY.get("mesh_frequency_end_Hz", 9800.0),
-        pair=lambda wc, input: _optional("--pair", input.pair),
+        p=cfg_params("dynamics.campbell:campbell", "dynamics"),
+        f_start=cfg_value("dynamics.campbell:campbell", "dynamics.survey.mesh_frequency_start_Hz"),
+        f_end=cfg_value("dynamics.campbell:campbell", "dynamics.survey.mesh_frequency_end_Hz"),
+        pair=lambda wc, input: optional("--pair", input.pair),
     threads: 1
     resources:
         mem_mb=500,
@@ -107,15 +89,15 @@ rule dynamics_campbell:
     log:
         f"{RESULTS}/logs/dynamics/campbell.log",
     shell:
-        "{PY} -m dynamics campbell --params {params.p:q} --modal {input.modal:q}"
+        "{PY:q} -m dynamics campbell --params {params.p:q} --modal {input.modal:q}"
         " --f-start {params.f_start} --f-end {params.f_end} {params.pair}"
         " --out {output.csv:q} --figure {output.fig:q} > {log:q} 2>&1"
 
 
 rule dynamics_modal_frf:
     input:
-        src=src("dynamics"),
-        rig=config["dynamics"]["rig_file"],
+        code=code("dynamics.modal:modal-frf"),
+        rig=_DYN_RIG,
     output:
         csv=f"{RESULTS}/dynamics/modal_frf.csv",
         fig=report(
@@ -124,9 +106,9 @@ rule dynamics_modal_frf:
             caption="../report/captions/modal_frf.rst",
         ),
     params:
-        p=lambda wc: as_json({"rig_file": config["dynamics"]["rig_file"], "modal": _MODAL}),
-        f_start=_SURVEY.get("mesh_frequency_start_Hz", 1400.0),
-        f_end=_SURVEY.get("mesh_frequency_end_Hz", 9800.0),
+        p=cfg_params("dynamics.modal:modal-frf", "dynamics"),
+        f_start=cfg_value("dynamics.modal:modal-frf", "dynamics.survey.mesh_frequency_start_Hz"),
+        f_end=cfg_value("dynamics.modal:modal-frf", "dynamics.survey.mesh_frequency_end_Hz"),
     threads: 1
     resources:
         mem_mb=500,
@@ -134,7 +116,7 @@ rule dynamics_modal_frf:
     log:
         f"{RESULTS}/logs/dynamics/modal_frf.log",
     shell:
-        "{PY} -m dynamics modal-frf --params {params.p:q} --rig {input.rig:q}"
+        "{PY:q} -m dynamics modal-frf --params {params.p:q} --rig {input.rig:q}"
         " --f-min 10 --f-max {params.f_end} --points 4000"
         " --survey-start {params.f_start} --survey-end {params.f_end}"
         " --out {output.csv:q} --figure {output.fig:q} > {log:q} 2>&1"

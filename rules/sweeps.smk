@@ -1,4 +1,4 @@
-# Rules of the design-of-experiments sweeps (owned by the sweeps stage).
+# Rules of the design-of-experiments sweeps.
 #
 # Every design of config `sweeps.designs` is expanded at parse time; each point's merged
 # config is validated (schema, stage checks, FE-vs-geometry checks) before any job runs.
@@ -7,8 +7,11 @@
 # summary.csv and summary.png. Point ids come from the override values, so adding one
 # value to a grid plans one new point job (and the collect job).
 
+import json
+
 from sweeps import design as _sweeps_design
 
+dag_key("sweeps.designs", "sweeps_point", "sweeps_collect")
 try:
     SWEEPS = _sweeps_design.plan(config)
 except _cfg.ConfigError as _err:
@@ -29,9 +32,8 @@ def _sweep_point(wc):
 
 def _sweep_point_inputs(wc):
     point = _sweep_point(wc)
-    inputs = {"src": src("geometry") + src("fem") + src("sweeps")}
+    inputs = {"code": code("sweeps.cli:point")}
     if SWEEPS[wc.sweep_design].dynamics:
-        inputs["src"] = inputs["src"] + src("dynamics")
         inputs["rig"] = point.config["dynamics"]["rig_file"]
     return inputs
 
@@ -56,10 +58,10 @@ rule sweeps_point:
     output:
         f"{RESULTS}/sweeps/{{sweep_design}}/{{sweep_point}}/point.json",
     params:
-        p=lambda wc: as_json(
+        p=lambda wc: json.dumps(
             _sweeps_design.job_sections(_sweep_point(wc).config, SWEEPS[wc.sweep_design].dynamics)
         ),
-        overrides=lambda wc: as_json(_sweep_point(wc).overrides),
+        overrides=lambda wc: json.dumps(_sweep_point(wc).overrides, sort_keys=True),
         dynamics=lambda wc: "--dynamics" if SWEEPS[wc.sweep_design].dynamics else "",
     threads: 1
     resources:
@@ -68,9 +70,9 @@ rule sweeps_point:
     log:
         f"{RESULTS}/logs/sweeps/{{sweep_design}}/{{sweep_point}}.log",
     shell:
-        "{PY} -m sweeps point --params {params.p:q} --design {wildcards.sweep_design}"
+        "{PY:q} -m sweeps point --params {params.p:q} --design {wildcards.sweep_design}"
         " --point {wildcards.sweep_point} --overrides {params.overrides:q} {params.dynamics}"
-        " --out {output} > {log} 2>&1"
+        " --out {output:q} > {log:q} 2>&1"
 
 
 rule sweeps_collect:
@@ -79,7 +81,7 @@ rule sweeps_collect:
             f"{RESULTS}/sweeps/{wc.sweep_design}/{pid}/point.json"
             for pid in SWEEPS[wc.sweep_design].points
         ],
-        src=src("sweeps"),
+        code=code("sweeps.cli:collect"),
     output:
         csv=f"{RESULTS}/sweeps/{{sweep_design}}/summary.csv",
         png=report(
@@ -88,7 +90,7 @@ rule sweeps_collect:
             caption="../sweeps/captions/summary.rst",
         ),
     params:
-        p=lambda wc: as_json({"designs": [SWEEPS[wc.sweep_design].spec]}),
+        p=lambda wc: json.dumps({"designs": [SWEEPS[wc.sweep_design].spec]}, sort_keys=True),
     threads: 1
     resources:
         mem_mb=500,
@@ -96,8 +98,9 @@ rule sweeps_collect:
     log:
         f"{RESULTS}/logs/sweeps/{{sweep_design}}/collect.log",
     shell:
-        "{PY} -m sweeps collect --params {params.p:q} --design {wildcards.sweep_design}"
-        " --points {input.points} --out-csv {output.csv} --out-png {output.png} > {log} 2>&1"
+        "{PY:q} -m sweeps collect --params {params.p:q} --design {wildcards.sweep_design}"
+        " --points {input.points:q} --out-csv {output.csv:q} --out-png {output.png:q}"
+        " > {log:q} 2>&1"
 
 
 ALL_TARGETS.extend(

@@ -20,6 +20,26 @@ from pipeline import cli
 from pipeline import config as cfg
 from pipeline.config import ConfigError
 
+#: Config keys each subcommand reads (pipeline/params.py). A point's --params is its own
+#: merged config (base config plus the point's overrides), built by sweeps.design.
+PARAMS = {
+    "point": {
+        "run": "_point",
+        "keys": ["geometry", "-geometry.figure", "fem", "-fem.figures", "dynamics"],
+        "runs": [
+            "geometry.__main__:build",
+            "fem.cli:condense",
+            "fem.cli:sweep",
+            "fem.cli:gather",
+            "fem.cli:gauges",
+            "fem.cli:summary",
+            "fem.cli:force-approach",
+            "dynamics.runs:steady",
+        ],
+    },
+    "collect": {"run": "_collect", "keys": ["sweeps.designs"]},
+}
+
 
 def _point_params(text: str) -> dict[str, Any]:
     """``--params`` of ``point``: a mapping of config sections, validated in full."""
