@@ -6,9 +6,18 @@ VENV ?= .venv
 BIN := $(VENV)/bin
 CORES ?= 2
 
-.PHONY: setup run test test-fast report lint format bench clean
+.PHONY: setup warm run test test-fast report lint format bench clean
 
-setup: $(VENV)/.installed
+setup: $(VENV)/.installed dynamics/__pycache__/.warm
+
+# The integrator's numba caches, compiled once per clone (and again after an edit of the
+# integrator's sources) instead of in every job of the first run.
+dynamics/__pycache__/.warm: $(VENV)/.installed dynamics/integrator.py dynamics/equations.py dynamics/meshtable.py
+	PYTHONPATH="$(CURDIR)" $(BIN)/python -m pipeline.warm
+	touch $@
+
+warm:
+	PYTHONPATH="$(CURDIR)" $(BIN)/python -m pipeline.warm
 
 # Reinstall whenever the dependency list changes.
 $(VENV)/.installed: pyproject.toml

@@ -569,7 +569,7 @@ class RigModel:
     y0: np.ndarray  # initial state at t = 0 (see rig_model's ``initial``)
     mode0: int
     y_ref: np.ndarray  # mean static state: the integrator's error reference
-    preload: str = "torque"  # servo law: "torque" (force-controlled) or "twist"
+    preload: str  # servo law (dynamics.preload): "torque" (force-controlled) or "twist"
     preload_torque_Nm: float = 0.0  # servo pair on gear a of preload_shaft (-it on gear b)
     ramp_mesh_force_N: float = 0.0  # mean static test-mesh force during the speed ramp
 
@@ -599,7 +599,8 @@ def rig_model(
     f0_Hz: float,
     alpha_Hz_per_s: float = 0.0,
     initial: str = "mean",
-    preload: str = "torque",
+    *,
+    preload: str,
 ) -> RigModel:
     """Assemble the free-coordinate model, size the preload and find the static state.
 
@@ -621,8 +622,8 @@ def rig_model(
         F0 at the mean loaded approach); ``"static"``: the exact static
         equilibrium at phase 0.
     preload
-        ``"torque"`` (force-controlled servo, default) or ``"twist"``
-        (position-controlled), see the module docstring.
+        ``"torque"`` (force-controlled servo) or ``"twist"`` (position-controlled),
+        see the module docstring; ``dynamics.preload`` (its default is the schema's).
     """
     if preload not in PRELOADS:
         raise ValueError(f"preload must be one of {PRELOADS}, got {preload!r}")

@@ -214,13 +214,13 @@ def prepare(
     checks.check_config(params)
     rig = load_rig(rig_path)
     teeth, backlash = read_geometry(geometry)
-    if params.get("backlash_mm") is not None:
+    if params["backlash_mm"] is not None:
         backlash = float(params["backlash_mm"]) * 1e-3
     from dynamics.rig import loop_ratios
 
     check_speed(rig, loop_ratios(rig), teeth, f_max_Hz, float(params["max_speed_rpm"]))
     test = rig.test_mesh
-    zeta = params.get("mesh_damping_ratio")
+    zeta = params["mesh_damping_ratio"]
     zeta = test.damping_ratio if zeta is None else float(zeta)
     r_b = rig.element(test.a).base_radius_m
     law, note = build_law(params, ltca, force_approach, r_b)
@@ -233,7 +233,7 @@ def prepare(
         f0_Hz,
         alpha_Hz_per_s,
         initial=initial,
-        preload=str(params.get("preload", "torque")),
+        preload=str(params["preload"]),
     )
     if model.ramp_mesh_force_N < RAMP_FORCE_WARN * model.static_force_N:
         # Not refused (short test ramps are legitimate), but the results are then far
@@ -358,7 +358,7 @@ def survey(
         params, ltca, force_approach, geometry, rig_path, f0, (f1 - f0) / T, max(f0, f1), sv["rtol"]
     )
     chunks = max(1, int(round(SURVEY_CHUNKS * min(1.0, T / 15.0))))
-    settle = float(sv.get("settle_s", 0.0))
+    settle = float(sv["settle_s"])
     if settle > 0:
         # Run in at the start frequency (not recorded), so the survey does not begin
         # with the start-up transient of the mesh modes; the ramp then starts from

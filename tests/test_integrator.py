@@ -75,7 +75,7 @@ def test_matches_scipy_dop853_in_contact(tables, model_name):
     ltca, fa = tables
     F0 = 150.0 / R_B
     law = linear_law(ltca, F0) if model_name == "linear" else nonlinear_law(fa, F0)
-    m = rig_model(load_rig(RIG), law, 56, 40e-6, 0.05, 6533.0)
+    m = rig_model(load_rig(RIG), law, 56, 40e-6, 0.05, 6533.0, preload="torque")
     t1 = 0.004 if model_name == "linear" else 0.0015
     sol = _run(m, t1, 1e-10)
     F_ref, state_ref = _scipy_reference(m, t1, sol.time_s, 1e-10)
@@ -88,7 +88,7 @@ def test_matches_scipy_dop853_with_contact_loss(tables):
     _, fa = tables
     F0 = 30.0 / R_B  # light preload, amplified excitation, near the mesh resonance
     law = linear_law(linear_from_force_approach(fa, F0), F0, te_scale=3.0)
-    m = rig_model(load_rig(RIG), law, 56, 40e-6, 0.05, 1250.0)
+    m = rig_model(load_rig(RIG), law, 56, 40e-6, 0.05, 1250.0, preload="torque")
     t1 = 0.02
     sol = _run(m, t1, 1e-10)
     F_ref, state_ref = _scipy_reference(m, t1, sol.time_s, 1e-10)
@@ -127,7 +127,7 @@ def _single_gear(J, r, law, c, b, contact, f0, load=0.0):
 
 def test_energy_conserved_undamped_constant_stiffness():
     rig = load_rig(RIG)
-    base = rig_model(rig, _constant_law(30.8e6), 56, 0.0, 0.0, 1000.0)
+    base = rig_model(rig, _constant_law(30.8e6), 56, 0.0, 0.0, 1000.0, preload="torque")
     k = 30.8e6
     n = base.system.n
     P = make_system(
@@ -200,7 +200,9 @@ def test_backlash_free_flight_then_impacts_at_predicted_times():
 
 def test_chunked_run_equals_single_run(tables):
     ltca, _ = tables
-    m = rig_model(load_rig(RIG), linear_law(ltca, 150 / R_B), 56, 40e-6, 0.05, 3000.0, 5000.0)
+    m = rig_model(
+        load_rig(RIG), linear_law(ltca, 150 / R_B), 56, 40e-6, 0.05, 3000.0, 5000.0, preload="torque"
+    )
     a = _run(m, 0.01, 1e-8)
     b = _run(m, 0.01, 1e-8, n_chunks=7, progress=True)
     assert len(a.time_s) == len(b.time_s) == 1001

@@ -1,0 +1,213 @@
+"""The rerun matrix: every schema key and every source module reruns exactly its readers.
+
+One small workflow runs to the end; then, for every leaf key of the schema (enumerated
+from pipeline/schema), a scratch copy gets that key changed to another valid value and a
+dry run (in-process, Snakemake API) must schedule exactly the rules declared to read it
+plus the rules downstream of them (pipeline/rerun.py); the same for a comment line
+appended to every project module. A failure names the key or module and the rules that
+rerun without reading it, or read it without rerunning: fix the command's ``PARAMS`` or
+the rule's ``dag_key`` (see pipeline/params.py). Also: docs/rerun.md is up to date.
+"""
+
+from __future__ import annotations
+
+import copy
+import os
+import shutil
+from pathlib import Path
+from typing import Any
+
+import pytest
+import yaml
+
+from pipeline import config as cfg
+from pipeline import params, rerun
+from tests.conftest import ROOT
+from tests.test_e2e import _merge, tiny_config
+from tests.workflow_utils import copy_project, snakemake
+
+#: The matrix workflow: the tiny config with one survey case and one value less in each
+#: list, so that every list can grow by a valid value.
+MATRIX = {
+    "dynamics": {"cases": ["linear"]},
+    "analysis": {
+        "poincare": {"include_peak": False, "mesh_frequencies_Hz": [6533.0]},
+        "sensitivity": {
+            "mesh_damping_ratio": [0.03],
+            "te_amplitude_scale": [2.0],
+            "torque_Nm": [150.0],
+        },
+    },
+}
+
+#: Keys whose next valid value the generic rule below cannot guess (a file must exist,
+#: or a value must fit another key); the value is set in the scratch copy.
+SPECIAL: dict[str, Any] = {
+    "dynamics.rig_file": "data/rig_copy.yaml",
+    "report.published_file": "data/published_copy.yaml",
+    "analysis.gauges.measured_speed_csv": "data/speed.csv",
+    "analysis.gauges.measured_reference_csv": "data/reference.csv",
+    "analysis.gauges.gauge_column": "gauge_1",
+    "dynamics.modal.fe_torques_Nm": [150],
+    "sweeps.designs": [
+        {"name": "m", "grid": {"fem.material.E_GPa": [200.0, 210.0]}},
+    ],
+}
+#: Keys that need a partner value to stay valid (both measured gauge files or none).
+PARTNER: dict[str, dict[str, Any]] = {
+    "analysis.gauges.measured_speed_csv": {
+        "analysis.gauges.measured_reference_csv": "data/reference.csv"
+    },
+    "analysis.gauges.measured_reference_csv": {
+        "analysis.gauges.measured_speed_csv": "data/speed.csv"
+    },
+}
+
+
+def _get(config: dict, key: str) -> Any:
+    node: Any = config
+    for part in key.split("."):
+        node = node[part]
+    return node
+
+
+def _set(config: dict, key: str, value: Any) -> None:
+    *parents, last = key.split(".")
+    node = config
+    for part in parents:
+        node = node.setdefault(part, {})
+    node[last] = value
+
+
+def _number_candidates(node: dict, value: float | None, integer: bool) -> list[float]:
+    lo = node.get("minimum", node.get("exclusiveMinimum"))
+    hi = node.get("maximum", node.get("exclusiveMaximum"))
+    if value is None:
+        base = [1.0, 0.5, 2.0] if lo is None else [lo + 1.0, lo + 0.1, lo + 0.01]
+        if hi is not None:
+            base = [(lo or 0) / 2 + hi / 2, *base]
+        return [round(b) for b in base] if integer else base
+    if integer:
+        return [value + 1, value - 1, value + 2]
+    if value == 0:
+        return [0.01, 0.1, 1.0, 0.001]
+    return [value * 1.05, value * 0.95, value * 1.01, value * 0.99]
+
+
+def _candidates(key: str, value: Any) -> list[Any]:
+    node = params._node(key)
+    types = node.get("type")
+    types = types if isinstance(types, list) else [types]
+    if key in SPECIAL:
+        return [SPECIAL[key]]
+    if "enum" in node:
+        return [v for v in node["enum"] if v != value]
+    if "boolean" in types:
+        return [not value]
+    if "array" in types and isinstance(value, list):
+        items = node.get("items", {})
+        if "enum" in items:
+            return [value + [v] for v in items["enum"] if v not in value]
+        if items.get("type") in ("number", "integer"):
+            integer = items.get("type") == "integer"
+            top = max(value) if value else None
+            return [
+                value + [c]
+                for c in _number_candidates(items, top, integer)
+                if c not in value
+            ]
+    if "number" in types or "integer" in types:
+        return _number_candidates(node, value, "integer" in types and "number" not in types)
+    raise AssertionError(f"no rule to change {key} = {value!r}: add it to SPECIAL")
+
+
+def _changed_config(base: dict, key: str) -> dict:
+    """``base`` with ``key`` set to the first candidate value that the config accepts."""
+    errors = []
+    for value in _candidates(key, _get(base, key)):
+        config = copy.deepcopy(base)
+        _set(config, key, value)
+        for other, v in PARTNER.get(key, {}).items():
+            _set(config, other, v)
+        try:
+            cfg.validate(copy.deepcopy(config))
+        except cfg.ConfigError as exc:
+            errors.append(str(exc))
+            continue
+        return config
+    raise AssertionError(f"no valid new value for {key}: {errors}")
+
+
+@pytest.fixture(scope="module")
+def finished(tmp_path_factory) -> tuple[Path, dict]:
+    """A scratch project on which the matrix workflow has run to the end."""
+    config = _merge(tiny_config(), MATRIX)
+    work = copy_project(tmp_path_factory.mktemp("matrix"), config)
+    for name, src in (("rig_copy.yaml", "rig_table4.yaml"),
+                      ("published_copy.yaml", "published_results.yaml")):  # fmt: skip
+        shutil.copy2(work / "data" / src, work / "data" / name)
+    (work / "data" / "speed.csv").write_text("t_s,strain\n0,0\n")
+    (work / "data" / "reference.csv").write_text("t_s,strain\n0,0\n")
+    snakemake(work, "--cores", "2", timeout=1500)
+    full = cfg.validate(yaml.safe_load((work / "config.yaml").read_text()))
+    return work, full
+
+
+def _dry(work: Path) -> rerun.Plan:
+    cwd = os.getcwd()
+    try:
+        return rerun.plan(work)
+    finally:
+        os.chdir(cwd)
+
+
+def _compare(what: str, plan: rerun.Plan) -> str | None:
+    expected, got = plan.expected(what), plan.needrun - {"all"}
+    if expected == got:
+        return None
+    return (
+        f"{what}: reran without reading it {sorted(got - expected)}; "
+        f"read it but did not rerun {sorted(expected - got)}"
+    )
+
+
+@pytest.mark.slow
+def test_every_config_key_reruns_exactly_its_readers(finished):
+    work, base = finished
+    assert _dry(work).needrun == set(), "the finished workflow must have nothing to do"
+    original = (work / "config.yaml").read_text()
+    failures = []
+    try:
+        for key in params.leaf_keys():
+            config = _changed_config(base, key)
+            (work / "config.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
+            failure = _compare(key, _dry(work))
+            if failure:
+                failures.append(failure)
+    finally:
+        (work / "config.yaml").write_text(original)
+    assert not failures, "\n".join(failures)
+
+
+@pytest.mark.slow
+def test_every_source_module_reruns_exactly_its_importers(finished):
+    work, _ = finished
+    failures = []
+    for module in rerun.source_modules(ROOT):
+        path = work / module
+        text, stat = path.read_text(), path.stat()
+        path.write_text(text + "\n# an edit\n")
+        try:
+            failure = _compare(module, _dry(work))
+        finally:
+            path.write_text(text)
+            os.utime(path, ns=(stat.st_atime_ns, stat.st_mtime_ns))
+        if failure:
+            failures.append(failure)
+    assert not failures, "\n".join(failures)
+
+
+def test_rerun_doc_is_up_to_date():
+    assert (ROOT / rerun.DOC).read_text() == rerun.render(ROOT), (
+        "docs/rerun.md is stale: run `python -m pipeline.rerun`"
+    )
