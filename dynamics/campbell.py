@@ -27,7 +27,17 @@ import numpy as np
 from dynamics.modal import TableError, rows_to_csv
 
 #: Config keys each subcommand reads; the rules pass exactly these (pipeline/params.py).
-PARAMS = {"campbell": {"run": "_cmd_campbell", "keys": ["dynamics"]}}
+PARAMS = {
+    "campbell": {
+        "run": "_cmd_campbell",
+        "keys": [
+            "dynamics.modal.campbell_orders",
+            "dynamics.modal.teeth",
+            "dynamics.survey.mesh_frequency_start_Hz",
+            "dynamics.survey.mesh_frequency_end_Hz",
+        ],
+    }
+}
 
 #: Columns of results/dynamics/campbell_crossings.csv.
 CROSSING_COLUMNS = (

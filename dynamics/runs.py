@@ -76,10 +76,43 @@ from pipeline.config import ConfigError
 
 #: Config keys each subcommand reads; the rules pass exactly these (pipeline/params.py).
 PARAMS = {
-    "survey": {"run": "_cmd_survey", "keys": ["dynamics"]},
-    "steady": {"run": "_cmd_steady", "keys": ["dynamics"]},
-    "periodic": {"run": "_cmd_periodic", "keys": ["dynamics"]},
+    "survey": {
+        "run": "_cmd_survey",
+        "keys": ["@dynamics.runs:law", "dynamics.mesh_model", "dynamics.survey"],
+    },
+    "steady": {
+        "run": "_cmd_steady",
+        "keys": [
+            "@dynamics.runs:law",
+            "dynamics.mesh_model",
+            "dynamics.steady.rtol",
+            "dynamics.steady.transient_s",
+            "dynamics.steady.record_s",
+            "dynamics.steady.sample_rate_Hz",
+        ],
+    },
+    "periodic": {
+        "run": "_cmd_periodic",
+        "keys": [
+            "@dynamics.runs:law",
+            "dynamics.survey.mesh_frequency_start_Hz",
+            "dynamics.survey.mesh_frequency_end_Hz",
+            "dynamics.periodic",
+        ],
+    },
     "kv-figure": {"run": "_cmd_kv_figure", "keys": []},
+    # not a subcommand: what every run's model reads (prepare)
+    "law": {
+        "run": None,
+        "keys": [
+            "dynamics.torque_Nm",
+            "dynamics.te_amplitude_scale",
+            "dynamics.backlash_mm",
+            "dynamics.max_speed_rpm",
+            "dynamics.mesh_damping_ratio",
+            "dynamics.preload",
+        ],
+    },
 }
 
 KV_COLUMNS = ("mesh_frequency_Hz", "kv", "contact_loss", "back_side_impacts")

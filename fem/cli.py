@@ -16,14 +16,67 @@ from pipeline.params import parse
 
 #: Config keys each subcommand reads; the rules pass exactly these (pipeline/params.py).
 PARAMS = {
-    "condense": {"run": "cmd_condense", "keys": ["fem"]},
-    "sweep": {"run": "cmd_sweep", "keys": ["fem"]},
+    "condense": {"run": "cmd_condense", "keys": ["@fem.cli:settings"]},
+    "sweep": {
+        "run": "cmd_sweep",
+        "keys": ["@fem.cli:settings", "fem.positions_per_period", "fem.contact.tangent_rel_step"],
+    },
     "gather": {"run": "cmd_gather", "keys": []},
-    "gauges": {"run": "cmd_gauges", "keys": ["fem"]},
-    "force-approach": {"run": "cmd_force_approach", "keys": ["fem"]},
-    "summary": {"run": "cmd_summary", "keys": ["fem"]},
-    "calibrate": {"run": "cmd_calibrate", "keys": ["fem"]},
-    "figures": {"run": "cmd_figures", "keys": ["fem"]},
+    "gauges": {"run": "cmd_gauges", "keys": ["fem.gauges.count"]},
+    "force-approach": {
+        "run": "cmd_force_approach",
+        "keys": [
+            "@fem.cli:settings",
+            "fem.force_approach",
+            "fem.nominal_torque_Nm",
+            "fem.positions_per_period",
+        ],
+    },
+    "summary": {
+        "run": "cmd_summary",
+        "keys": [
+            "fem.analysis",
+            "fem.calibration.target_k_midrange_MN_per_m",
+            "fem.contact.friction_coef",
+            "fem.gauges.measured_pp_microstrain",
+            "fem.gauges.published_fe_pp_microstrain",
+            "fem.nominal_torque_Nm",
+        ],
+    },
+    "calibrate": {
+        "run": "cmd_calibrate",
+        "keys": [
+            "@fem.cli:settings",
+            "fem.calibration",
+            "fem.contact.tangent_rel_step",
+            "fem.figures.dpi",
+            "fem.nominal_torque_Nm",
+        ],
+    },
+    "figures": {
+        "run": "cmd_figures",
+        "keys": [
+            "fem.calibration.target_k_midrange_MN_per_m",
+            "fem.figures",
+            "fem.gauges.measured_pp_microstrain",
+            "fem.nominal_torque_Nm",
+        ],
+    },
+    # not a subcommand: the FE settings every solve reads (FemSettings.from_config)
+    "settings": {
+        "run": None,
+        "keys": [
+            "fem.analysis",
+            "fem.solver",
+            "fem.material",
+            "fem.mesh",
+            "fem.contact.grid_ratio",
+            "fem.contact.friction_coef",
+            "fem.contact.window_um",
+            "fem.gauges.tangent_angle_deg",
+            "fem.gauges.length_mm",
+        ],
+    },
 }
 
 

@@ -100,7 +100,8 @@ class Command:
 
     module: str
     name: str
-    run: str
+    #: the handler function (None: a shared key group other commands include with "@")
+    run: str | None
     keys: tuple[str, ...]
     #: other commands it starts as subprocesses (their code is its code too)
     runs: tuple[str, ...] = ()
@@ -134,26 +135,28 @@ def _declarations(module: str) -> dict[str, Any]:
     raise LookupError(f"{module} declares no PARAMS")
 
 
-def declarations(params: Mapping[str, Any], module: str) -> dict[str, Command]:
-    """Commands of one ``PARAMS`` literal (the form a stage module declares)."""
-    out = {}
-    for name, spec in params.items():
-        keys: list[str] = []
-        for key in spec.get("keys", ()):
-            # "@module:command": every key that command reads (it is run by this one)
-            keys += command(key[1:]).keys if key.startswith("@") else [key]
-        keys = expand(tuple(keys))
-        out[name] = Command(module, name, spec["run"], keys, tuple(spec.get("runs", ())))
-    return out
+def _build(module: str, name: str, spec: Mapping[str, Any]) -> Command:
+    keys: list[str] = []
+    for key in spec.get("keys", ()):
+        # "@module:command": every key that command reads (this one runs it, or shares it)
+        keys += command(key[1:]).keys if key.startswith("@") else [key]
+    runs = tuple(spec.get("runs", ()))
+    return Command(module, name, spec.get("run"), expand(tuple(keys)), runs)
 
 
+def handlers(module: str) -> set[str]:
+    """The handler functions of every command a module declares."""
+    return {spec["run"] for spec in _declarations(module).values() if spec["run"]}
+
+
+@functools.cache
 def command(cid: str) -> Command:
     """The declared command ``module:name``, e.g. ``fem.cli:condense``."""
     module, _, name = cid.partition(":")
-    cmds = declarations(_declarations(module), module)
-    if name not in cmds:
-        raise LookupError(f"{module}.PARAMS has no command {name!r} (has {sorted(cmds)})")
-    return cmds[name]
+    specs = _declarations(module)
+    if name not in specs:
+        raise LookupError(f"{module}.PARAMS has no command {name!r} (has {sorted(specs)})")
+    return _build(module, name, specs[name])
 
 
 # --------------------------------------------------------------------------- rule side
@@ -342,7 +345,7 @@ def code(cid: str) -> tuple[str, ...]:
     # in a command module, the handlers of its other commands do not run
     skip: dict[str, set[str]] = {}
     for cmd in cmds:
-        others = {c.run for c in declarations(_declarations(cmd.module), cmd.module).values()}
+        others = handlers(cmd.module)
         skip.setdefault(cmd.module, others)
         skip[cmd.module] &= others
     for cmd in cmds:
@@ -388,9 +391,7 @@ def parse(text: str | None, cid: str, section: str) -> dict:
     keys = cmd.section_keys(section)
     given = {} if text is None else _given(text)
     if not isinstance(given, dict):
-        raise cfg.ConfigError(
-            f"--params of '{name}' must be a mapping, got {type(given).__name__}"
-        )
+        raise cfg.ConfigError(f"--params of '{name}' must be a mapping, got {type(given).__name__}")
     # schema ranges on the given values (defaults fill the rest only to complete the
     # section for the schema; the command gets none of them)
     full = cfg.validate({section: copy.deepcopy(given)}, run_stage_checks=False)[section]

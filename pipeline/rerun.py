@@ -40,7 +40,7 @@ class Plan:
         return set(self.key_readers.get(item, ()))
 
     def downstream(self, rules: Iterable[str]) -> set[str]:
-        """``rules`` that have jobs, and every rule downstream of them."""
+        """``rules`` that have jobs, and every rule downstream of them (but ``all``)."""
         todo = [r for r in rules if r in self.in_dag]
         seen: set[str] = set()
         while todo:
@@ -48,7 +48,7 @@ class Plan:
             if r not in seen:
                 seen.add(r)
                 todo.extend(self.downstream_of.get(r, ()))
-        return seen
+        return seen - {"all"}
 
     def expected(self, item: str) -> set[str]:
         """Rules a change of ``item`` must rerun (readers and what depends on them)."""

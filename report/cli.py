@@ -25,18 +25,30 @@ PARAMS = {
             "analysis.steady_skip_fraction",
             "analysis.contact_loss_merge_Hz",
             "analysis.iso6336",
-            "analysis.gauges",
+            "analysis.gauges.published_kv",
             "dynamics.torque_Nm",
         ],
     },
-    "peak-frequency": {"run": "cmd_peak", "keys": ["analysis.poincare"]},
+    "peak-frequency": {
+        "run": "cmd_peak",
+        "keys": ["analysis.poincare.peak_search_min_Hz", "analysis.poincare.peak_search_max_Hz"],
+    },
     "frf": {"run": "cmd_frf", "keys": ["analysis.frf"]},
-    "poincare": {"run": "cmd_poincare", "keys": ["analysis.poincare"]},
+    "poincare": {
+        "run": "cmd_poincare",
+        "keys": ["analysis.poincare.distinct_tol", "analysis.poincare.skip_fraction"],
+    },
     # the steady run's keys, but those the Poincare settings replace
     "poincare-run": {
         "run": "cmd_poincare_run",
         "keys": [
-            "analysis.poincare",
+            "analysis.poincare.mesh_model",
+            "analysis.poincare.peak_search_min_Hz",
+            "analysis.poincare.peak_search_max_Hz",
+            "analysis.poincare.record_s",
+            "analysis.poincare.rtol",
+            "analysis.poincare.samples_per_period",
+            "analysis.poincare.transient_s",
             "@dynamics.runs:steady",
             "-dynamics.mesh_damping_ratio",
             "-dynamics.mesh_model",
@@ -47,7 +59,15 @@ PARAMS = {
     },
     "waterfall": {"run": "cmd_waterfall", "keys": ["analysis.waterfall"]},
     "sensitivity": {"run": "cmd_sensitivity", "keys": []},
-    "gauges": {"run": "cmd_gauges", "keys": ["analysis.gauges"]},
+    # the measured files' paths are inputs of the rule (--measured-speed, -reference)
+    "gauges": {
+        "run": "cmd_gauges",
+        "keys": [
+            "analysis.gauges",
+            "-analysis.gauges.measured_speed_csv",
+            "-analysis.gauges.measured_reference_csv",
+        ],
+    },
     "summary": {"run": "cmd_summary", "keys": []},
     "synthetic": {"run": "cmd_synthetic", "keys": []},
 }

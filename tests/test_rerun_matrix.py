@@ -111,11 +111,7 @@ def _candidates(key: str, value: Any) -> list[Any]:
         if items.get("type") in ("number", "integer"):
             integer = items.get("type") == "integer"
             top = max(value) if value else None
-            return [
-                value + [c]
-                for c in _number_candidates(items, top, integer)
-                if c not in value
-            ]
+            return [value + [c] for c in _number_candidates(items, top, integer) if c not in value]
     if "number" in types or "integer" in types:
         return _number_candidates(node, value, "integer" in types and "number" not in types)
     raise AssertionError(f"no rule to change {key} = {value!r}: add it to SPECIAL")
