@@ -44,13 +44,19 @@ from pipeline.config import ConfigError
 #: Config keys each subcommand reads; the rules pass exactly these (pipeline/params.py).
 PARAMS = {
     "modal": {"run": "_cmd_modal", "keys": ["dynamics.rig_file"]},
+    # rig_file: without --rig (a run by hand)
     "modal-table": {
         "run": "_cmd_modal_table",
-        "keys": ["dynamics.modal.k_mesh_cases_N_per_m", "dynamics.modal.sensitivity_threshold"],
+        "keys": [
+            "dynamics.rig_file",
+            "dynamics.modal.k_mesh_cases_N_per_m",
+            "dynamics.modal.sensitivity_threshold",
+        ],
     },
     "modal-frf": {
         "run": "_cmd_modal_frf",
         "keys": [
+            "dynamics.rig_file",
             "dynamics.modal.k_mesh_cases_N_per_m",
             "dynamics.modal.sensitivity_threshold",
             "dynamics.survey.mesh_frequency_start_Hz",

@@ -477,3 +477,19 @@ def _write_trace() -> None:
     with open(os.environ["GEAR_RIG_TRACE_PARAMS"], "a") as fh:
         for cid, keys in _TRACE.items():
             fh.write(json.dumps({"command": cid, "keys": sorted(keys)}) + "\n")
+
+
+def full_section(section: str, overrides: Mapping[str, Any] | None = None) -> dict[str, Any]:
+    """A whole config section: ``overrides`` on the schema defaults (for ``--params`` by hand).
+
+    Commands take no silent default: a run by hand passes a complete section, e.g.
+    ``json.dumps(full_section("dynamics", {"survey": {"ramp_duration_s": 0.3}}))``.
+    """
+    from pipeline import config as cfg
+
+    def merge(base: dict, over: Mapping[str, Any]) -> dict:
+        for k, v in over.items():
+            base[k] = merge(base.get(k) or {}, v) if isinstance(v, Mapping) else v
+        return base
+
+    return merge(cfg.section_defaults(section), overrides or {})

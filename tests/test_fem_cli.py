@@ -11,6 +11,7 @@ import pytest
 from fem import cli
 from geometry.gear import pair_from_params
 from geometry.outputs import write_all
+from pipeline.params import full_section
 
 PARAMS = {
     "torques_Nm": [150, 300],
@@ -33,7 +34,7 @@ def run(tmp_path_factory):
     relief = {"relief": {"v_max_um": 90.0}}
     write_all(pair_from_params({"gear_a": relief, "gear_b": relief}), d / "geometry")
     pair = str(d / "geometry" / "pair.json")
-    p = json.dumps(PARAMS)
+    p = json.dumps(full_section("fem", PARAMS))
     model = str(d / "compliance.npz")
 
     def call(*args):

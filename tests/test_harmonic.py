@@ -17,6 +17,7 @@ from dynamics import runs
 from dynamics.harmonic import periodic_response
 from dynamics.integrator import integrate
 from pipeline.config import section_defaults
+from pipeline.params import full_section
 from tests.conftest import ROOT
 
 RIG = str(ROOT / "data" / "rig_table4.yaml")
@@ -135,10 +136,13 @@ def test_periodic_cli_writes_the_steady_state_kv_curve(pair, tmp_path):
 
     out = tmp_path / "kv_periodic_linear.csv"
     params = json.dumps(
-        {
-            "survey": {"mesh_frequency_start_Hz": 2500, "mesh_frequency_end_Hz": 2800},
-            "periodic": {"resolution_Hz": 10, "n_harmonics": 60},
-        }
+        full_section(
+            "dynamics",
+            {
+                "survey": {"mesh_frequency_start_Hz": 2500, "mesh_frequency_end_Hz": 2800},
+                "periodic": {"resolution_Hz": 10, "n_harmonics": 60},
+            },
+        )
     )
     where = ["--ltca", FE_LTCA, "--geometry", pair, "--rig", RIG, "--no-progress"]
     assert main(["periodic", "--params", params, *where, "--out-csv", str(out)]) == 0

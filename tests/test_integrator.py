@@ -201,7 +201,14 @@ def test_backlash_free_flight_then_impacts_at_predicted_times():
 def test_chunked_run_equals_single_run(tables):
     ltca, _ = tables
     m = rig_model(
-        load_rig(RIG), linear_law(ltca, 150 / R_B), 56, 40e-6, 0.05, 3000.0, 5000.0, preload="torque"
+        load_rig(RIG),
+        linear_law(ltca, 150 / R_B),
+        56,
+        40e-6,
+        0.05,
+        3000.0,
+        5000.0,
+        preload="torque",
     )
     a = _run(m, 0.01, 1e-8)
     b = _run(m, 0.01, 1e-8, n_chunks=7, progress=True)

@@ -25,6 +25,7 @@ from dynamics.modal import (
 )
 from dynamics.rig import assemble, load_rig, loop_ratios
 from pipeline.config import section_defaults
+from pipeline.params import full_section
 
 ROOT = Path(__file__).resolve().parents[1]
 RIG_FILE = ROOT / "data" / "rig_table4.yaml"
@@ -231,7 +232,9 @@ def test_cli_table_and_campbell(tmp_path, capsys):
     assert (tmp_path / "sweep.png").stat().st_size > 10_000
 
     cr_path = tmp_path / "crossings.csv"
-    params = json.dumps({"modal": {"campbell_orders": [1, 2], "teeth": 56}})
+    params = json.dumps(
+        full_section("dynamics", {"modal": {"campbell_orders": [1, 2], "teeth": 56}})
+    )
     rc = _main(
         "campbell",
         "--params",

@@ -21,23 +21,15 @@ from report.synthetic import write_tree
 ROOT = Path(__file__).resolve().parents[1]
 
 SNAKEFILE = f"""
-import json, sys
-from pathlib import Path
 from pipeline import config as _cfg
 configfile: "config.yaml"
 _cfg.validate(config, run_stage_checks=False)
-PY = sys.executable
-RESULTS = "results"
-ALL_TARGETS = []
-def src(package):
-    helpers = ["pipeline/atomic.py", "pipeline/cli.py"]
-    return sorted(str(p) for p in Path(package).glob("*.py")) + helpers
-def as_json(obj):
-    return json.dumps(obj, sort_keys=True)
+include: "{ROOT}/rules/common.smk"
+include: "{ROOT}/rules/dynamics.smk"
 include: "{ROOT}/rules/report.smk"
 rule all:
     default_target: True
-    input: ALL_TARGETS
+    input: REPORT_TARGETS
 """
 
 TINY = {
@@ -53,7 +45,7 @@ TINY = {
 
 @pytest.mark.slow
 def test_report_rules_build_from_a_tiny_config(tmp_path):
-    for name in ("report", "pipeline", "data"):
+    for name in ("report", "pipeline", "data", "dynamics", "geometry"):
         (tmp_path / name).symlink_to(ROOT / name)
     (tmp_path / "Snakefile").write_text(SNAKEFILE)
     cfg = dict(TINY)
@@ -97,7 +89,7 @@ def test_poincare_and_sensitivity_jobs_call_the_integrator(tmp_path):
     """The rules that run new integrations, on the real integrator with tiny runs."""
     meshtable = pytest.importorskip("dynamics.meshtable")
     pytest.importorskip("dynamics.runs")
-    for name in ("report", "pipeline", "data", "dynamics"):
+    for name in ("report", "pipeline", "data", "dynamics", "geometry"):
         (tmp_path / name).symlink_to(ROOT / name)
     (tmp_path / "Snakefile").write_text(SNAKEFILE)
     write_tree(tmp_path / "results", survey_duration_s=0.5)

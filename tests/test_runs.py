@@ -14,6 +14,7 @@ from dynamics.__main__ import main
 from dynamics.meshtable import write_synthetic_tables
 from dynamics.rig import load_rig
 from pipeline.config import ConfigError, section_defaults
+from pipeline.params import full_section
 from tests.conftest import ROOT
 
 RIG = str(ROOT / "data" / "rig_table4.yaml")
@@ -221,7 +222,9 @@ def test_short_survey_cli_writes_the_data_contract(inputs, tmp_path):
     # a 0.3 s ramp: the torque servo would leave the test mesh to accelerate the branch
     # 5-11 alone (5.6 kN > M / r_b, refused below); the twist servo's stiff slave shaft
     # takes most of that inertia load
-    params = json.dumps({"preload": "twist", "survey": {"ramp_duration_s": 0.3}})
+    params = json.dumps(
+        full_section("dynamics", {"preload": "twist", "survey": {"ramp_duration_s": 0.3}})
+    )
     rc = _dynamics_cli(
         "survey", params, inputs, "--case", "linear", "--out-h5", h5p, "--out-kv", kvp
     )
@@ -265,7 +268,10 @@ def test_short_survey_cli_writes_the_data_contract(inputs, tmp_path):
 def test_steady_cli_json(inputs, tmp_path):
     out = tmp_path / "steady_6533Hz.json"
     params = json.dumps(
-        {"mesh_model": "nonlinear", "steady": {"transient_s": 0.02, "record_s": 0.01}}
+        full_section(
+            "dynamics",
+            {"mesh_model": "nonlinear", "steady": {"transient_s": 0.02, "record_s": 0.01}},
+        )
     )
     rc = _dynamics_cli(
         "steady",
@@ -316,7 +322,9 @@ class _Sol:
 
 def _cli(inputs, tmp_path, params, ltca=None, extra=()):
     out = ["--case", "x", "--out-h5", tmp_path / "x.h5", "--out-kv", tmp_path / "x.csv"]
-    return _dynamics_cli("survey", json.dumps(params), inputs, *out, *extra, ltca=ltca)
+    return _dynamics_cli(
+        "survey", json.dumps(full_section("dynamics", params)), inputs, *out, *extra, ltca=ltca
+    )
 
 
 def test_ramp_beyond_max_shaft_speed_is_refused(inputs, tmp_path, capsys):
