@@ -79,50 +79,24 @@ def overheads(work: Path) -> None:
 
 
 def numba_cache(work: Path) -> None:
-    """A short survey with an empty numba cache, then with the cache it wrote."""
+    """The warm-up jobs (two 0.02 s surveys, one short steady run) with an empty numba
+    cache, then with the cache they wrote: the difference is what every integrator job
+    of a fresh clone would pay without ``make setup``'s warm-up."""
     env = dict(os.environ, PYTHONPATH=str(work))
-    py = sys.executable
-    out = work / "bench"
-    out.mkdir(exist_ok=True)
-    subprocess.run(
-        [py, "-m", "geometry", "build", "--out-dir", str(out / "geometry")],
-        cwd=work,
-        env=env,
-        check=True,
-        capture_output=True,
-    )
-    dyn = params.select(
-        {"dynamics": _defaults("dynamics")}, params.command("dynamics.runs:survey").keys
-    )["dynamics"]
-    dyn["survey"].update(mesh_frequency_start_Hz=6000, mesh_frequency_end_Hz=7000)
-    dyn["survey"]["ramp_duration_s"] = 0.1
-    cmd = [py, "-m", "dynamics", "survey", "--params", _json(dyn), "--no-progress",
-           "--ltca", str(work / "tests/data/fe_ltca_150Nm.csv"),
-           "--geometry", str(out / "geometry/pair.json"), "--rig", "data/rig_table4.yaml",
-           "--case", "linear", "--out-h5", str(out / "s.h5"), "--out-kv", str(out / "kv.csv")]  # fmt: skip
     for cache in (work / "dynamics").glob("__pycache__/*.nb*"):
         cache.unlink()
-    walls = []
-    for label in ("empty numba cache (compile)", "warm numba cache (load)", "warm again"):
+    walls = {}
+    for label in ("empty numba cache (compile)", "warm numba cache (load)"):
         t = time.perf_counter()
-        proc = subprocess.run(cmd, cwd=work, env=env, capture_output=True, text=True)
-        walls.append(time.perf_counter() - t)
-        m = re.search(r"integration ([0-9.]+) s", proc.stderr)
-        integ = float(m.group(1)) if m else float("nan")
-        print(f"0.1 s survey, {label:28s}: wall {walls[-1]:6.2f} s, integration {integ:.2f} s")
-    print(f"compile saved by a warm cache: {walls[0] - walls[1]:.2f} s per integrator job")
-
-
-def _defaults(section: str) -> dict:
-    from pipeline.config import section_defaults
-
-    return section_defaults(section)
-
-
-def _json(obj) -> str:
-    import json
-
-    return json.dumps(obj, sort_keys=True)
+        proc = subprocess.run(
+            [sys.executable, "-m", "pipeline.warm"], cwd=work, env=env, capture_output=True,
+            text=True, check=True,
+        )  # fmt: skip
+        walls[label] = time.perf_counter() - t
+        print(f"warm-up jobs, {label}: {walls[label]:.1f} s")
+        print("   " + proc.stdout.strip().replace("\n", "\n   "))
+    a, b = walls.values()
+    print(f"numba compile saved per fresh clone: {a - b:.1f} s ({a / b:.1f}x)")
 
 
 def _snake(work: Path, *args: str, env: dict | None = None) -> float:
@@ -139,9 +113,9 @@ def workflow(work: Path, cores: int) -> None:
     times = work / "job_times.tsv"
     env = dict(os.environ, PYTHONPATH=str(work), GEAR_RIG_MEASURE_TO=str(times))
     t = time.perf_counter()
-    subprocess.run(["make", "warm", f"BIN={Path(sys.executable).parent}"], cwd=work, check=True,
+    subprocess.run([sys.executable, "-m", "pipeline.warm"], cwd=work, env=env, check=True,
                    capture_output=True)  # fmt: skip
-    print(f"make warm (numba caches of a fresh clone): {time.perf_counter() - t:.1f} s")
+    print(f"warm-up of make setup (numba caches): {time.perf_counter() - t:.1f} s")
     cold = _snake(work, "--cores", str(cores), env=env)
     jobs = [line.split("\t", 2) for line in times.read_text().splitlines()]
     total = sum(float(j[0]) for j in jobs if len(j) == 3)
@@ -170,8 +144,6 @@ def main() -> int:
     work = Path(args.keep or tempfile.mkdtemp(prefix="gear-rig-cold-"))
     try:
         copy_project(work)
-        (work / "tests/data").mkdir(parents=True, exist_ok=True)
-        shutil.copy2(ROOT / "tests/data/fe_ltca_150Nm.csv", work / "tests/data")
         overheads(work)
         numba_cache(work)
         if not args.skip_workflow:

@@ -3,8 +3,11 @@
 # one per steady mesh frequency, and the sensitivity surveys of the analysis (one job per
 # parameter value). Append final outputs to ALL_TARGETS.
 
+# the linear law's FE table is at dynamics.torque_Nm: a new torque runs the FE there
 _DYN_TORQUE = dag_key(
     "dynamics.torque_Nm",
+    "fem_sweep_chunk",
+    "fem_gather",
     "dynamics_survey",
     "dynamics_steady",
     "dynamics_periodic",
@@ -34,6 +37,8 @@ _DYN_CASES = dag_key(
     "analysis_waterfall",
     "report_summary",
 )
+# (analysis_gauges reads the steady run nearest the endurance speed: only a new nearest
+# speed reruns it, so it is not listed)
 _DYN_STEADY = [
     num(f)
     for f in dag_key(
@@ -41,7 +46,6 @@ _DYN_STEADY = [
         "dynamics_steady",
         "dynamics_kv_figure",
         "analysis_kv",
-        "analysis_gauges",
     )
 ]
 

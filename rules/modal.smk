@@ -3,7 +3,7 @@
 
 _MODAL_FE = dag_key("dynamics.modal.use_fe_tables", "dynamics_modal", "dynamics_campbell")
 # null (the default): every torque the FE stage tabulates.
-_MODAL_TORQUES = dag_key("dynamics.modal.fe_torques_Nm", "dynamics_modal")
+_MODAL_TORQUES = dag_key("dynamics.modal.fe_torques_Nm", "dynamics_modal") if _MODAL_FE else []
 if _MODAL_FE and _MODAL_TORQUES is None:
     _MODAL_TORQUES = dag_key("fem.torques_Nm", "dynamics_modal")
 if _MODAL_FE:

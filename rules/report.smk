@@ -271,7 +271,10 @@ rule analysis_sensitivity_figure:
 
 
 # ------------------------------------------------------------------ gauges
-_rp_G_TORQUE = dag_key("analysis.gauges.torque_Nm", "analysis_gauges")
+# the FE gauge table at that torque (a torque fem.torques_Nm lacks runs the FE there)
+_rp_G_TORQUE = dag_key(
+    "analysis.gauges.torque_Nm", "analysis_gauges", "fem_sweep_chunk", "fem_gather", "fem_gauges"
+)
 _rp_G_USER = [
     dag_key(f"analysis.gauges.{k}", "analysis_gauges")
     for k in ("measured_speed_csv", "measured_reference_csv")

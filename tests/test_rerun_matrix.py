@@ -48,7 +48,7 @@ SPECIAL: dict[str, Any] = {
     "analysis.gauges.measured_speed_csv": "data/speed.csv",
     "analysis.gauges.measured_reference_csv": "data/reference.csv",
     "analysis.gauges.gauge_column": "gauge_1",
-    "dynamics.modal.fe_torques_Nm": [150],
+    "dynamics.modal.fe_torques_Nm": [],  # the only other valid value, [150], is null's
     "sweeps.designs": [
         {"name": "m", "grid": {"fem.material.E_GPa": [200.0, 210.0]}},
     ],
