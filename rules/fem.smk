@@ -175,6 +175,26 @@ rule fem_summary:
         "--unloaded-te {input.te:q} --out {output:q} > {log:q} 2>&1"
 
 
+rule fem_stiffness_reference:
+    input:
+        pair=FEM_PAIR,
+        code=code("fem.cli:preview"),
+    output:
+        csv="results/fem/stiffness_reference.csv",
+        json="results/fem/stiffness_reference.json",
+    params:
+        p=cfg_params("fem.cli:preview", "fem"),
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+    log:
+        "results/logs/fem/stiffness_reference.log",
+    shell:
+        "{PY:q} -m fem preview --params {params.p:q} --pair {input.pair:q} "
+        "--out-csv {output.csv:q} --out-json {output.json:q} > {log:q} 2>&1"
+
+
 FEM_FIGURES = ["fem_meshes", "fem_pressure", "fem_stiffness_te", "fem_load_share", "fem_gauges"]
 
 
@@ -184,6 +204,7 @@ rule fem_figures:
         model="results/fem/compliance.npz",
         ltca=expand("results/fem/ltca_{torque}Nm.npz", torque=FEM_TORQUES),
         gauges=expand("results/fem/gauges_{torque}Nm.csv", torque=FEM_TORQUES),
+        reference="results/fem/stiffness_reference.csv",
         code=code("fem.cli:figures"),
     output:
         [
@@ -204,13 +225,15 @@ rule fem_figures:
         "results/logs/fem/figures.log",
     shell:
         "{PY:q} -m fem figures --params {params.p:q} --pair {input.pair:q} --model {input.model:q} "
-        "--ltca {input.ltca:q} --gauges {input.gauges:q} --out-dir results/fem/figures > {log:q} 2>&1"
+        "--ltca {input.ltca:q} --gauges {input.gauges:q} --reference {input.reference:q} "
+        "--out-dir results/fem/figures > {log:q} 2>&1"
 
 
 ALL_TARGETS += [
     "results/fem/summary.json",
     "results/fem/force_approach.csv",
     "results/fem/calibration.json",
+    "results/fem/stiffness_reference.json",
     *expand("results/fem/ltca_{torque}Nm.csv", torque=FEM_TORQUES),
     *[f"results/fem/figures/{name}.png" for name in FEM_FIGURES],
 ]

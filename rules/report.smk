@@ -337,12 +337,19 @@ rule report_summary:
         kv=expand(f"{_rp_DYN}/kv_{{case}}.csv", case=_DYN_CASES),
         modes=expand(f"{_rp_OUT}/frf/modes_{{case}}.csv", case=_DYN_CASES),
         periodic=f"{_rp_DYN}/kv_periodic_linear.csv",
+        stiffness=f"{RESULTS}/fem/stiffness_reference.json",
+        stiffness_fe=[  # the FE table at the reference's (nominal) torque, if swept
+            f"{RESULTS}/fem/ltca_{num(t)}Nm.csv"
+            for t in dag_key("fem.torques_Nm", "report_summary")
+            if float(t) == float(dag_key("fem.nominal_torque_Nm", "report_summary"))
+        ][:1],
     output:
         md=f"{RESULTS}/summary.md",
     params:
         kv=lambda wc, input: labelled(_DYN_CASES, input.kv),
         modes=lambda wc, input: labelled(_DYN_CASES, input.modes),
         sens=lambda wc, input: labelled(_rp_SENS_ON, input.sens),
+        fe_ltca=lambda wc, input: optional("--fe-ltca", input.stiffness_fe),
     threads: 1
     resources:
         mem_mb=500,
@@ -355,6 +362,7 @@ rule report_summary:
         " --iso {input.iso:q} --campbell {input.campbell:q} --pair {input.pair:q}"
         " --poincare {input.poincare:q} --sensitivity {params.sens}"
         " --kv {params.kv} --frf-modes {params.modes} --periodic {input.periodic:q}"
+        " --stiffness-reference {input.stiffness:q} {params.fe_ltca}"
         " --out {output.md:q} > {log:q} 2>&1"
 
 
