@@ -14,6 +14,8 @@ from __future__ import annotations
 import copy
 import os
 import shutil
+import subprocess
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -144,7 +146,10 @@ def finished(tmp_path_factory) -> tuple[Path, dict]:
         shutil.copy2(work / "data" / src, work / "data" / name)
     (work / "data" / "speed.csv").write_text("t_s,strain\n0,0\n")
     (work / "data" / "reference.csv").write_text("t_s,strain\n0,0\n")
-    snakemake(work, "--cores", "2", timeout=1500)
+    # the numba caches first, as make setup does (else every integrator job compiles)
+    env = dict(os.environ, PYTHONPATH=str(work))
+    subprocess.run([sys.executable, "-m", "pipeline.warm"], cwd=work, env=env, check=True)
+    snakemake(work, "--cores", "2", timeout=2400)
     full = cfg.validate(yaml.safe_load((work / "config.yaml").read_text()))
     return work, full
 
@@ -191,6 +196,7 @@ def test_every_source_module_reruns_exactly_its_importers(finished):
     failures = []
     for module in rerun.source_modules(ROOT):
         path = work / module
+        assert path.is_file(), f"{module} is not in the scratch copy"
         text, stat = path.read_text(), path.stat()
         path.write_text(text + "\n# an edit\n")
         try:
