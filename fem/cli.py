@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from pipeline.cli import add_params_argument
+from pipeline.cli import parse_params as cli_params
 from pipeline.params import parse
 
 #: Config keys each subcommand reads; the rules pass exactly these (pipeline/params.py).
@@ -62,16 +63,10 @@ PARAMS = {
             "fem.nominal_torque_Nm",
         ],
     },
-    # the analytic preview; geometry: without --pair (a run by hand)
+    # the analytic preview (by hand, --geometry/--config sections go on the schema defaults)
     "preview": {
         "run": "cmd_preview",
-        "keys": [
-            "fem.material",
-            "fem.analysis",
-            "fem.nominal_torque_Nm",
-            "geometry",
-            "-geometry.figure",
-        ],
+        "keys": ["fem.material", "fem.analysis", "fem.nominal_torque_Nm"],
     },
     # not a subcommand: the FE settings every solve reads (FemSettings.from_config)
     "settings": {
@@ -226,14 +221,16 @@ def cmd_preview(a) -> None:
     if a.config:  # a whole config file: its geometry and fem sections
         import yaml
 
+        from pipeline.params import full_section
+
         conf = yaml.safe_load(Path(a.config).read_text()) or {}
-        a.params = a.params or json.dumps(conf.get("fem") or {})
+        a.params = a.params or json.dumps(full_section("fem", conf.get("fem") or {}))
         a.geometry = a.geometry or json.dumps(conf.get("geometry") or {})
     fem = parse_params(a.params, "fem", "preview")
     pair = (
         _pair(a.pair)
         if a.pair
-        else pair_from_params(parse_params(a.geometry, "geometry", "preview"))
+        else pair_from_params(cli_params(a.geometry, "geometry"))
     )
     torque = fem["nominal_torque_Nm"] if a.torque is None else a.torque
     if not torque > 0:
