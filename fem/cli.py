@@ -7,11 +7,10 @@ import copy
 import json
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
-from pipeline.cli import add_params_argument
+from pipeline.cli import add_params_argument, check_arg, check_chunk
 from pipeline.cli import parse_params as cli_params
 from pipeline.params import parse
 
@@ -93,8 +92,13 @@ def parse_params(text: str | None, section: str, command: str = "") -> dict:
 
 def _pair(path: str, v_max_um: float | None = None):
     from geometry.gear import pair_from_params
+    from pipeline.cli import InputFileError
+    from pipeline.config import parse_json, read_text
 
-    params = copy.deepcopy(json.loads(Path(path).read_text())["params"])
+    doc = parse_json(read_text(path, "geometry pair file (--pair)"), str(path))
+    if not isinstance(doc, dict) or not isinstance(doc.get("params"), dict):
+        raise InputFileError(f"{path}: not a geometry pair.json (no 'params' mapping)")
+    params = copy.deepcopy(doc["params"])
     if v_max_um is not None:
         for g in ("gear_a", "gear_b"):
             params[g]["relief"]["v_max_um"] = float(v_max_um)
@@ -121,8 +125,9 @@ def _npz_save(path: str, data: dict) -> None:
 
 
 def _load_npz(path: str) -> dict:
-    z = np.load(path, allow_pickle=False)
-    return {k: z[k] for k in z.files}
+    from pipeline.cli import load_npz  # a truncated file: a message naming it, not a traceback
+
+    return load_npz(path)
 
 
 def cmd_condense(a) -> None:
@@ -143,6 +148,9 @@ def cmd_sweep(a) -> None:
     from fem.sweep import chunk_phases, run_positions
 
     fem = parse_params(a.params, "fem", "sweep")
+    # The arguments a rule fills from the config pass the config's rules too.
+    check_arg(a.torque, "fem.torques_Nm", "--torque")
+    check_chunk(a.chunk, a.chunks)
     pair = _pair(a.pair)
     model = load_model(a.model, pair, _settings(fem))
     xis = chunk_phases(fem["positions_per_period"], a.chunks, a.chunk)
@@ -216,22 +224,16 @@ def cmd_preview(a) -> None:
     from fem.analytic import CONTACT_MODELS, cycle_table, preview, preview_text
     from geometry.gear import pair_from_params
     from pipeline.atomic import write_json, write_text
-    from pipeline.config import ConfigError
+    from pipeline.config import ConfigError, read_mapping
 
     if a.config:  # a whole config file: its geometry and fem sections
-        import yaml
-
         from pipeline.params import full_section
 
-        conf = yaml.safe_load(Path(a.config).read_text()) or {}
+        conf = read_mapping(a.config)
         a.params = a.params or json.dumps(full_section("fem", conf.get("fem") or {}))
         a.geometry = a.geometry or json.dumps(conf.get("geometry") or {})
     fem = parse_params(a.params, "fem", "preview")
-    pair = (
-        _pair(a.pair)
-        if a.pair
-        else pair_from_params(cli_params(a.geometry, "geometry"))
-    )
+    pair = _pair(a.pair) if a.pair else pair_from_params(cli_params(a.geometry, "geometry"))
     torque = fem["nominal_torque_Nm"] if a.torque is None else a.torque
     if not torque > 0:
         raise ConfigError(f"--torque = {torque!r} N m is not allowed: must be > 0")

@@ -394,7 +394,10 @@ def parse(text: str | None, cid: str, section: str) -> dict:
         raise cfg.ConfigError(f"--params of '{name}' must be a mapping, got {type(given).__name__}")
     # schema ranges on the given values (defaults fill the rest only to complete the
     # section for the schema; the command gets none of them)
-    full = cfg.validate({section: copy.deepcopy(given)}, run_stage_checks=False)[section]
+    try:
+        full = cfg.validate({section: copy.deepcopy(given)}, run_stage_checks=False)[section]
+    except cfg.ConfigError as err:
+        raise cfg.ConfigError(f"--params: {err}") from None
     try:
         checks = importlib.import_module(f"{section}.checks")
     except ModuleNotFoundError as exc:
@@ -416,12 +419,18 @@ def parse(text: str | None, cid: str, section: str) -> dict:
     return out
 
 
-def _given(text: str) -> dict[str, Any]:
-    import yaml
+def _given(text: str) -> Any:
+    """The ``--params`` text or ``@FILE`` as data (JSON, or YAML unless ``.json``)."""
+    from pipeline import config as cfg
 
-    if text.startswith("@"):
-        return yaml.safe_load(Path(text[1:]).read_text()) or {}
-    return json.loads(text)
+    if not text.startswith("@"):
+        return cfg.parse_json(text, "--params (JSON text; use @FILE for a file)")
+    path = Path(text[1:])
+    body = cfg.read_text(path, "--params file")
+    if path.suffix.lower() == ".json":
+        return cfg.parse_json(body, f"--params file {path}")
+    data = cfg.parse_yaml(body, f"--params file {path}")
+    return {} if data is None else data
 
 
 # --------------------------------------------------------------------------- key tracing

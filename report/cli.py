@@ -149,6 +149,9 @@ def cmd_kv(args) -> int:
     from report.kv import separation_bands, separations
 
     p = _params(args)
+    from pipeline.cli import check_arg  # the rule passes dynamics.torque_Nm: the same rule
+
+    check_arg(args.torque_Nm, "dynamics.torque_Nm", "--torque-Nm")
     curves = {k: read_kv(v) for k, v in _labelled(args.kv).items()}
     bands, band_rows = (
         {},
@@ -539,6 +542,7 @@ def cmd_gauges(args) -> int:
         out["dynamic"]["kv_measured"] = kvm["mean"]
         out["dynamic"]["kv_measured_per_gauge"] = kvm
         out["dynamic"]["measured_source"] = f"{args.measured_speed} / {args.measured_reference}"
+        out["dynamic"]["kv_measured_mesh_frequency_Hz"] = p["measured_mesh_frequency_Hz"]
         out["static"]["measured_pp_microstrain"] = turn_peak_to_peak(
             ref.time_s, ref.gauges[c0], turn_r
         )
