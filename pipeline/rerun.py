@@ -32,6 +32,8 @@ class Plan:
     in_dag: set[str] = field(default_factory=set)
     #: rules with at least one job to run
     needrun: set[str] = field(default_factory=set)
+    #: rule -> rules with a job downstream of one of its jobs that run (dry runs)
+    needrun_downstream: dict[str, set[str]] = field(default_factory=dict)
 
     def readers(self, item: str) -> set[str]:
         """Rules that read a config leaf key or a source file (``pkg/mod.py``)."""
@@ -51,8 +53,14 @@ class Plan:
         return seen - {"all"}
 
     def expected(self, item: str) -> set[str]:
-        """Rules a change of ``item`` must rerun (readers and what depends on them)."""
-        return self.downstream(self.readers(item))
+        """Rules a dry run after a change of ``item`` must schedule: every reader that has
+        jobs, and the rules downstream of the readers' jobs that run (a new torque's FE
+        jobs rerun what uses that torque's tables, not what uses the others')."""
+        readers = self.readers(item) & self.in_dag
+        out = set(readers)
+        for r in readers:
+            out |= self.needrun_downstream.get(r, set())
+        return out - {"all"}
 
 
 def _covers(declared: str, leaf: str) -> bool:
@@ -104,7 +112,17 @@ def plan(workdir: str | Path = ".", targets: Iterable[str] = ()) -> Plan:
             out.in_dag.add(job.rule.name)
             for dep in dag.depending[job]:
                 out.downstream_of.setdefault(job.rule.name, set()).add(dep.rule.name)
-        out.needrun = {job.rule.name for job in dag.needrun_jobs()}
+        needrun = list(dag.needrun_jobs())
+        out.needrun = {job.rule.name for job in needrun}
+        for job in needrun:
+            seen, todo = set(), list(dag.depending[job])
+            while todo:
+                j = todo.pop()
+                if j not in seen:
+                    seen.add(j)
+                    todo.extend(dag.depending[j])
+            rules = out.needrun_downstream.setdefault(job.rule.name, set())
+            rules.update(j.rule.name for j in seen)
     return out
 
 

@@ -50,6 +50,7 @@ SPECIAL: dict[str, Any] = {
     "analysis.gauges.measured_speed_csv": "data/speed.csv",
     "analysis.gauges.measured_reference_csv": "data/reference.csv",
     "analysis.gauges.gauge_column": "gauge_1",
+    "geometry.center_distance_mm": 142.3,  # the standard one, 142.24 mm, plus a little
     "dynamics.modal.fe_torques_Nm": [],  # the only other valid value, [150], is null's
     "sweeps.designs": [
         {"name": "m", "grid": {"fem.material.E_GPa": [200.0, 210.0]}},
