@@ -92,8 +92,11 @@ def test_poincare_and_sensitivity_jobs_call_the_integrator(tmp_path):
     for name in ("report", "pipeline", "data", "dynamics", "geometry"):
         (tmp_path / name).symlink_to(ROOT / name)
     (tmp_path / "Snakefile").write_text(SNAKEFILE)
-    write_tree(tmp_path / "results", survey_duration_s=0.5)
+    # the FE tables first: the synthetic surveys written after them are up to date (the
+    # integrator rules of rules/dynamics.smk, included for the sensitivity surveys, do not
+    # redo them)
     meshtable.write_synthetic_tables(tmp_path / "results" / "fem")
+    write_tree(tmp_path / "results", survey_duration_s=0.5)
     cfg = {
         "dynamics": {
             "survey": {"ramp_duration_s": 0.3},
