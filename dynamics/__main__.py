@@ -14,6 +14,7 @@ COMMAND_MODULES = {
     "modal-table": "dynamics.modal",
     "modal-frf": "dynamics.modal",
     "campbell": "dynamics.campbell",
+    "compare": "dynamics.compare",
     "survey": "dynamics.runs",
     "steady": "dynamics.runs",
     "periodic": "dynamics.runs",

@@ -36,6 +36,7 @@ PARAMS = {
         "run": "cmd_summary",
         "keys": [
             "fem.analysis",
+            "fem.body",
             "fem.calibration.target_k_midrange_MN_per_m",
             "fem.contact.friction_coef",
             "fem.gauges.measured_pp_microstrain",
@@ -72,6 +73,7 @@ PARAMS = {
         "run": None,
         "keys": [
             "fem.analysis",
+            "fem.body",
             "fem.solver",
             "fem.material",
             "fem.mesh",
@@ -261,7 +263,7 @@ def build_parser() -> argparse.ArgumentParser:
         return s
 
     s = add(
-        "condense", cmd_condense, "mesh both sectors, factorise once, condense on the contact grids"
+        "condense", cmd_condense, "mesh both gears, factorise once, condense on the contact grids"
     )
     s.add_argument("--out", required=True, help="compliance .npz")
     s = add("sweep", cmd_sweep, "LTCA over the roll positions of one chunk at one torque")
@@ -335,7 +337,7 @@ def main(argv: list[str] | None = None) -> int:
     except Exception as exc:  # a clear one-line message for config errors
         from pipeline.config import ConfigError
 
-        try:  # the sector mesher's own input check (raised before meshing)
+        try:  # the mesher's own input check (raised before meshing)
             from fem.mesh import MeshInputError
         except ImportError:  # pragma: no cover
             MeshInputError = ConfigError  # noqa: N806

@@ -89,7 +89,9 @@ def all_figures(fem, pair, model_path, ltca, gauges, out_dir, reference=None):
         lab = f"analytic {nominal:g} N m"
         axes[0].plot(ref["mesh_phase"], ref["k_secant_N_per_m"] / 1e6, "k-.", lw=1, label=lab)
         axes[1].plot(ref["mesh_phase"], ref["lste_um"], "k-.", lw=1, label=lab)
-    axes[0].axhline(fem["calibration"]["target_k_midrange_MN_per_m"], color="gray", lw=0.8)
+    target = fem["calibration"]["target_k_midrange_MN_per_m"]
+    if target is not None:  # null: no calibration target to show
+        axes[0].axhline(target, color="gray", lw=0.8, label=f"calibration target {target:g}")
     axes[0].set_ylabel("mesh stiffness (MN/m)")
     axes[1].set_ylabel("transmission error (um)")
     axes[1].set_xlabel("mesh phase xi")

@@ -12,6 +12,12 @@ FEM_TORQUES = [
     )
 ]
 FEM_CHUNKS = int(dag_key("fem.position_chunks", "fem_sweep_chunk", "fem_gather"))
+# the tip-relief calibration runs only when a target stiffness is set (null = off)
+FEM_CALIBRATE = (
+    dag_key("fem.calibration.target_k_midrange_MN_per_m", "fem_calibrate", "fem_summary")
+    is not None
+)
+FEM_CALIBRATION = ["results/fem/calibration.json"] if FEM_CALIBRATE else []
 
 
 wildcard_constraints:
@@ -155,7 +161,7 @@ rule fem_summary:
         model="results/fem/compliance.npz",
         ltca=expand("results/fem/ltca_{torque}Nm.npz", torque=FEM_TORQUES),
         gauges=expand("results/fem/gauges_{torque}Nm.csv", torque=FEM_TORQUES),
-        calibration="results/fem/calibration.json",
+        calibration=FEM_CALIBRATION,
         fa="results/fem/force_approach.csv",
         te="results/geometry/unloaded_te.csv",
         code=code("fem.cli:summary"),
@@ -163,6 +169,7 @@ rule fem_summary:
         "results/fem/summary.json",
     params:
         p=cfg_params("fem.cli:summary", "fem"),
+        cal=lambda wc, input: optional("--calibration", input.calibration),
     threads: 1
     resources:
         mem_mb=500,
@@ -171,7 +178,7 @@ rule fem_summary:
         "results/logs/fem/summary.log",
     shell:
         "{PY:q} -m fem summary --params {params.p:q} --pair {input.pair:q} --model {input.model:q} "
-        "--ltca {input.ltca:q} --gauges {input.gauges:q} --calibration {input.calibration:q} "
+        "--ltca {input.ltca:q} --gauges {input.gauges:q} {params.cal} "
         "--unloaded-te {input.te:q} --out {output:q} > {log:q} 2>&1"
 
 
@@ -232,8 +239,8 @@ rule fem_figures:
 ALL_TARGETS += [
     "results/fem/summary.json",
     "results/fem/force_approach.csv",
-    "results/fem/calibration.json",
     "results/fem/stiffness_reference.json",
+    *FEM_CALIBRATION,
     *expand("results/fem/ltca_{torque}Nm.csv", torque=FEM_TORQUES),
     *[f"results/fem/figures/{name}.png" for name in FEM_FIGURES],
 ]

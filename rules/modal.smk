@@ -15,12 +15,16 @@ if _MODAL_FE:
             f"{config['fem']['torques_Nm']}: the FE stage writes no ltca table for them "
             "(add them there, or set dynamics.modal.use_fe_tables: false)"
         )
+_MODAL_EXTERNAL = dag_key("dynamics.mesh_tables.ltca", "dynamics_modal") if _MODAL_FE else None
 
 
 def _modal_fe_tables(wildcards):
     """The FE mesh tables whose min/midrange/max stiffness become extra modal cases."""
     if not _MODAL_FE:
         return []
+    if _MODAL_EXTERNAL:
+        # a table from outside replaces the FE stage's for the whole dynamics stage
+        return [_MODAL_EXTERNAL]
     return [f"{RESULTS}/fem/ltca_{num(t)}Nm.csv" for t in _MODAL_TORQUES]
 
 

@@ -281,6 +281,20 @@ _rp_G_USER = [
 ]
 
 
+def _rp_gauges_mem_mb(wc, input):
+    """The job peaks at ~2x the records' CSV size above its base (README): declared with 2x."""
+    import os
+
+    return 1000 + int(4.0 * sum(os.path.getsize(f) for f in input.user) / 1e6)
+
+
+def _rp_gauges_runtime(wc, input):
+    """~1 s per MB of records (3.4 min for 209 MB on a loaded node), declared with 5x (min)."""
+    import os
+
+    return 5 + int(5.0 * sum(os.path.getsize(f) for f in input.user) / 1e6 / 60.0)
+
+
 rule analysis_gauges:
     input:
         code=code("report.cli:gauges"),
@@ -308,8 +322,8 @@ rule analysis_gauges:
         ),
     threads: 1
     resources:
-        mem_mb=1000,
-        runtime=5,
+        mem_mb=_rp_gauges_mem_mb,
+        runtime=_rp_gauges_runtime,
     log:
         f"{RESULTS}/logs/analysis/gauges.log",
     shell:
@@ -343,6 +357,7 @@ rule report_summary:
             for t in dag_key("fem.torques_Nm", "report_summary")
             if float(t) == float(dag_key("fem.nominal_torque_Nm", "report_summary"))
         ][:1],
+        comparison=f"{_rp_DYN}/case_comparison.json",
     output:
         md=f"{RESULTS}/summary.md",
     params:
@@ -363,7 +378,7 @@ rule report_summary:
         " --poincare {input.poincare:q} --sensitivity {params.sens}"
         " --kv {params.kv} --frf-modes {params.modes} --periodic {input.periodic:q}"
         " --stiffness-reference {input.stiffness:q} {params.fe_ltca}"
-        " --out {output.md:q} > {log:q} 2>&1"
+        " --case-comparison {input.comparison:q} --out {output.md:q} > {log:q} 2>&1"
 
 
 REPORT_TARGETS = (

@@ -182,7 +182,7 @@ _CELLS = ["", "nan", "inf", "-1", "0", "abc", "1e400", "3.0e7", "0.5", "1.0"]
 )
 def test_modal_accepts_no_table_the_runs_refuse(tmp_path_factory, edits):
     """Same decision as the runs' reader; an accepted table gives the file's midrange."""
-    from dynamics.meshtable import load_ltca
+    from dynamics.meshtable import read_ltca_table
     from dynamics.modal import fe_cases
 
     rows = list(csv.reader(io.StringIO(_ltca_text())))
@@ -201,7 +201,7 @@ def test_modal_accepts_no_table_the_runs_refuse(tmp_path_factory, edits):
     path = _fresh(tmp_path_factory, "ltca_150Nm.csv")
     path.write_text(buf.getvalue())
     try:
-        load_ltca(path)
+        read_ltca_table(path)  # the reader of every run (dynamics.runs.build_law)
         runs_ok = True
     except ValueError as exc:
         _clear(exc, str(path))
@@ -212,7 +212,9 @@ def test_modal_accepts_no_table_the_runs_refuse(tmp_path_factory, edits):
         _clear(exc, str(path))
         return
     assert runs_ok, "modal accepted a table the runs refuse"
-    k = np.array([float(r[rows[0].index("k_secant_N_per_m")]) for r in rows[1:]])
+    # the secant stiffness, or the tangent one where a table carries only that
+    col = "k_secant_N_per_m" if "k_secant_N_per_m" in rows[0] else "k_tangent_N_per_m"
+    k = np.array([float(r[rows[0].index(col)]) for r in rows[1:]])
     (mid,) = [c.k_mesh_N_per_m for c in cases if c.name.endswith("_midrange")]
     assert mid == pytest.approx(0.5 * (k.min() + k.max()), rel=1e-15)
 

@@ -34,13 +34,13 @@ properties:
     default: 0.075
   sector_teeth:
     type: integer
-    description: "number of teeth in each FE sector (teeth -(n-1)//2 .. n//2, tooth 0 on +y)"
+    description: "number of teeth in each FE sector (teeth -(n-1)//2 .. n//2, tooth 0 on +y); used only with fem.body = sector"
     minimum: 3
     maximum: 15
     default: 5
   bore_radius_mm:
     type: number
-    description: "radius of the sector's bore (where the FE fixes gear a / ties gear b to the hub), mm"
+    description: "radius of the gears' bore (where the FE fixes gear a / ties gear b to the rigid hub), mm; the rim under the root circle must hold two coarse elements (fem.mesh.h_coarse_mm)"
     exclusiveMinimum: 0
     default: 45.0
   min_top_land_coef:
@@ -134,10 +134,10 @@ properties:
             default: "parabolic"
           v_max_um:
             type: number
-            description: "relief at the tip circle, um (default calibrated by the FE stage: secant midrange mesh stiffness 30.8 MN/m at 150 N m, see results/fem/calibration.json)"
+            description: "relief at the tip circle, um (default 30: the least loaded transmission error of the whole-gear FE at 150 N m, a typical relief for this size; the paper's sector model needs 91.5 for its 30.8 MN/m, README)"
             minimum: 0
             maximum: 500
-            default: 91.5
+            default: 30.0
           start_roll_angle_deg:
             type: ["number", "null"]
             description: "roll angle where the relief starts, deg; null = the operating pitch point (tan of the working pressure angle)"
