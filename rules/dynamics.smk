@@ -393,7 +393,6 @@ def _dyn_compare_inputs(wc=None):
         "quasi": [f"{RESULTS}/dynamics/steady_{c}_{_DYN_QS}Hz.json" for c in _DYN_CASES],
         "modal": f"{RESULTS}/dynamics/modal.csv",
         "published": "data/published_results.yaml",
-        "code": code("dynamics.compare:compare"),
     }
     for c in _DYN_SENS_CASES:
         for param in SENS_PARAMS:
@@ -423,6 +422,7 @@ _DYN_PRELOAD_ARGS = " ".join(
 rule dynamics_case_comparison:
     input:
         unpack(_dyn_compare_inputs),
+        code=code("dynamics.compare:compare"),
     output:
         f"{RESULTS}/dynamics/case_comparison.json",
     params:

@@ -154,7 +154,7 @@ rule analysis_poincare_run:
     input:
         code=code("report.cli:poincare-run"),
         ltca=_DYN_LTCA,
-        force_approach=_DYN_FA,
+        force_approach=[_DYN_FA] if _DYN_FA else [],
         pair=_DYN_PAIR,
         rig=_DYN_RIG,
         kv=_rp_poincare_kv,
@@ -169,6 +169,7 @@ rule analysis_poincare_run:
         a=cfg_params("report.cli:poincare-run", "analysis"),
         d=cfg_params("report.cli:poincare-run", "dynamics"),
         kv=lambda wc, input: optional("--kv", input.kv),
+        fa=lambda wc, input: optional("--force-approach", input.force_approach),
     threads: 1
     resources:
         mem_mb=2000,
@@ -179,7 +180,7 @@ rule analysis_poincare_run:
         "{PY:q} -m report poincare-run --params {params.a:q} --dynamics-params {params.d:q}"
         " --frequency {wildcards.freq} {params.kv} --zeta {wildcards.zeta} --x0 {wildcards.x0}"
         " --geometry {input.pair:q} --rig {input.rig:q} --ltca {input.ltca:q}"
-        " --force-approach {input.force_approach:q} --out-h5 {output.h5:q}"
+        " {params.fa} --out-h5 {output.h5:q}"
         " --out-json {output.json:q} > {log:q} 2>&1"
 
 

@@ -169,10 +169,13 @@ def test_periodic_cli_paper_case_is_the_paper_law_under_the_pair(pair, tmp_path)
 
     out = tmp_path / "kv_periodic_paper.csv"
     params = json.dumps(
-        {
-            "survey": {"mesh_frequency_start_Hz": 6500, "mesh_frequency_end_Hz": 6540},
-            "periodic": {"resolution_Hz": 20, "n_harmonics": 60},
-        }
+        full_section(
+            "dynamics",
+            {
+                "survey": {"mesh_frequency_start_Hz": 6500, "mesh_frequency_end_Hz": 6540},
+                "periodic": {"resolution_Hz": 20, "n_harmonics": 60},
+            },
+        )
     )
     where = ["--ltca", FE_LTCA, "--geometry", pair, "--rig", RIG, "--no-progress"]
     args = ["periodic", "--params", params, *where, "--out-csv", str(out), "--case", "paper"]

@@ -35,6 +35,7 @@ MATRIX = {
     "analysis": {
         "poincare": {"include_peak": False, "mesh_frequencies_Hz": [6533.0]},
         "sensitivity": {
+            "cases": ["linear"],
             "mesh_damping_ratio": [0.03],
             "te_amplitude_scale": [2.0],
             "torque_Nm": [150.0],
@@ -52,6 +53,8 @@ SPECIAL: dict[str, Any] = {
     "analysis.gauges.gauge_column": "gauge_1",
     "geometry.center_distance_mm": 142.3,  # the standard one, 142.24 mm, plus a little
     "dynamics.modal.fe_torques_Nm": [],  # the only other valid value, [150], is null's
+    "dynamics.mesh_tables.ltca": "data/example_ltca_150Nm_digitized.csv",
+    # dynamics.mesh_tables.force_approach: a copy of the finished run's (set by `finished`)
     "sweeps.designs": [
         {"name": "m", "grid": {"fem.material.E_GPa": [200.0, 210.0]}},
     ],
@@ -151,6 +154,8 @@ def finished(tmp_path_factory) -> tuple[Path, dict]:
     env = dict(os.environ, PYTHONPATH=str(work))
     subprocess.run([sys.executable, "-m", "pipeline.warm"], cwd=work, env=env, check=True)
     snakemake(work, "--cores", "2", timeout=2400)
+    shutil.copy2(work / "results" / "fem" / "force_approach.csv", work / "data" / "fa_copy.csv")
+    SPECIAL["dynamics.mesh_tables.force_approach"] = str(work / "data" / "fa_copy.csv")
     full = cfg.validate(yaml.safe_load((work / "config.yaml").read_text()))
     return work, full
 
@@ -183,7 +188,10 @@ def test_every_config_key_reruns_exactly_its_readers(finished):
         for key in params.leaf_keys():
             config = _changed_config(base, key)
             (work / "config.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
-            failure = _compare(key, _dry(work))
+            try:
+                failure = _compare(key, _dry(work))
+            except Exception as exc:  # a workflow that does not parse: name the key, go on
+                failure = f"{key}: the dry run failed: {type(exc).__name__}: {exc}"
             if failure:
                 failures.append(failure)
     finally:
