@@ -33,7 +33,11 @@ rule all:
 """
 
 TINY = {
-    "dynamics": {"steady": {"mesh_frequencies_Hz": [6533.3]}},
+    # the cases of the synthetic surveys; the case comparison's steady runs are short real ones
+    "dynamics": {
+        "cases": ["linear", "nonlinear"],
+        "steady": {"mesh_frequencies_Hz": [6533.3], "transient_s": 0.02, "record_s": 0.01},
+    },
     "analysis": {
         "frf": {"max_model_order": 8, "resolution_Hz": 20.0},
         "poincare": {"include_peak": False, "mesh_frequencies_Hz": []},
@@ -56,6 +60,10 @@ def test_report_rules_build_from_a_tiny_config(tmp_path):
     except Exception:
         cfg.pop("dynamics")
     (tmp_path / "config.yaml").write_text(yaml.safe_dump(cfg))
+    # the FE tables first (the case comparison's steady runs read them), then the surveys
+    from dynamics import meshtable
+
+    meshtable.write_synthetic_tables(tmp_path / "results" / "fem")
     write_tree(tmp_path / "results", survey_duration_s=0.5)
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     snake = [sys.executable, "-m", "snakemake", "--cores", "2", "--quiet"]
@@ -99,13 +107,14 @@ def test_poincare_and_sensitivity_jobs_call_the_integrator(tmp_path):
     write_tree(tmp_path / "results", survey_duration_s=0.5)
     cfg = {
         "dynamics": {
+            "cases": ["linear", "nonlinear"],  # those of the synthetic surveys
             "survey": {"ramp_duration_s": 0.3},
             "steady": {"mesh_frequencies_Hz": [6533.3], "transient_s": 0.02, "record_s": 0.01},
         },
         "analysis": {
             "poincare": {"include_peak": True, "mesh_frequencies_Hz": [6000.0],
                          "mesh_damping_ratios": [0.05], "initial_dte_um": [0.0, 5.0]},
-            "sensitivity": {"ramp_duration_s": 0.3, "mesh_damping_ratio": [0.02],
+            "sensitivity": {"ramp_duration_s": 0.3, "cases": ["linear"], "mesh_damping_ratio": [0.02],
                             "te_amplitude_scale": [2.0], "torque_Nm": [100.0]},
         },
     }  # fmt: skip
