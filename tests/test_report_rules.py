@@ -114,7 +114,8 @@ def test_poincare_and_sensitivity_jobs_call_the_integrator(tmp_path):
         "analysis": {
             "poincare": {"include_peak": True, "mesh_frequencies_Hz": [6000.0],
                          "mesh_damping_ratios": [0.05], "initial_dte_um": [0.0, 5.0]},
-            "sensitivity": {"ramp_duration_s": 0.3, "cases": ["linear"], "mesh_damping_ratio": [0.02],
+            "sensitivity": {"ramp_duration_s": 0.3, "cases": ["linear"],
+                            "mesh_damping_ratio": [0.02],
                             "te_amplitude_scale": [2.0], "torque_Nm": [100.0]},
         },
     }  # fmt: skip
