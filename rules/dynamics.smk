@@ -33,6 +33,31 @@ def _dyn_laws_rules(linear):
     return rules
 
 
+def _dyn_preload(cases, case_of=None, adjust=None):
+    """``cfg_params`` arguments passing each job only its own preload.
+
+    The paper law runs under dynamics.paper_preload, the other laws under dynamics.preload
+    (dynamics/runs.py, case_preload). The command reads both keys; each job gets its own
+    law's value in both (the other is unused there), so a new paper preload reruns the paper
+    jobs only. ``cases``: the mesh models of the rule's jobs; ``case_of(wc)``: a job's.
+    """
+    cases = set(cases)
+    if "paper" not in cases:
+        return {"adjust": adjust, "paper_preload": cfg_key("dynamics.preload")}
+    if cases == {"paper"}:
+        return {"adjust": adjust, "preload": cfg_key("dynamics.paper_preload")}
+
+    def one(wc, data):
+        if adjust is not None:
+            adjust(wc, data)
+        if case_of(wc) == "paper":
+            data["preload"] = data["paper_preload"]
+        else:
+            data["paper_preload"] = data["preload"]
+
+    return {"adjust": one}
+
+
 _DYN_LTCA_RULES = _dyn_laws_rules(True)
 _DYN_FA_RULES = _dyn_laws_rules(False)
 # dynamics.mesh_tables: tables from outside replace the FE stage's (which then does not run
@@ -137,7 +162,12 @@ rule dynamics_survey:
         h5=f"{RESULTS}/dynamics/survey_{{dyncase}}.h5",
         kv=f"{RESULTS}/dynamics/kv_{{dyncase}}.csv",
     params:
-        p=cfg_params("dynamics.runs:survey", "dynamics", mesh_model=lambda wc: wc.dyncase),
+        p=cfg_params(
+            "dynamics.runs:survey",
+            "dynamics",
+            mesh_model=lambda wc: wc.dyncase,
+            **_dyn_preload(_DYN_CASES, lambda wc: wc.dyncase),
+        ),
         tables=lambda wc, input: _dyn_table_args(input),
     threads: 1
     resources:
@@ -161,7 +191,7 @@ rule dynamics_steady:
         json=f"{RESULTS}/dynamics/steady_{{dynfreq}}Hz.json",
         h5=f"{RESULTS}/dynamics/steady_{{dynfreq}}Hz.h5",
     params:
-        p=cfg_params("dynamics.runs:steady", "dynamics"),
+        p=cfg_params("dynamics.runs:steady", "dynamics", **_dyn_preload([_DYN_MODEL])),
         tables=lambda wc, input: _dyn_table_args(input),
     threads: 1
     resources:
@@ -186,7 +216,12 @@ rule dynamics_steady_case:
     output:
         json=f"{RESULTS}/dynamics/steady_{{dyncase}}_{{dynfreq}}Hz.json",
     params:
-        p=cfg_params("dynamics.runs:steady", "dynamics", mesh_model=lambda wc: wc.dyncase),
+        p=cfg_params(
+            "dynamics.runs:steady",
+            "dynamics",
+            mesh_model=lambda wc: wc.dyncase,
+            **_dyn_preload(_DYN_CASES, lambda wc: wc.dyncase),
+        ),
         tables=lambda wc, input: _dyn_table_args(input),
     threads: 1
     resources:
@@ -211,7 +246,9 @@ rule dynamics_periodic:
     wildcard_constraints:
         pcase=r"linear|paper",
     params:
-        p=cfg_params("dynamics.runs:periodic", "dynamics"),
+        p=cfg_params(
+            "dynamics.runs:periodic", "dynamics", **_dyn_preload(_DYN_PERIODIC, lambda wc: wc.pcase)
+        ),
     threads: 1
     resources:
         mem_mb=1000,
@@ -285,9 +322,13 @@ rule dynamics_sensitivity_case:
         p=cfg_params(
             "dynamics.runs:survey",
             "dynamics",
-            adjust=_sens_case_value,
             mesh_model=lambda wc: wc.dyncase,
             survey__ramp_duration_s=cfg_key("analysis.sensitivity.ramp_duration_s"),
+            **_dyn_preload(
+                [c for c in _DYN_SENS_CASES if c != _DYN_SENS_OWN],
+                lambda wc: wc.dyncase,
+                adjust=_sens_case_value,
+            ),
         ),
         # the preload sensitivity needs the force-approach law at the other torques
         tables=lambda wc, input: " ".join(
@@ -344,7 +385,11 @@ rule dynamics_poincare_case_run:
         a=cfg_params(
             "report.cli:poincare-run", "analysis", poincare__mesh_model=lambda wc: wc.dyncase
         ),
-        d=cfg_params("report.cli:poincare-run", "dynamics"),
+        d=cfg_params(
+            "report.cli:poincare-run",
+            "dynamics",
+            **_dyn_preload(_DYN_PC_CASES, lambda wc: wc.dyncase),
+        ),
         kv=lambda wc, input: optional("--kv", input.kv),
         tables=lambda wc, input: _dyn_table_args(input),
     threads: 1
@@ -412,11 +457,20 @@ def _dyn_compare_sens_args(input):
     return " ".join(args)
 
 
-# each case's preload as a label: the paper law's is dynamics.paper_preload
+# each case's preload as a label: the paper law's is dynamics.paper_preload (only the keys
+# of the cases compared are params)
 _DYN_PRELOAD_ARGS = " ".join(
     f"{c}={{params.paper_preload}}" if c == "paper" else f"{c}={{params.preload}}"
     for c in _DYN_CASES
 )
+_DYN_PRELOAD_PARAMS = {
+    name: cfg_value("dynamics.compare:compare", f"dynamics.{name}")
+    for name, used in (
+        ("preload", any(c != "paper" for c in _DYN_CASES)),
+        ("paper_preload", "paper" in _DYN_CASES),
+    )
+    if used
+}
 
 
 rule dynamics_case_comparison:
@@ -430,8 +484,7 @@ rule dynamics_case_comparison:
         endurance=lambda wc, input: labelled(_DYN_CASES, input.endurance),
         quasi=lambda wc, input: labelled(_DYN_CASES, input.quasi),
         sens=lambda wc, input: _dyn_compare_sens_args(input),
-        preload=cfg_value("dynamics.compare:compare", "dynamics.preload"),
-        paper_preload=cfg_value("dynamics.compare:compare", "dynamics.paper_preload"),
+        **_DYN_PRELOAD_PARAMS,
     threads: 1
     resources:
         mem_mb=500,
@@ -498,9 +551,9 @@ rule analysis_sensitivity_survey:
         p=cfg_params(
             "dynamics.runs:survey",
             "dynamics",
-            adjust=_sens_value,
             mesh_model=cfg_key("analysis.sensitivity.mesh_model"),
             survey__ramp_duration_s=cfg_key("analysis.sensitivity.ramp_duration_s"),
+            **_dyn_preload([_DYN_SENS_OWN], adjust=_sens_value),
         ),
     threads: 1
     resources:

@@ -167,7 +167,11 @@ rule analysis_poincare_run:
         x0=r"[0-9.eE+-]+",
     params:
         a=cfg_params("report.cli:poincare-run", "analysis"),
-        d=cfg_params("report.cli:poincare-run", "dynamics"),
+        d=cfg_params(
+            "report.cli:poincare-run",
+            "dynamics",
+            **_dyn_preload([dag_key("analysis.poincare.mesh_model", "analysis_poincare_run")]),
+        ),
         kv=lambda wc, input: optional("--kv", input.kv),
         fa=lambda wc, input: optional("--force-approach", input.force_approach),
     threads: 1
