@@ -26,6 +26,12 @@ from typing import Any
 import numpy as np
 import yaml
 
+#: Config keys each subcommand reads (see pipeline/params.py): the rule passes each case's
+#: preload as a label (``--preloads``), the paper law's from ``dynamics.paper_preload``.
+PARAMS = {
+    "compare": {"run": "_cmd", "keys": ["dynamics.preload", "dynamics.paper_preload"]},
+}
+
 #: Step of the TE amplitude scale the comparison reports the K_V gain for.
 TE_SCALE_STEP = 0.5
 #: Endurance speed of the published measurement (Hz), the K_V of the sensitivity curves.

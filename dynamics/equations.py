@@ -621,7 +621,8 @@ def rig_model(
     f0_Hz: float,
     alpha_Hz_per_s: float = 0.0,
     initial: str = "mean",
-    preload: str = "torque",
+    *,
+    preload: str,
 ) -> RigModel:
     """Assemble the free-coordinate model, size the preload and find the static state.
 
@@ -645,7 +646,8 @@ def rig_model(
     preload
         ``"torque"`` (force-controlled servo, default), ``"twist"``
         (position-controlled) or ``"pair"`` (the published external torques on
-        the test gears), see the module docstring.
+        the test gears), see the module docstring; ``dynamics.preload`` or
+        ``dynamics.paper_preload`` (their defaults are the schema's).
     """
     if preload not in PRELOADS:
         raise ValueError(f"preload must be one of {PRELOADS}, got {preload!r}")

@@ -41,6 +41,30 @@ import scipy.linalg
 from dynamics.rig import Rig, RigError, assemble, load_rig
 from pipeline.config import ConfigError
 
+#: Config keys each subcommand reads; the rules pass exactly these (pipeline/params.py).
+PARAMS = {
+    "modal": {"run": "_cmd_modal", "keys": ["dynamics.rig_file"]},
+    # rig_file: without --rig (a run by hand)
+    "modal-table": {
+        "run": "_cmd_modal_table",
+        "keys": [
+            "dynamics.rig_file",
+            "dynamics.modal.k_mesh_cases_N_per_m",
+            "dynamics.modal.sensitivity_threshold",
+        ],
+    },
+    "modal-frf": {
+        "run": "_cmd_modal_frf",
+        "keys": [
+            "dynamics.rig_file",
+            "dynamics.modal.k_mesh_cases_N_per_m",
+            "dynamics.modal.sensitivity_threshold",
+            "dynamics.survey.mesh_frequency_start_Hz",
+            "dynamics.survey.mesh_frequency_end_Hz",
+        ],
+    },
+}
+
 #: Columns of results/dynamics/modal.csv.
 MODAL_COLUMNS = (
     "case",
@@ -510,9 +534,10 @@ def _load(rig_arg: str | None, params: dict) -> Rig:
 
 
 def _cmd_modal(args: argparse.Namespace) -> int:
-    from pipeline.cli import check_arg, parse_params
+    from pipeline.cli import check_arg
+    from pipeline.params import parse
 
-    params = parse_params(args.params, "dynamics")
+    params = parse(args.params, f"dynamics.modal:{args.command}", "dynamics")
     if args.k_mesh is not None:
         check_arg(args.k_mesh, "dynamics.modal.k_mesh_cases_N_per_m", "--k-mesh")
     rig = _load(args.rig, params)
@@ -531,9 +556,9 @@ def _cmd_modal(args: argparse.Namespace) -> int:
 
 def _cmd_modal_table(args: argparse.Namespace) -> int:
     from pipeline.atomic import savefig, write_json, write_text
-    from pipeline.cli import parse_params
+    from pipeline.params import parse
 
-    params = parse_params(args.params, "dynamics")
+    params = parse(args.params, f"dynamics.modal:{args.command}", "dynamics")
     modal = params["modal"]
     rig = _load(args.rig, params)
     cases = configured_cases(modal["k_mesh_cases_N_per_m"])
@@ -572,9 +597,10 @@ def _cmd_modal_table(args: argparse.Namespace) -> int:
 
 def _cmd_modal_frf(args: argparse.Namespace) -> int:
     from pipeline.atomic import savefig, write_text
-    from pipeline.cli import check_arg, parse_params
+    from pipeline.cli import check_arg
+    from pipeline.params import parse
 
-    params = parse_params(args.params, "dynamics")
+    params = parse(args.params, f"dynamics.modal:{args.command}", "dynamics")
     modal = params["modal"]
     if args.k_mesh is not None:
         check_arg(args.k_mesh, "dynamics.modal.k_mesh_cases_N_per_m", "--k-mesh")

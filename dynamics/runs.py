@@ -76,6 +76,48 @@ from dynamics.meshtable import (
 from dynamics.rig import Rig, RigError, load_rig
 from pipeline.config import ConfigError
 
+#: Config keys each subcommand reads; the rules pass exactly these (pipeline/params.py).
+PARAMS = {
+    "survey": {
+        "run": "_cmd_survey",
+        "keys": ["@dynamics.runs:law", "dynamics.mesh_model", "dynamics.survey"],
+    },
+    "steady": {
+        "run": "_cmd_steady",
+        "keys": [
+            "@dynamics.runs:law",
+            "dynamics.mesh_model",
+            "dynamics.steady.rtol",
+            "dynamics.steady.transient_s",
+            "dynamics.steady.record_s",
+            "dynamics.steady.sample_rate_Hz",
+        ],
+    },
+    "periodic": {
+        "run": "_cmd_periodic",
+        "keys": [
+            "@dynamics.runs:law",
+            "dynamics.survey.mesh_frequency_start_Hz",
+            "dynamics.survey.mesh_frequency_end_Hz",
+            "dynamics.periodic",
+        ],
+    },
+    "kv-figure": {"run": "_cmd_kv_figure", "keys": []},
+    # not a subcommand: what every run's model reads (prepare)
+    "law": {
+        "run": None,
+        "keys": [
+            "dynamics.torque_Nm",
+            "dynamics.te_amplitude_scale",
+            "dynamics.backlash_mm",
+            "dynamics.max_speed_rpm",
+            "dynamics.mesh_damping_ratio",
+            "dynamics.preload",
+            "dynamics.paper_preload",
+        ],
+    },
+}
+
 KV_COLUMNS = ("mesh_frequency_Hz", "kv", "contact_loss", "back_side_impacts")
 #: Absolute-tolerance scale of the vibratory angles (rad): 1 um along the line of
 #: action of the test gears; rates scale with 2 pi f_max. The error is measured
@@ -176,10 +218,10 @@ def build_law(
 
 
 def case_preload(params: dict[str, Any]) -> str:
-    """The run's preload: ``paper_preload`` (default pair) for the paper law, else ``preload``."""
-    if params.get("mesh_model") == "paper":
-        return str(params.get("paper_preload") or "pair")
-    return str(params.get("preload", "torque"))
+    """The run's preload: ``paper_preload`` for the paper law, else ``preload``."""
+    if params["mesh_model"] == "paper":
+        return str(params["paper_preload"])
+    return str(params["preload"])
 
 
 def check_speed(rig: Rig, ratios: np.ndarray, teeth: int, f_max_Hz: float, max_rpm: float):
@@ -232,13 +274,13 @@ def prepare(
     checks.check_config(params)
     rig = load_rig(rig_path)
     teeth, backlash = read_geometry(geometry)
-    if params.get("backlash_mm") is not None:
+    if params["backlash_mm"] is not None:
         backlash = float(params["backlash_mm"]) * 1e-3
     from dynamics.rig import loop_ratios
 
     check_speed(rig, loop_ratios(rig), teeth, f_max_Hz, float(params["max_speed_rpm"]))
     test = rig.test_mesh
-    zeta = params.get("mesh_damping_ratio")
+    zeta = params["mesh_damping_ratio"]
     zeta = test.damping_ratio if zeta is None else float(zeta)
     r_b = rig.element(test.a).base_radius_m
     law, note = build_law(params, ltca, force_approach, r_b)
@@ -377,7 +419,7 @@ def survey(
         params, ltca, force_approach, geometry, rig_path, f0, (f1 - f0) / T, max(f0, f1), sv["rtol"]
     )
     chunks = max(1, int(round(SURVEY_CHUNKS * min(1.0, T / 15.0))))
-    settle = float(sv.get("settle_s", 0.0))
+    settle = float(sv["settle_s"])
     if settle > 0:
         # Run in at the start frequency (not recorded), so the survey does not begin
         # with the start-up transient of the mesh modes; the ramp then starts from
@@ -777,9 +819,9 @@ def _guard(fn):
 
 
 def _params(args: argparse.Namespace) -> dict[str, Any]:
-    from pipeline.cli import parse_params
+    from pipeline.params import parse
 
-    return parse_params(args.params, "dynamics")
+    return parse(args.params, f"dynamics.runs:{args.command}", "dynamics")
 
 
 def _cmd_survey(args: argparse.Namespace) -> int:

@@ -10,7 +10,86 @@ import time
 
 import numpy as np
 
-from pipeline.cli import add_params_argument, check_arg, check_chunk, parse_params
+from pipeline.cli import add_params_argument, check_arg, check_chunk
+from pipeline.cli import parse_params as cli_params
+from pipeline.params import parse
+
+#: Config keys each subcommand reads; the rules pass exactly these (pipeline/params.py).
+PARAMS = {
+    "condense": {"run": "cmd_condense", "keys": ["@fem.cli:settings"]},
+    "sweep": {
+        "run": "cmd_sweep",
+        "keys": ["@fem.cli:settings", "fem.positions_per_period", "fem.contact.tangent_rel_step"],
+    },
+    "gather": {"run": "cmd_gather", "keys": []},
+    "gauges": {"run": "cmd_gauges", "keys": ["fem.gauges.count"]},
+    "force-approach": {
+        "run": "cmd_force_approach",
+        "keys": [
+            "@fem.cli:settings",
+            "fem.force_approach",
+            "fem.nominal_torque_Nm",
+            "fem.positions_per_period",
+        ],
+    },
+    "summary": {
+        "run": "cmd_summary",
+        "keys": [
+            "fem.analysis",
+            "fem.body",
+            "fem.calibration.target_k_midrange_MN_per_m",
+            "fem.contact.friction_coef",
+            "fem.gauges.measured_pp_microstrain",
+            "fem.gauges.published_fe_pp_microstrain",
+            "fem.nominal_torque_Nm",
+        ],
+    },
+    "calibrate": {
+        "run": "cmd_calibrate",
+        "keys": [
+            "@fem.cli:settings",
+            "fem.calibration",
+            "fem.contact.tangent_rel_step",
+            "fem.figures.dpi",
+            "fem.nominal_torque_Nm",
+        ],
+    },
+    "figures": {
+        "run": "cmd_figures",
+        "keys": [
+            "fem.calibration.target_k_midrange_MN_per_m",
+            "fem.figures",
+            "fem.gauges.measured_pp_microstrain",
+            "fem.nominal_torque_Nm",
+        ],
+    },
+    # the analytic preview (by hand, --geometry/--config sections go on the schema defaults)
+    "preview": {
+        "run": "cmd_preview",
+        "keys": ["fem.material", "fem.analysis", "fem.nominal_torque_Nm"],
+    },
+    # not a subcommand: the FE settings every solve reads (FemSettings.from_config)
+    "settings": {
+        "run": None,
+        "keys": [
+            "fem.analysis",
+            "fem.body",
+            "fem.solver",
+            "fem.material",
+            "fem.mesh",
+            "fem.contact.grid_ratio",
+            "fem.contact.friction_coef",
+            "fem.contact.window_um",
+            "fem.gauges.tangent_angle_deg",
+            "fem.gauges.length_mm",
+        ],
+    },
+}
+
+
+def parse_params(text: str | None, section: str, command: str = "") -> dict:
+    """``--params`` of one subcommand: exactly the keys it declares in PARAMS."""
+    return parse(text, f"fem.cli:{command}", section)
 
 
 def _pair(path: str, v_max_um: float | None = None):
@@ -58,7 +137,7 @@ def cmd_condense(a) -> None:
     from fem.gears import build_model
     from fem.store import save_model
 
-    fem = parse_params(a.params, "fem")
+    fem = parse_params(a.params, "fem", "condense")
     pair = _pair(a.pair)
     check_against_geometry(fem, pair)
     model = build_model(pair, _settings(fem))
@@ -70,7 +149,7 @@ def cmd_sweep(a) -> None:
     from fem.store import load_model
     from fem.sweep import chunk_phases, run_positions
 
-    fem = parse_params(a.params, "fem")
+    fem = parse_params(a.params, "fem", "sweep")
     # The arguments a rule fills from the config pass the config's rules too.
     check_arg(a.torque, "fem.torques_Nm", "--torque")
     check_chunk(a.chunk, a.chunks)
@@ -97,7 +176,7 @@ def cmd_gauges(a) -> None:
     from fem.sweep import gauge_signal, gauge_table
     from pipeline.atomic import write_text
 
-    fem = parse_params(a.params, "fem")
+    fem = parse_params(a.params, "fem", "gauges")
     pair = _pair(a.pair)
     res = _load_npz(a.ltca)
     ang, sig = gauge_signal(res, pair.a.teeth, fem["gauges"]["count"])
@@ -109,7 +188,7 @@ def cmd_force_approach(a) -> None:
     from fem.sweep import force_approach, phases
     from pipeline.atomic import write_text
 
-    fem = parse_params(a.params, "fem")
+    fem = parse_params(a.params, "fem", "force-approach")
     pair = _pair(a.pair)
     model = load_model(a.model, pair, _settings(fem))
     fa = fem["force_approach"]
@@ -121,7 +200,7 @@ def cmd_summary(a) -> None:
     from fem.summary import make_summary
     from pipeline.atomic import write_json
 
-    fem = parse_params(a.params, "fem")
+    fem = parse_params(a.params, "fem", "summary")
     pair = _pair(a.pair)
     write_json(
         a.out, make_summary(fem, pair, a.ltca, a.gauges, a.model, a.calibration, a.unloaded_te)
@@ -131,14 +210,14 @@ def cmd_summary(a) -> None:
 def cmd_calibrate(a) -> None:
     from fem.calibration import calibrate
 
-    fem = parse_params(a.params, "fem")
+    fem = parse_params(a.params, "fem", "calibrate")
     calibrate(fem, a.pair, a.model, a.out_csv, a.out_json, a.out_png, _pair, _settings)
 
 
 def cmd_figures(a) -> None:
     from fem.figures import all_figures
 
-    fem = parse_params(a.params, "fem")
+    fem = parse_params(a.params, "fem", "figures")
     pair = _pair(a.pair)
     all_figures(fem, pair, a.model, a.ltca, a.gauges, a.out_dir, a.reference)
 
@@ -150,11 +229,13 @@ def cmd_preview(a) -> None:
     from pipeline.config import ConfigError, read_mapping
 
     if a.config:  # a whole config file: its geometry and fem sections
+        from pipeline.params import full_section
+
         conf = read_mapping(a.config)
-        a.params = a.params or json.dumps(conf.get("fem") or {})
+        a.params = a.params or json.dumps(full_section("fem", conf.get("fem") or {}))
         a.geometry = a.geometry or json.dumps(conf.get("geometry") or {})
-    fem = parse_params(a.params, "fem")
-    pair = _pair(a.pair) if a.pair else pair_from_params(parse_params(a.geometry, "geometry"))
+    fem = parse_params(a.params, "fem", "preview")
+    pair = _pair(a.pair) if a.pair else pair_from_params(cli_params(a.geometry, "geometry"))
     torque = fem["nominal_torque_Nm"] if a.torque is None else a.torque
     if not torque > 0:
         raise ConfigError(f"--torque = {torque!r} N m is not allowed: must be > 0")

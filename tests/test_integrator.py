@@ -113,7 +113,7 @@ def test_matches_scipy_dop853_with_contact_loss(tables, model_name, alpha):
     else:
         law = nonlinear_law(fa, F0, te_scale=3.0)
     f0 = 1250.0 if alpha == 0 else 1150.0
-    m = rig_model(load_rig(RIG), law, 56, 40e-6, 0.05, f0, alpha)
+    m = rig_model(load_rig(RIG), law, 56, 40e-6, 0.05, f0, alpha, preload="torque")
     t1 = 0.02 if model_name == "linear" else 0.008  # the table law's reference is slow
     _ramp_matters(m, t1, alpha)
     sol = _run(m, t1, 1e-10)
@@ -156,7 +156,7 @@ def _single_gear(J, r, law, c, b, contact, f0, load=0.0):
 
 def test_energy_conserved_undamped_constant_stiffness():
     rig = load_rig(RIG)
-    base = rig_model(rig, _constant_law(30.8e6), 56, 0.0, 0.0, 1000.0)
+    base = rig_model(rig, _constant_law(30.8e6), 56, 0.0, 0.0, 1000.0, preload="torque")
     k = 30.8e6
     n = base.system.n
     P = make_system(
@@ -229,7 +229,16 @@ def test_backlash_free_flight_then_impacts_at_predicted_times():
 
 def test_chunked_run_equals_single_run(tables):
     ltca, _ = tables
-    m = rig_model(load_rig(RIG), linear_law(ltca, 150 / R_B), 56, 40e-6, 0.05, 3000.0, 5000.0)
+    m = rig_model(
+        load_rig(RIG),
+        linear_law(ltca, 150 / R_B),
+        56,
+        40e-6,
+        0.05,
+        3000.0,
+        5000.0,
+        preload="torque",
+    )
     a = _run(m, 0.01, 1e-8)
     b = _run(m, 0.01, 1e-8, n_chunks=7, progress=True)
     assert len(a.time_s) == len(b.time_s) == 1001

@@ -256,7 +256,7 @@ def test_mesh_phase_during_a_ramp_is_the_integral_of_the_mesh_frequency(dyn_inpu
     """xi_rigid(t) = f0 t + alpha t^2 / 2: the compiled run's phase, less gear 11's vibration."""
     law = linear_law(load_ltca(dyn_inputs["ltca"]), 150.0 / 0.0645)
     f0, alpha = 3000.0, 2.0e5  # 3000 -> 3400 Hz in 2 ms: 0.4 cycles of ramp term
-    m = rig_model(load_rig(RIG), law, 56, 40e-6, 0.05, f0, alpha)
+    m = rig_model(load_rig(RIG), law, 56, 40e-6, 0.05, f0, alpha, preload="torque")
     P = m.system
     n = P.n
     atol = np.concatenate([np.full(n, 1e-14), np.full(n, 1e-10)])

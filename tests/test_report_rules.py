@@ -21,27 +21,23 @@ from report.synthetic import write_tree
 ROOT = Path(__file__).resolve().parents[1]
 
 SNAKEFILE = f"""
-import json, sys
-from pathlib import Path
 from pipeline import config as _cfg
 configfile: "config.yaml"
 _cfg.validate(config, run_stage_checks=False)
-PY = sys.executable
-RESULTS = "results"
-ALL_TARGETS = []
-def src(package):
-    helpers = ["pipeline/atomic.py", "pipeline/cli.py"]
-    return sorted(str(p) for p in Path(package).glob("*.py")) + helpers
-def as_json(obj):
-    return json.dumps(obj, sort_keys=True)
+include: "{ROOT}/rules/common.smk"
+include: "{ROOT}/rules/dynamics.smk"
 include: "{ROOT}/rules/report.smk"
 rule all:
     default_target: True
-    input: ALL_TARGETS
+    input: REPORT_TARGETS
 """
 
 TINY = {
-    "dynamics": {"steady": {"mesh_frequencies_Hz": [6533.3]}},
+    # the cases of the synthetic surveys; the case comparison's steady runs are short real ones
+    "dynamics": {
+        "cases": ["linear", "nonlinear"],
+        "steady": {"mesh_frequencies_Hz": [6533.3], "transient_s": 0.02, "record_s": 0.01},
+    },
     "analysis": {
         "frf": {"max_model_order": 8, "resolution_Hz": 20.0},
         "poincare": {"include_peak": False, "mesh_frequencies_Hz": []},
@@ -53,7 +49,7 @@ TINY = {
 
 @pytest.mark.slow
 def test_report_rules_build_from_a_tiny_config(tmp_path):
-    for name in ("report", "pipeline", "data"):
+    for name in ("report", "pipeline", "data", "dynamics", "geometry"):
         (tmp_path / name).symlink_to(ROOT / name)
     (tmp_path / "Snakefile").write_text(SNAKEFILE)
     cfg = dict(TINY)
@@ -64,6 +60,10 @@ def test_report_rules_build_from_a_tiny_config(tmp_path):
     except Exception:
         cfg.pop("dynamics")
     (tmp_path / "config.yaml").write_text(yaml.safe_dump(cfg))
+    # the FE tables first (the case comparison's steady runs read them), then the surveys
+    from dynamics import meshtable
+
+    meshtable.write_synthetic_tables(tmp_path / "results" / "fem")
     write_tree(tmp_path / "results", survey_duration_s=0.5)
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     snake = [sys.executable, "-m", "snakemake", "--cores", "2", "--quiet"]
@@ -97,20 +97,25 @@ def test_poincare_and_sensitivity_jobs_call_the_integrator(tmp_path):
     """The rules that run new integrations, on the real integrator with tiny runs."""
     meshtable = pytest.importorskip("dynamics.meshtable")
     pytest.importorskip("dynamics.runs")
-    for name in ("report", "pipeline", "data", "dynamics"):
+    for name in ("report", "pipeline", "data", "dynamics", "geometry"):
         (tmp_path / name).symlink_to(ROOT / name)
     (tmp_path / "Snakefile").write_text(SNAKEFILE)
-    write_tree(tmp_path / "results", survey_duration_s=0.5)
+    # the FE tables first: the synthetic surveys written after them are up to date (the
+    # integrator rules of rules/dynamics.smk, included for the sensitivity surveys, do not
+    # redo them)
     meshtable.write_synthetic_tables(tmp_path / "results" / "fem")
+    write_tree(tmp_path / "results", survey_duration_s=0.5)
     cfg = {
         "dynamics": {
+            "cases": ["linear", "nonlinear"],  # those of the synthetic surveys
             "survey": {"ramp_duration_s": 0.3},
             "steady": {"mesh_frequencies_Hz": [6533.3], "transient_s": 0.02, "record_s": 0.01},
         },
         "analysis": {
             "poincare": {"include_peak": True, "mesh_frequencies_Hz": [6000.0],
                          "mesh_damping_ratios": [0.05], "initial_dte_um": [0.0, 5.0]},
-            "sensitivity": {"ramp_duration_s": 0.3, "mesh_damping_ratio": [0.02],
+            "sensitivity": {"ramp_duration_s": 0.3, "cases": ["linear"],
+                            "mesh_damping_ratio": [0.02],
                             "te_amplitude_scale": [2.0], "torque_Nm": [100.0]},
         },
     }  # fmt: skip

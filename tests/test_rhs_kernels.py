@@ -162,7 +162,7 @@ def test_table_law_kernel_reproduces_its_nodes_and_the_numpy_law(tables):
     """G at s = j h is the tabulated force; between nodes the NumPy law; below 0 its tangent."""
     _, fa = tables
     law = nonlinear_law(fa, F0)
-    m = rig_model(load_rig(RIG), law, 56, B, 0.05, 3000.0)
+    m = rig_model(load_rig(RIG), law, 56, B, 0.05, 3000.0, preload="torque")
     Q = pack(m.system)
     h = law.s_step_m
     ns = law.force_nodes.shape[0]
@@ -205,7 +205,7 @@ def test_bilateral_contact_law_ignores_the_mode(tables):
 
     ltca, _ = tables
     law = linear_law(ltca, F0)
-    m = rig_model(load_rig(RIG), law, 56, B, 0.05, 3000.0)
+    m = rig_model(load_rig(RIG), law, 56, B, 0.05, 3000.0, preload="torque")
     P0 = m.system
     P = make_system(
         m.M,
@@ -258,7 +258,7 @@ def test_rhs_with_cubic_mesh_law_splines(tables):
 def test_linear_law_kernel_is_k_times_s(tables):
     ltca, _ = tables
     law = linear_law(ltca, F0)
-    Q = pack(rig_model(load_rig(RIG), law, 56, B, 0.05, 3000.0).system)
+    Q = pack(rig_model(load_rig(RIG), law, 56, B, 0.05, 3000.0, preload="torque").system)
     for xi in (0.0, 0.31, 0.77):
         k = float(law.stiffness(xi))
         for s in (-4e-6, 2.5e-5, 8e-5):
