@@ -80,7 +80,7 @@ rule fem_gather:
         npz="results/fem/ltca_{torque}Nm.npz",
     threads: 1
     resources:
-        mem_mb=500,
+        mem_mb=1000,
         runtime=5,
     log:
         "results/logs/fem/gather_{torque}Nm.log",
@@ -100,7 +100,7 @@ rule fem_gauges:
         p=cfg_params("fem.cli:gauges", "fem"),
     threads: 1
     resources:
-        mem_mb=500,
+        mem_mb=1000,
         runtime=5,
     log:
         "results/logs/fem/gauges_{torque}Nm.log",
@@ -172,7 +172,7 @@ rule fem_summary:
         cal=lambda wc, input: optional("--calibration", input.calibration),
     threads: 1
     resources:
-        mem_mb=500,
+        mem_mb=1000,
         runtime=5,
     log:
         "results/logs/fem/summary.log",

@@ -58,7 +58,7 @@ rule dynamics_modal:
         ltca=lambda wc, input: optional("--ltca", input.ltca),
     threads: 1
     resources:
-        mem_mb=500,
+        mem_mb=1000,
         runtime=5,
     log:
         f"{RESULTS}/logs/dynamics/modal.log",
@@ -88,7 +88,7 @@ rule dynamics_campbell:
         pair=lambda wc, input: optional("--pair", input.pair),
     threads: 1
     resources:
-        mem_mb=500,
+        mem_mb=1000,
         runtime=5,
     log:
         f"{RESULTS}/logs/dynamics/campbell.log",
@@ -115,7 +115,7 @@ rule dynamics_modal_frf:
         f_end=cfg_value("dynamics.modal:modal-frf", "dynamics.survey.mesh_frequency_end_Hz"),
     threads: 1
     resources:
-        mem_mb=500,
+        mem_mb=1000,
         runtime=5,
     log:
         f"{RESULTS}/logs/dynamics/modal_frf.log",

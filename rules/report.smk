@@ -372,7 +372,7 @@ rule report_summary:
         fe_ltca=lambda wc, input: optional("--fe-ltca", input.stiffness_fe),
     threads: 1
     resources:
-        mem_mb=500,
+        mem_mb=1000,
         runtime=5,
     log:
         f"{RESULTS}/logs/report/summary.log",
