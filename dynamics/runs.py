@@ -1,9 +1,9 @@
-"""Vibration surveys and steady-state runs of the rig (issue 5): setup, K_V, output files.
+"""Vibration surveys and steady-state runs of the rig: setup, K_V, output files.
 
 A run is built from the ``dynamics`` config section, the FE mesh tables, the
 geometry (tooth count, backlash) and the rig file, integrated by
-:mod:`dynamics.integrator` and written as HDF5/CSV/JSON (CONVENTIONS.md data
-contract). Command line::
+:mod:`dynamics.integrator` and written as HDF5/CSV/JSON (docs/model.md,
+section 6). Command line::
 
     python -m dynamics survey --params JSON --ltca results/fem/ltca_150Nm.csv \\
         --force-approach results/fem/force_approach.csv \\

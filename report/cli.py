@@ -106,8 +106,8 @@ def _save(fig, path: str | None, dpi: int = 120) -> None:
 def iso_curve(pair_path: str | None, iso_params: dict, f_Hz: np.ndarray):
     """ISO 6336-1 Method B K_V over ``f_Hz`` and the SDOF resonance, or None.
 
-    Hook: ``report/iso6336.py`` is written by the geometry helper. When the module
-    (or ``pair.json``) is absent the overlay is skipped with a log line.
+    When ``report/iso6336.py`` (or ``pair.json``) is absent the overlay is skipped
+    with a log line.
     """
     try:
         from report import iso6336
