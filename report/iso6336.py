@@ -306,18 +306,8 @@ def evaluate_pair(
     """ISO stiffness and resonance of the geometry pair at a torque on gear a (N m)."""
     a, b = pair.a, pair.b
     width = a.face_width_m * 1e3
-    ft = torque_Nm / a.pitch_radius_m  # tangential force at the reference circle, N
-    w = ft * k_a / width
-    st = single_stiffness(
-        a.teeth,
-        b.teeth,
-        a.profile_shift_coef,
-        b.profile_shift_coef,
-        0.5 * (a.dedendum_coef + b.dedendum_coef),
-        math.degrees(a.pressure_angle_rad),
-        w,
-    )
-    cga = mesh_stiffness(st["c_prime"], pair.transverse_contact_ratio)
+    st = pair_stiffness(pair, torque_Nm, k_a)
+    w, cga = st["line_load_N_per_mm"], st["c_gamma_alpha"]
     m_red = reduced_mass_per_width(
         inertia_a_kg_m2 * 1e6 / width,
         inertia_b_kg_m2 * 1e6 / width,
