@@ -12,7 +12,7 @@ setup: $(VENV)/.installed dynamics/__pycache__/.warm
 
 # The integrator's numba caches, compiled once per clone (and again after an edit of the
 # integrator's sources) instead of in every job of the first run.
-dynamics/__pycache__/.warm: $(VENV)/.installed dynamics/integrator.py dynamics/equations.py dynamics/meshtable.py
+dynamics/__pycache__/.warm: $(VENV)/.installed dynamics/integrator.py dynamics/equations.py dynamics/meshtable.py dynamics/dop853_tableau.py
 	PYTHONPATH="$(CURDIR)" $(BIN)/python -m pipeline.warm
 	touch $@
 
