@@ -13,6 +13,7 @@ from geometry.gear import pair_from_params
 from geometry.outputs import write_all
 from pipeline import config as cfg
 from pipeline.config import ConfigError
+from pipeline.params import full_section
 
 
 def fem_section(**over):
@@ -77,7 +78,7 @@ def test_cli_condense_checks_before_meshing(tmp_path, no_meshing, capsys):
         [
             "condense",
             "--params",
-            json.dumps({"body": "sector"}),
+            json.dumps(full_section("fem", {"body": "sector"})),
             "--pair",
             str(tmp_path / "pair.json"),
             "--out",
@@ -90,7 +91,7 @@ def test_cli_condense_checks_before_meshing(tmp_path, no_meshing, capsys):
         [
             "condense",
             "--params",
-            json.dumps({"torques_Nm": [0]}),
+            json.dumps(full_section("fem", {"torques_Nm": [0]})),
             "--pair",
             str(tmp_path / "pair.json"),
             "--out",
@@ -98,4 +99,5 @@ def test_cli_condense_checks_before_meshing(tmp_path, no_meshing, capsys):
         ]
     )
     assert rc == 2
+    assert "torques_Nm" in capsys.readouterr().err
     assert not (tmp_path / "c.npz").exists()
