@@ -79,6 +79,10 @@ def _tables(results: Path) -> dict[str, bytes]:
 @pytest.mark.slow
 def test_tiny_workflow_on_slurm_gives_the_local_tables(slurm_conf, tmp_path, monkeypatch):
     config = tiny_config()
+    # One mesh law: the cluster path does not depend on it, and it halves the job count
+    # (35 jobs instead of 58), which keeps this test a few minutes.
+    config["dynamics"]["cases"] = ["linear"]
+    config["analysis"]["sensitivity"]["cases"] = ["linear"]
     monkeypatch.setenv("SLURM_CONF", str(slurm_conf))
     # A cluster without accounting, where the plugin's default status command
     # (sacct) fails: the profile's squeue must carry the run.
