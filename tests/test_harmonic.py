@@ -15,10 +15,9 @@ import pytest
 
 from dynamics import runs
 from dynamics.harmonic import periodic_response
-from dynamics.integrator import integrate
 from pipeline.config import section_defaults
 from pipeline.params import full_section
-from tests.conftest import ROOT
+from tests.conftest import ROOT, run_from_orbit
 
 RIG = str(ROOT / "data" / "rig_table4.yaml")
 FE_LTCA = str(ROOT / "tests" / "data" / "fe_ltca_150Nm.csv")
@@ -46,20 +45,7 @@ def _model(pair, preload, f_mesh, rtol=1e-8):
 def test_integrator_stays_on_the_harmonic_balance_orbit(pair, preload, f_mesh):
     setup, m = _model(pair, preload, f_mesh)
     pr = periodic_response(m, f_mesh, n_harmonics=100)
-    T = 1.0 / f_mesh
-    sol = integrate(
-        m.system,
-        pr.state(0.0)[0],
-        1,
-        0.0,
-        min(10 * T, 0.05),
-        1e-9,
-        setup.atol * 1e-2,
-        0.0,
-        T / 100,
-        h_max=setup.h_max,
-        y_ref=m.y_ref,
-    )
+    sol = run_from_orbit(setup, m, pr, f_mesh)
     F0 = m.static_force_N
     assert np.all(sol.contact_state == 1)
     dF = np.max(np.abs(sol.mesh_force_N - pr.mesh_force(sol.time_s))) / F0

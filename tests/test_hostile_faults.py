@@ -14,7 +14,6 @@ from __future__ import annotations
 import copy
 import csv
 import io
-import itertools
 import json
 import subprocess
 import sys
@@ -29,7 +28,7 @@ from hypothesis import strategies as st
 
 from pipeline import cli
 from pipeline import config as cfg
-from tests.conftest import ROOT
+from tests.conftest import ROOT, fresh_path
 from tests.workflow_utils import SNAKEMAKE, copy_project
 
 SETTINGS = settings(
@@ -39,13 +38,6 @@ SETTINGS = settings(
     database=None,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
 )
-_counter = itertools.count()
-
-
-def _fresh(tmp_path_factory, name: str):
-    d = tmp_path_factory.getbasetemp() / "faults"
-    d.mkdir(exist_ok=True)
-    return d / f"{next(_counter)}_{name}"
 
 
 def _clear(exc: BaseException, *names: str) -> str:
@@ -156,7 +148,7 @@ def test_every_truncation_of_an_ltca_table_is_refused_by_runs_and_modal(tmp_path
     from dynamics.meshtable import load_ltca
     from dynamics.modal import fe_cases
 
-    path = _fresh(tmp_path_factory, "ltca_150Nm.csv")
+    path = fresh_path(tmp_path_factory, "faults", "ltca_150Nm.csv")
     path.write_text(_ltca_text()[:cut])
     for reader in (load_ltca, lambda p: fe_cases([p])):
         with pytest.raises(ValueError) as err:
@@ -198,7 +190,7 @@ def test_modal_accepts_no_table_the_runs_refuse(tmp_path_factory, edits):
             rows = [r[:j] + r[j + 1 :] for r in rows]
     buf = io.StringIO()
     csv.writer(buf, lineterminator="\n").writerows(rows)
-    path = _fresh(tmp_path_factory, "ltca_150Nm.csv")
+    path = fresh_path(tmp_path_factory, "faults", "ltca_150Nm.csv")
     path.write_text(buf.getvalue())
     try:
         read_ltca_table(path)  # the reader of every run (dynamics.runs.build_law)
@@ -278,7 +270,9 @@ def test_params_valid_or_clear_error(tmp_path_factory, value, form, cut):
     if form == "json":
         arg = text
     else:
-        path = _fresh(tmp_path_factory, "p." + ("json" if form == "json_file" else "yaml"))
+        path = fresh_path(
+            tmp_path_factory, "faults", "p." + ("json" if form == "json_file" else "yaml")
+        )
         path.write_text(text)
         arg = f"@{path}"
     try:
@@ -387,7 +381,7 @@ def test_rig_loop_check_matches_the_self_stress_reference(tmp_path_factory, drop
     data["connections"] = [c for i, c in enumerate(data["connections"]) if i not in drop]
     if radius is not None:
         data["elements"][16]["base_radius_mm"] = radius  # element 17, the slave pinion
-    path = _fresh(tmp_path_factory, "rig.yaml")
+    path = fresh_path(tmp_path_factory, "faults", "rig.yaml")
     path.write_text(yaml.safe_dump(data, sort_keys=False))
     try:
         structural = rig_from_dict(copy.deepcopy(data), str(path))

@@ -18,7 +18,6 @@ from __future__ import annotations
 import copy
 import csv
 import io
-import itertools
 import json
 import math
 
@@ -29,7 +28,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from pipeline import config as cfg
-from tests.conftest import ROOT
+from tests.conftest import ROOT, fresh_path
 
 #: derandomize: the same examples on every run, so CI pass/fail does not flip between runs
 #: (the known hostile cases found by random search are pinned as explicit tests below).
@@ -40,7 +39,6 @@ SETTINGS = settings(
     database=None,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
 )
-_counter = itertools.count()
 
 #: Cell texts a CSV writer or a hand-edited file can contain.
 BAD_CELLS = ["", " ", "nan", "NaN", "inf", "-inf", "1e400", "-1e400", "abc", "0x10", "1,5",
@@ -67,13 +65,6 @@ def _schema_read_once():
     cfg.load_schema = lambda: schema
     yield
     cfg.load_schema = original
-
-
-def _fresh(tmp_path_factory, name: str):
-    """A new file path per hypothesis example (session-scoped directory)."""
-    d = tmp_path_factory.getbasetemp() / "hostile"
-    d.mkdir(exist_ok=True)
-    return d / f"{next(_counter)}_{name}"
 
 
 def assert_clear(exc: BaseException, *names: str) -> None:
@@ -189,7 +180,7 @@ def test_ltca_table_reader_valid_or_clear_error(tmp_path_factory, edits):
     from dynamics.meshtable import load_ltca
 
     rows = mutate_table(_ltca_rows(), edits)
-    path = _fresh(tmp_path_factory, "ltca_150Nm.csv")
+    path = fresh_path(tmp_path_factory, "hostile", "ltca_150Nm.csv")
     path.write_text(to_csv(rows))
     table, err = _call(load_ltca, path)
     if err is not None:
@@ -214,7 +205,7 @@ def test_force_approach_reader_valid_or_clear_error(tmp_path_factory, edits):
     from dynamics.meshtable import load_force_approach
 
     rows = mutate_table(_fa_rows(), edits)
-    path = _fresh(tmp_path_factory, "force_approach.csv")
+    path = fresh_path(tmp_path_factory, "hostile", "force_approach.csv")
     path.write_text(to_csv(rows))
     table, err = _call(load_force_approach, path)
     if err is not None:
@@ -237,7 +228,7 @@ def test_force_approach_reader_valid_or_clear_error(tmp_path_factory, edits):
 def test_mesh_table_readers_on_binary_garbage(tmp_path_factory, reader, blob):
     from dynamics import meshtable
 
-    path = _fresh(tmp_path_factory, "table.csv")
+    path = fresh_path(tmp_path_factory, "hostile", "table.csv")
     path.write_bytes(blob)
     _, err = _call(getattr(meshtable, reader), path)
     assert err is not None
@@ -261,7 +252,7 @@ def test_measured_gauge_csv_reader_valid_or_clear_error(tmp_path_factory, edits)
     from report.gauges import read_measured_csv
 
     rows = mutate_table(_gauge_rows(), edits)
-    path = _fresh(tmp_path_factory, "gauges_speed.csv")
+    path = fresh_path(tmp_path_factory, "hostile", "gauges_speed.csv")
     path.write_text(to_csv(rows))
     rec, err = _call(read_measured_csv, path)
     if err is not None:
@@ -295,7 +286,7 @@ def test_measured_gauge_csv_header_with_an_empty_column_name(tmp_path):
 def test_measured_gauge_csv_reader_on_binary_garbage(tmp_path_factory, blob):
     from report.gauges import read_measured_csv
 
-    path = _fresh(tmp_path_factory, "gauges.csv")
+    path = fresh_path(tmp_path_factory, "hostile", "gauges.csv")
     path.write_bytes(blob)
     _, err = _call(read_measured_csv, path)
     assert err is not None
@@ -378,7 +369,7 @@ def _check_rig_file(tmp_path_factory, edits) -> None:
     from dynamics.rig import assemble, equivalent_mass, load_rig
 
     data = _apply_rig_edits(_rig_data(), edits)
-    path = _fresh(tmp_path_factory, "rig.yaml")
+    path = fresh_path(tmp_path_factory, "hostile", "rig.yaml")
     path.write_text(yaml.safe_dump(data, sort_keys=False))
     rig, err = _call(load_rig, path)
     if err is not None:
@@ -410,7 +401,7 @@ def _check_rig_file(tmp_path_factory, edits) -> None:
 def test_rig_loader_on_random_text(tmp_path_factory, text):
     from dynamics.rig import load_rig
 
-    path = _fresh(tmp_path_factory, "rig.yaml")
+    path = fresh_path(tmp_path_factory, "hostile", "rig.yaml")
     path.write_text(text)
     _, err = _call(load_rig, path)
     assert err is not None
@@ -422,7 +413,7 @@ def test_rig_loader_on_random_text(tmp_path_factory, text):
 def test_rig_loader_on_binary_garbage(tmp_path_factory, blob):
     from dynamics.rig import load_rig
 
-    path = _fresh(tmp_path_factory, "rig.yaml")
+    path = fresh_path(tmp_path_factory, "hostile", "rig.yaml")
     path.write_bytes(blob)
     _, err = _call(load_rig, path)
     assert err is not None
@@ -469,7 +460,7 @@ def _check_pair_file(tmp_path_factory, pair_json, kind, leaf, value, text) -> No
         body = json.dumps(value)
     else:
         body = text
-    path = _fresh(tmp_path_factory, "pair.json")
+    path = fresh_path(tmp_path_factory, "hostile", "pair.json")
     path.write_text(body)
     try:
         pair = pair_from_json(path)
@@ -510,7 +501,7 @@ def test_pair_json_corrupt_file_clear_error(tmp_path_factory, pair_json, kind, v
 def test_pair_json_loader_on_binary_garbage(tmp_path_factory, blob):
     from geometry import pair_from_json
 
-    path = _fresh(tmp_path_factory, "pair.json")
+    path = fresh_path(tmp_path_factory, "hostile", "pair.json")
     path.write_bytes(blob)
     try:
         pair_from_json(path)
@@ -695,7 +686,7 @@ def test_dynamics_pair_json_reader_valid_or_clear_error(tmp_path_factory, pair_j
     from dynamics.runs import read_geometry
 
     where, value = edit
-    path = _fresh(tmp_path_factory, "pair.json")
+    path = fresh_path(tmp_path_factory, "hostile", "pair.json")
     path.write_text(_pair_doc(pair_json, where, value))
     try:
         teeth, backlash_m = read_geometry(path)
@@ -720,7 +711,7 @@ def test_report_pair_json_reader_valid_or_clear_error(tmp_path_factory, pair_jso
     from report.io import teeth_from_pair
 
     where, value = edit
-    path = _fresh(tmp_path_factory, "pair.json")
+    path = fresh_path(tmp_path_factory, "hostile", "pair.json")
     path.write_text(_pair_doc(pair_json, where, value))
     try:
         teeth = teeth_from_pair(path)
@@ -749,7 +740,7 @@ def test_kv_table_reader_valid_or_clear_error(tmp_path_factory, edits):
     from report.io import read_kv
 
     rows = mutate_table(_kv_rows(), edits)
-    path = _fresh(tmp_path_factory, "kv_linear.csv")
+    path = fresh_path(tmp_path_factory, "hostile", "kv_linear.csv")
     path.write_text(to_csv(rows))
     try:
         table = read_kv(path)

@@ -29,7 +29,7 @@ from dynamics.meshtable import (
 )
 from dynamics.rig import assemble, load_rig, loop_ratios
 from pipeline.config import section_defaults
-from tests.conftest import ROOT
+from tests.conftest import ROOT, run_from_orbit
 
 RIG = str(ROOT / "data" / "rig_table4.yaml")
 FE_LTCA = str(ROOT / "tests" / "data" / "fe_ltca_150Nm.csv")
@@ -176,20 +176,7 @@ def test_paper_law_harmonic_balance_matches_time_integration(pair_json, f_mesh):
     assert m.preload == "pair" and m.law.model == "paper"
     m.system = m.system._replace(pgain=0.0)
     pr = periodic_response(m, f_mesh, n_harmonics=100)
-    T = 1.0 / f_mesh
-    sol = integrate(
-        m.system,
-        pr.state(0.0)[0],
-        1,
-        0.0,
-        min(10 * T, 0.05),
-        1e-9,
-        setup.atol * 1e-2,
-        0.0,
-        T / 100,
-        h_max=setup.h_max,
-        y_ref=m.y_ref,
-    )
+    sol = run_from_orbit(setup, m, pr, f_mesh)
     assert np.all(sol.contact_state == 1)
     dF = np.max(np.abs(sol.mesh_force_N - pr.mesh_force(sol.time_s))) / F0
     assert dF < 1e-6
