@@ -30,14 +30,19 @@ try:
 except _cfg.ConfigError as _err:
     raise SystemExit(f"config.yaml: {_err}")
 
-# benchmarks/resources.py sets this to record each job's wall time and peak memory
-# (GNU time), the measurements behind the rules' `mem_mb` and `runtime`.
+# benchmarks/cold_run.py sets this to record each job's wall time, CPU time and peak
+# memory (GNU time); `env` lets a command start with environment assignments, as the
+# integrator jobs' do.
 if os.environ.get("GEAR_RIG_MEASURE_TO"):
     shell.prefix(
-        f"/usr/bin/time -a -o '{os.environ['GEAR_RIG_MEASURE_TO']}' -f '%e\t%M\t%C' "
+        f"/usr/bin/time -a -o '{os.environ['GEAR_RIG_MEASURE_TO']}' -f '%e\t%U\t%S\t%M\t%C' env "
     )
 
 
+# Rules with a `group:` (a tiny job and the job it follows: the geometry figure, a
+# torque's gather and gauges, each Poincare map) travel in one batch job on a cluster
+# (profiles/slurm); a local run ignores groups. Each job keeps its own outputs, so
+# what reruns is the same either way.
 include: "rules/common.smk"
 include: "rules/geometry.smk"
 include: "rules/fem.smk"

@@ -7,8 +7,11 @@
 2. The default workflow in a scratch copy (``make setup`` warm-up first, as a fresh clone
    gets it): cold wall time, each job's wall time (GNU time), and the targets
    wall <= 60 s and wall <= 1.2 x (sum of job times / 2 cores).
-3. Reruns after adding one steady speed (target <= 15 s) and after a figure-only change
-   (target <= 5 s); the 15 s survey's integration time from its log (target <= 5 s).
+   Per job kind: jobs, wall and CPU time (user + system: what the job computes, which
+   hardly grows when the machine is busy), and what its imports cost.
+3. The linear 15 s survey alone, three times (integration time from its log, target
+   <= 5 s); reruns after adding one steady speed (target <= 15 s) and after a
+   figure-only change (target <= 5 s).
 
 Prints medians and ratios; exits 0 (targets are reported, not enforced).
 
@@ -61,13 +64,17 @@ def _timed(cmd: list[str], cwd: Path, env: dict | None = None, repeat: int = 3) 
     return statistics.median(out)
 
 
-def overheads(work: Path) -> None:
-    """Interpreter start and import time per job kind (fresh interpreters, medians)."""
+def overheads(work: Path) -> dict[str, float]:
+    """Interpreter start and import time per job kind (fresh interpreters, medians).
+
+    Returns ``{"package command": import s}`` for the job table of the cold run.
+    """
     env = dict(os.environ, PYTHONPATH=str(work))
     py = sys.executable
     start = _timed([py, "-c", "pass"], work, env)
     print(f"interpreter start: {start:.3f} s (median of 3)")
     print(f"{'job kind':30s} {'modules':>7s} {'imports s':>9s} {'ratio to start':>14s}")
+    found = {}
     for cid in KINDS:
         mods = [
             f.removesuffix(".py").removesuffix("/__init__").replace("/", ".")
@@ -76,6 +83,9 @@ def overheads(work: Path) -> None:
         ]
         t = _timed([py, "-c", "import " + ", ".join(mods)], work, env) - start
         print(f"{cid:30s} {len(mods):7d} {t:9.3f} {t / start:14.2f}")
+        pkg, cmd = cid.split(":")
+        found[f"{pkg.split('.')[0]} {cmd}"] = t + start
+    return found
 
 
 def numba_cache(work: Path) -> None:
@@ -108,7 +118,64 @@ def _snake(work: Path, *args: str, env: dict | None = None) -> float:
     return time.perf_counter() - t
 
 
-def workflow(work: Path, cores: int) -> None:
+def _kind(cmd: str) -> str:
+    """``package command`` of a recorded shell command (``python -m pkg cmd ...``)."""
+    m = re.search(r"-m (\w+) ([\w-]+)", cmd)
+    return f"{m.group(1)} {m.group(2)}" if m else cmd.split()[0]
+
+
+def job_table(times: Path, imports: dict[str, float], cores: int) -> float:
+    """Per job kind: jobs, wall and CPU time, the imports' share; returns the CPU sum.
+
+    CPU time (user + system, GNU time) is what a job computes; unlike its wall time it
+    hardly grows when the other core is busy, so it is the figure to compare runs by.
+    """
+    rows: dict[str, list[tuple[float, float]]] = {}
+    for line in times.read_text().splitlines():
+        parts = line.split("\t", 4)
+        if len(parts) == 5 and not parts[0].startswith("Command"):
+            wall, user, sys_ = (float(x) for x in parts[:3])
+            rows.setdefault(_kind(parts[4]), []).append((wall, user + sys_))
+    print(f"{'job kind':28s} {'jobs':>4s} {'wall s':>7s} {'CPU s':>7s} {'median CPU':>10s} "
+          f"{'imports s':>9s}")  # fmt: skip
+    total_cpu = 0.0
+    for kind, jobs in sorted(rows.items(), key=lambda kv: -sum(c for _, c in kv[1])):
+        wall, cpu = sum(w for w, _ in jobs), sum(c for _, c in jobs)
+        total_cpu += cpu
+        imp = imports.get(kind)
+        print(f"{kind:28s} {len(jobs):4d} {wall:7.1f} {cpu:7.1f} "
+              f"{statistics.median(c for _, c in jobs):10.2f} "
+              f"{'' if imp is None else f'{imp * len(jobs):9.1f}'}")  # fmt: skip
+    n = sum(map(len, rows.values()))
+    print(f"{'all jobs':28s} {n:4d} {'':7s} {total_cpu:7.1f}   (floor with {cores} cores: "
+          f"{total_cpu / cores:.1f} s)")  # fmt: skip
+    return total_cpu
+
+
+def survey_integration(work: Path, repeats: int = 3) -> list[float]:
+    """The linear 15 s survey alone (its rule's command), ``repeats`` times: integration s."""
+    cmd = subprocess.run(
+        [sys.executable, "-m", "snakemake", "-n", "-p", "-f", "results/dynamics/kv_linear.csv",
+         "--cores", "1"],
+        cwd=work, capture_output=True, text=True, check=True,
+    ).stdout  # fmt: skip
+    line = next(x for x in cmd.splitlines() if " -m dynamics survey " in x)
+    line = (
+        line.split("Shell command: ", 1)[-1]
+        .split(" > ", 1)[0]
+        .replace("results/dynamics/", f"{work}/bench_survey_")
+    )
+    out = []
+    for _ in range(repeats):
+        log = subprocess.run(
+            ["bash", "-c", line], cwd=work, capture_output=True, text=True, check=True,
+            env=dict(os.environ, PYTHONPATH=str(work)),
+        )  # fmt: skip
+        out.append(float(re.findall(r"integration ([0-9.]+) s", log.stdout + log.stderr)[-1]))
+    return out
+
+
+def workflow(work: Path, cores: int, imports: dict[str, float]) -> None:
     """Cold default run, then one added steady speed and a figure-only change."""
     times = work / "job_times.tsv"
     env = dict(os.environ, PYTHONPATH=str(work), GEAR_RIG_MEASURE_TO=str(times))
@@ -116,20 +183,20 @@ def workflow(work: Path, cores: int) -> None:
     subprocess.run([sys.executable, "-m", "pipeline.warm"], cwd=work, env=env, check=True,
                    capture_output=True)  # fmt: skip
     print(f"warm-up of make setup (numba caches): {time.perf_counter() - t:.1f} s")
+    load = os.getloadavg()[0]
     cold = _snake(work, "--cores", str(cores), env=env)
-    jobs = [line.split("\t", 2) for line in times.read_text().splitlines()]
-    total = sum(float(j[0]) for j in jobs if len(j) == 3)
-    print(f"cold default workflow: {cold:.1f} s wall (target <= 60 s), {len(jobs)} jobs, "
-          f"sum of job times {total:.1f} s; wall / (sum / {cores}) = "
-          f"{cold / (total / cores):.2f} (target <= 1.2)")  # fmt: skip
-    log = work / "results/logs/dynamics/survey_linear.log"
-    m = re.search(r"integration ([0-9.]+) s", log.read_text()) if log.exists() else None
-    print(f"15 s survey (linear): integration {m.group(1) if m else '?'} s (target <= 5 s)")
+    total = job_table(times, imports, cores)
+    print(f"cold default workflow: {cold:.1f} s wall (target <= 60 s; load average before "
+          f"{load:.1f}); wall / (CPU sum / {cores}) = {cold / (total / cores):.2f} "
+          "(target <= 1.2)")  # fmt: skip
+    runs = survey_integration(work)
+    print(f"15 s survey (linear) alone: integration {statistics.median(runs):.2f} s, median of "
+          f"{len(runs)} ({', '.join(f'{r:.2f}' for r in runs)}) (target <= 5 s)")  # fmt: skip
     config = yaml.safe_load((work / "config.yaml").read_text())
     config["dynamics"]["steady"]["mesh_frequencies_Hz"].append(5000)
     (work / "config.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
     print(f"add one steady speed: {_snake(work, '--cores', str(cores)):.1f} s (target <= 15 s)")
-    config["fem"]["figures"]["dpi"] = 120
+    config.setdefault("fem", {}).setdefault("figures", {})["dpi"] = 120
     (work / "config.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
     print(f"figure-only change (fem.figures.dpi): {_snake(work, '--cores', str(cores)):.1f} s "
           "(target <= 5 s)")  # fmt: skip
@@ -139,15 +206,18 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--cores", type=int, default=2)
     ap.add_argument("--skip-workflow", action="store_true", help="only the per-job overheads")
+    ap.add_argument("--only-workflow", action="store_true", help="skip the per-job overheads")
     ap.add_argument("--keep", help="work in this folder and keep it")
     args = ap.parse_args()
     work = Path(args.keep or tempfile.mkdtemp(prefix="gear-rig-cold-"))
     try:
         copy_project(work)
-        overheads(work)
-        numba_cache(work)
+        imports = {}
+        if not args.only_workflow:
+            imports = overheads(work)
+            numba_cache(work)
         if not args.skip_workflow:
-            workflow(work, args.cores)
+            workflow(work, args.cores, imports)
     finally:
         if not args.keep:
             shutil.rmtree(work, ignore_errors=True)

@@ -392,6 +392,8 @@ rule dynamics_poincare_case_run:
         ),
         kv=lambda wc, input: optional("--kv", input.kv),
         tables=lambda wc, input: _dyn_table_args(input),
+    group:
+        "poincare"
     threads: 1
     resources:
         mem_mb=2000,
@@ -419,6 +421,8 @@ rule dynamics_poincare_case_map:
         px0=r"[0-9.eE+-]+",
     params:
         p=cfg_params("report.cli:poincare", "analysis"),
+    group:
+        "poincare"
     threads: 1
     resources:
         mem_mb=1000,

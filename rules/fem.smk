@@ -53,6 +53,8 @@ rule fem_sweep_chunk:
         "results/fem/chunks/ltca_{torque}Nm_{chunk}of{nchunks}.npz",
     params:
         p=cfg_params("fem.cli:sweep", "fem"),
+    group:
+        "fem_torque"
     threads: 1
     resources:
         mem_mb=1000,
@@ -78,6 +80,8 @@ rule fem_gather:
     output:
         csv="results/fem/ltca_{torque}Nm.csv",
         npz="results/fem/ltca_{torque}Nm.npz",
+    group:
+        "fem_torque"
     threads: 1
     resources:
         mem_mb=1000,
@@ -98,6 +102,8 @@ rule fem_gauges:
         "results/fem/gauges_{torque}Nm.csv",
     params:
         p=cfg_params("fem.cli:gauges", "fem"),
+    group:
+        "fem_torque"
     threads: 1
     resources:
         mem_mb=1000,

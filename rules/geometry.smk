@@ -25,6 +25,8 @@ rule geometry_build:
     params:
         p=cfg_params("geometry.__main__:build", "geometry"),
         out_dir=GEOM,
+    group:
+        "geometry"
     threads: 1
     resources:
         mem_mb=1000,
@@ -47,6 +49,8 @@ rule geometry_figure:
         ),
     params:
         p=cfg_params("geometry.__main__:figure", "geometry"),
+    group:
+        "geometry"
     threads: 1
     resources:
         mem_mb=1000,

@@ -174,6 +174,8 @@ rule analysis_poincare_run:
         ),
         kv=lambda wc, input: optional("--kv", input.kv),
         fa=lambda wc, input: optional("--force-approach", input.force_approach),
+    group:
+        "poincare"
     threads: 1
     resources:
         mem_mb=2000,
@@ -208,6 +210,8 @@ rule analysis_poincare_map:
         x0=r"[0-9.eE+-]+",
     params:
         p=cfg_params("report.cli:poincare", "analysis"),
+    group:
+        "poincare"
     threads: 1
     resources:
         mem_mb=1000,

@@ -218,7 +218,6 @@ def test_every_source_module_reruns_exactly_its_importers(finished):
     assert not failures, "\n".join(failures)
 
 
-def test_rerun_doc_is_up_to_date():
-    assert (ROOT / rerun.DOC).read_text() == rerun.render(ROOT), (
-        "docs/rerun.md is stale: run `python -m pipeline.rerun`"
-    )
+def test_rerun_doc_and_readme_table_are_up_to_date():
+    for rel, text in rerun.render_all(ROOT).items():
+        assert (ROOT / rel).read_text() == text, f"{rel} is stale: run `python -m pipeline.rerun`"

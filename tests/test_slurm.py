@@ -20,7 +20,14 @@ import pytest
 
 from tests.conftest import ROOT
 from tests.test_e2e import tiny_config
-from tests.workflow_utils import SNAKEMAKE, copy_project, planned_jobs, snakemake
+from tests.workflow_utils import (
+    SNAKEMAKE,
+    cluster_submissions,
+    copy_project,
+    planned_jobs,
+    rule_groups,
+    snakemake,
+)
 
 SCRIPT = ROOT / "scripts" / "slurm-single-node.sh"
 # Exit status of the script when SLURM is not installed and cannot be.
@@ -91,7 +98,13 @@ def test_tiny_workflow_on_slurm_gives_the_local_tables(slurm_conf, tmp_path, mon
 
     local = copy_project(tmp_path / "local", config)
     remote = copy_project(tmp_path / "slurm", config)
-    submitted = sum(n for rule, n in planned_jobs(remote).items() if rule != "all")
+    jobs = planned_jobs(remote)
+    # Tiny jobs travel in one batch job with the job they follow (the rules' `group:`):
+    # geometry figure with the geometry, gather and gauges with their torque's sweep,
+    # each Poincare map with its run.
+    submitted = cluster_submissions(remote)
+    grouped = sum(n for rule, n in jobs.items() if rule in rule_groups(remote))
+    assert grouped >= 6 and submitted < sum(n for r, n in jobs.items() if r != "all"), jobs
     # The local run goes on while the SLURM run waits between status checks.
     log = tmp_path / "local.log"
     with log.open("w") as out:
@@ -120,6 +133,7 @@ def test_tiny_workflow_on_slurm_gives_the_local_tables(slurm_conf, tmp_path, mon
             local_run.wait()
     n_sbatch = proc.stdout.count("has been submitted with SLURM jobid")
     assert n_sbatch == submitted, proc.stdout[-4000:]
+    assert "group job" in proc.stdout.lower(), proc.stdout[-4000:]
     assert "Slurm accounting storage is disabled" not in proc.stdout
 
     want, got = _tables(local / "results"), _tables(remote / "results")

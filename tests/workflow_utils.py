@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -68,3 +69,45 @@ def planned_jobs(workdir: Path, *targets: str) -> dict[str, int]:
             break
         jobs[parts[0]] = int(parts[1])
     return jobs
+
+
+def rule_groups(root: Path = ROOT) -> dict[str, str]:
+    """``{rule: group}`` of the rules with a ``group:`` directive in ``rules/*.smk``."""
+    found: dict[str, str] = {}
+    for smk in sorted((root / "rules").glob("*.smk")):
+        rule = None
+        lines = smk.read_text().splitlines()
+        for i, line in enumerate(lines):
+            if line.startswith("rule "):
+                rule = line.split()[1].rstrip(":")
+            elif line.strip() == "group:" and rule is not None:
+                found[rule] = lines[i + 1].strip().strip("\"'")
+    return found
+
+
+def cluster_submissions(workdir: Path) -> int:
+    """Batch jobs a cluster run of the whole workflow submits, from ``snakemake --dag``.
+
+    Each job outside a group is one submission; jobs of one group that are connected
+    through jobs of that group are one group job (Snakemake's default of one connected
+    component per group job). The local ``all`` rule is not submitted.
+    """
+    dot = snakemake(workdir, "--dag").stdout
+    rule_of = {
+        int(m.group(1)): m.group(2)
+        for m in re.finditer(r'^\s*(\d+)\[label = "([a-z_0-9]+)', dot, re.M)
+    }
+    groups = rule_groups(workdir)
+    parent = {j: j for j in rule_of}
+
+    def find(j: int) -> int:
+        while parent[j] != j:
+            parent[j] = parent[parent[j]]
+            j = parent[j]
+        return j
+
+    for a, b in re.findall(r"^\s*(\d+) -> (\d+)", dot, re.M):
+        ra, rb = rule_of[int(a)], rule_of[int(b)]
+        if ra in groups and groups.get(rb) == groups[ra]:
+            parent[find(int(a))] = find(int(b))
+    return len({find(j) for j, rule in rule_of.items() if rule != "all"})
