@@ -32,8 +32,10 @@ run: setup
 report: run
 	$(BIN)/snakemake --cores $(CORES) --report results/report.html
 
+# Two pytest workers (one per core); a test file stays on one worker, so its
+# module fixtures (a finished tiny workflow, a SLURM cluster) are built once.
 test: setup
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -n $(CORES) --dist loadfile
 
 test-fast: setup
 	$(BIN)/python -m pytest -q -m "not slow"

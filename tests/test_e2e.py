@@ -171,7 +171,7 @@ def test_killed_job_leaves_no_result_and_rerun_recovers_the_same(built):
     plain = snakemake(work, "--workflow-profile", "none", "-n", "--cores", "2", check=False)
     assert plain.returncode != 0 and "IncompleteFilesException" in plain.stdout, plain.stdout
     # `make run` is `snakemake --cores 2` (profiles/default applies by itself).
-    snakemake(work, "--cores", "2", *targets, timeout=900)
+    snakemake(work, "--cores", "2", *targets, timeout=1500)
     for t in targets:
         assert (work / t).read_text() == reference[t], t
 

@@ -153,7 +153,7 @@ def test_workflow_runs_the_dynamics_on_an_outside_table(tmp_path):
     ]
     jobs = planned_jobs(work, *targets)
     assert not [r for r in jobs if r.startswith("fem_")], jobs
-    snakemake(work, "--cores", "2", *targets, timeout=900)
+    snakemake(work, "--cores", "2", *targets, timeout=1500)
     with h5py.File(work / "results/dynamics/survey_paper.h5") as h5:
         assert rel in h5.attrs["mesh_law"] and h5.attrs["mesh_model"] == "paper"
         assert h5.attrs["preload"] == "pair"

@@ -330,7 +330,7 @@ def test_two_point_design_end_to_end_then_one_new_value_plans_one_job(tmp_path):
     _reuse_numba_cache(work)
     target = "results/sweeps/tiny/summary.csv"
     assert planned_jobs(work, target) == {"sweeps_point": 2, "sweeps_collect": 1}
-    snakemake(work, "--cores", "2", target, timeout=300)
+    snakemake(work, "--cores", "2", target, timeout=1500)
 
     table = list(csv.DictReader((work / target).open()))
     assert [float(r[RELIEF]) for r in table] == [60.0, 90.0]
