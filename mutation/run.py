@@ -158,14 +158,24 @@ def _source_line(work: Path, module: str, line: int) -> str:
     return (work / module).read_text().splitlines()[line - 1].strip()
 
 
-def report(work: Path, modules: list[str]) -> list[tuple[str, int, int, int]]:
+def _stem(key: str) -> str:
+    return "".join(c if c.isalnum() or c in "._-" else "_" for c in key)
+
+
+def source_of(key: str, t: dict) -> str:
+    """The file a target mutates: ``module`` when given, else the key itself."""
+    return t.get("module", key)
+
+
+def report(work: Path, modules: list[str], targets: dict) -> list[tuple[str, int, int, int]]:
     from cosmic_ray.work_db import WorkDB, use_db
     from cosmic_ray.work_item import TestOutcome, WorkerOutcome
 
     eq = equivalents()
     rows = []
     for module in modules:
-        stem = module.replace("/", "__")
+        path = source_of(module, targets[module])
+        stem = _stem(module)
         db_path = work / stem / "mutation-sessions" / (stem + ".sqlite")
         if not db_path.exists():
             continue
@@ -178,7 +188,7 @@ def report(work: Path, modules: list[str]) -> list[tuple[str, int, int, int]]:
                 continue
             m = item.mutations[0]
             if res.test_outcome == TestOutcome.SURVIVED:
-                src = _source_line(ROOT, module, m.start_pos[0])
+                src = _source_line(ROOT, path, m.start_pos[0])
                 op = m.operator_name.removeprefix("core/")
                 if any(
                     e["operator"] == op
@@ -204,20 +214,22 @@ def report(work: Path, modules: list[str]) -> list[tuple[str, int, int, int]]:
             print(f"  survived L{line} {op} #{occ}: {src}")
             for d in changed[:1]:
                 print(f"      -> {d[1:].strip()}")
-    print("\nmodule                         killed / run     score   95 % interval")
+    print("\nmodule                           killed / run     score   95 % interval")
     for module, k, t, _e, p in rows:
         flag = "" if p == 0 else f"  ({p} not run)"
         lo, hi = wilson(k, t)
         print(
-            f"{module:30s} {k:6d} / {t:<6d} {100 * k / max(t, 1):6.1f} %"
+            f"{module:32s} {k:6d} / {t:<6d} {100 * k / max(t, 1):6.1f} %"
             f"  [{100 * lo:.0f}, {100 * hi:.0f}] %{flag}"
         )
     return rows
 
 
-def run_module(work_root: Path, module: str, t: dict, sample: int | None) -> None:
+def run_module(work_root: Path, module: str, targets: dict, sample: int | None) -> None:
     """One module's session in its own copy of the tree (cosmic-ray edits files in place)."""
-    stem = module.replace("/", "__")
+    t = targets[module]
+    path = source_of(module, t)
+    stem = _stem(module)
     work = work_root / stem
     copy_tree(work)
     sessions = work / "mutation-sessions"
@@ -233,7 +245,7 @@ def run_module(work_root: Path, module: str, t: dict, sample: int | None) -> Non
         print(base.stdout[-2000:], base.stderr[-2000:])
         raise SystemExit(f"{module}: the tests fail on the unmutated code")
     cfg, db = sessions / f"{stem}.toml", sessions / f"{stem}.sqlite"
-    write_config(cfg, module, command, max(120.0, 4 * t_base))
+    write_config(cfg, path, command, max(120.0, 4 * t_base))
 
     def run(*c: str) -> None:
         subprocess.run(list(c), cwd=work, env=env, check=True, stdout=log, stderr=log)
@@ -242,13 +254,13 @@ def run_module(work_root: Path, module: str, t: dict, sample: int | None) -> Non
     run(bin_path("cr-filter-operators"), str(db), str(cfg))
     n = keep_functions(
         db,
-        function_lines(work / module, t.get("functions")),
+        function_lines(work / path, t.get("functions")),
         sample if sample is not None else t.get("sample"),
         module,
     )
     print(f"{module}: {n} mutants, tests {t_base:.1f} s on the unmutated code", flush=True)
     run(bin_path("cosmic-ray"), "exec", str(cfg), str(db))
-    report(work_root, [module])
+    report(work_root, [module], targets)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -267,9 +279,9 @@ def main(argv: list[str] | None = None) -> int:
 
         work.mkdir(parents=True, exist_ok=True)
         with ThreadPoolExecutor(max_workers=a.jobs) as pool:
-            for f in [pool.submit(run_module, work, m, targets[m], a.sample) for m in modules]:
+            for f in [pool.submit(run_module, work, m, targets, a.sample) for m in modules]:
                 f.result()
-    rows = report(work, modules)
+    rows = report(work, modules, targets)
     low = [m for m, k, t, _, _ in rows if t and k / t < 0.85]
     return 1 if low else 0
 
