@@ -1,5 +1,9 @@
 """Inject each of the five known bugs into a scratch copy of the tree, one at a time,
-run the test written for it and report whether it failed (it must).
+run the test written for it and report whether it failed (it must). Where the bug's
+file is a module of ``mutation/targets.toml``, the test command ``make mutation`` runs
+on each of that module's mutants (``mutation/runtests.py``, with ``--no-jit`` for the
+numba kernels) is run on the bug too: it must fail as well, which shows that no
+compiled kernel hides a change of the source.
 
 Usage: python mutation/inject_known_bugs.py SCRATCH_DIR  (a copy of the repository)
 """
@@ -10,7 +14,10 @@ import os
 import subprocess
 import sys
 import tempfile
+import tomllib
 from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
 
 BUGS = [
     (
@@ -51,6 +58,17 @@ BUGS = [
 ]
 
 
+def harness_commands(rel: str) -> list[tuple[str, list[str]]]:
+    """``make mutation``'s test command of each target that mutates ``rel``."""
+    targets = tomllib.loads((HERE / "targets.toml").read_text())["modules"]
+    out = []
+    for key, t in targets.items():
+        if t.get("module", key) == rel:
+            cmd = ["mutation/runtests.py"] + (["--no-jit"] if t.get("no_jit") else [])
+            out.append((key, cmd + list(t["tests"])))
+    return out
+
+
 def main(root: str, tests: list[str]) -> int:
     root_p = Path(root)
     bad = 0
@@ -72,12 +90,24 @@ def main(root: str, tests: list[str]) -> int:
                 capture_output=True,
                 text=True,
             )
+            runs = [(f"-k {key!r}", r)]
+            for target, cmd in harness_commands(rel):
+                h = subprocess.run(
+                    [sys.executable, *cmd],
+                    cwd=root_p,
+                    env=dict(os.environ, PYTHONPATH=str(root_p)),
+                    capture_output=True,
+                    text=True,
+                )
+                runs.append((f"make mutation's command for {target}", h))
         finally:
             path.write_text(src)
-        tail = r.stdout.strip().splitlines()[-1] if r.stdout.strip() else r.stderr[-300:]
-        verdict = "KILLED" if r.returncode == 1 else "SURVIVED"
-        bad += verdict != "KILLED"
-        print(f"{verdict:8s} {name} ({rel}): {tail}")
+        for what, res in runs:
+            out = res.stdout.strip()
+            tail = out.splitlines()[-1] if out else res.stderr[-300:]
+            verdict = "KILLED" if res.returncode == 1 else "SURVIVED"
+            bad += verdict != "KILLED"
+            print(f"{verdict:8s} {name} ({rel}), {what}: {tail}")
     return bad
 
 

@@ -109,7 +109,15 @@ def keep_functions(
     from cosmic_ray.work_item import WorkerOutcome, WorkResult
 
     with use_db(str(db_path), WorkDB.Mode.open) as db:
-        pending = sorted(db.pending_work_items, key=lambda it: it.job_id)
+        # sorted by the mutation itself (job ids are random): the same seed, the same sample
+        pending = sorted(
+            db.pending_work_items,
+            key=lambda it: (
+                it.mutations[0].start_pos,
+                it.mutations[0].operator_name,
+                it.mutations[0].occurrence,
+            ),
+        )
         inside = [
             it for it in pending if any(a <= it.mutations[0].start_pos[0] <= b for a, b in ranges)
         ]
@@ -167,6 +175,14 @@ def source_of(key: str, t: dict) -> str:
     return t.get("module", key)
 
 
+def _mutated_line(diff: str) -> str:
+    """The mutant's version of the changed line (stripped), from cosmic-ray's diff."""
+    for d in diff.splitlines():
+        if d.startswith("+") and not d.startswith("+++"):
+            return d[1:].strip()
+    return ""
+
+
 def report(work: Path, modules: list[str], targets: dict) -> list[tuple[str, int, int, int]]:
     from cosmic_ray.work_db import WorkDB, use_db
     from cosmic_ray.work_item import TestOutcome, WorkerOutcome
@@ -190,10 +206,12 @@ def report(work: Path, modules: list[str], targets: dict) -> list[tuple[str, int
             if res.test_outcome == TestOutcome.SURVIVED:
                 src = _source_line(ROOT, path, m.start_pos[0])
                 op = m.operator_name.removeprefix("core/")
+                to = _mutated_line(res.diff or "")
                 if any(
                     e["operator"] == op
                     and e["line"] == src
                     and e.get("occurrence", m.occurrence) == m.occurrence
+                    and "".join(e.get("to", to).split()) == "".join(to.split())
                     for e in eq.get(module, [])
                 ):
                     equivalent += 1

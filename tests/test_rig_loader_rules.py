@@ -41,6 +41,37 @@ def test_inertia_outside_the_plausible_range_is_rejected(inertia):
         rig_from_dict(_pair(inertia))
 
 
+@pytest.mark.parametrize("radius_mm", [1e-12, 1.0, 1e12])
+def test_base_radius_bounds(radius_mm):
+    raw = _pair()
+    raw["elements"][0]["base_radius_mm"] = radius_mm
+    assert rig_from_dict(raw).elements[0].base_radius_m == pytest.approx(radius_mm * 1e-3)
+
+
+@pytest.mark.parametrize("radius_mm", [0.0, 1e13])
+def test_base_radius_outside_the_range_is_rejected(radius_mm):
+    raw = _pair()
+    raw["elements"][0]["base_radius_mm"] = radius_mm
+    with pytest.raises(RigError, match=r"element 1: base_radius_mm"):
+        rig_from_dict(raw)
+
+
+@pytest.mark.parametrize(("kind", "unit"), [("shaft", "MN m/rad"), ("mesh", "MN/m")])
+def test_missing_stiffness_names_its_unit(kind, unit):
+    raw = _pair()
+    raw["connections"][0]["kind"] = kind
+    del raw["connections"][0]["stiffness"]
+    with pytest.raises(RigError, match=rf"missing 'stiffness' \({unit}\)$"):
+        rig_from_dict(raw)
+
+
+def test_yaml_error_names_line_and_column(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("elements:\n  - {id: 1, inertia: [0.3}\n")
+    with pytest.raises(RigError, match=r"bad.yaml, line 2, column \d+: not valid YAML"):
+        load_rig(bad)
+
+
 def test_elements_keep_their_role():
     rig = load_rig(RIG_FILE)
     roles = {e.id: e.role for e in rig.elements}
