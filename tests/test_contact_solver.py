@@ -127,3 +127,13 @@ def test_warm_start_and_iteration_budget():
     assert solve_contact(g0, C, a, m, load, max_iter=cold.iterations).p == pytest.approx(cold.p)
     with pytest.raises(ContactError, match=f"in {cold.iterations - 1} iterations"):
         solve_contact(g0, C, a, m, load, max_iter=cold.iterations - 1)
+
+
+def test_no_load_closes_rigidly_without_a_solve():
+    g0 = np.array([0.3, 0.1, 0.2])
+    a = np.array([1.0, 0.5, 2.0])
+    sol = solve_contact(g0, np.eye(3), a, np.ones(3), 0.0)
+    # the approach that closes the first point (min g0 / a = 0.1) and nothing pressed
+    assert sol.q == pytest.approx(0.1)
+    assert sol.gap.tolist() == pytest.approx([0.2, 0.05, 0.0])
+    assert (sol.p.tolist(), sol.active.any(), sol.iterations) == ([0.0] * 3, False, 0)
