@@ -5,7 +5,8 @@ on each of that module's mutants (``mutation/runtests.py``, with ``--no-jit`` fo
 numba kernels) is run on the bug too: it must fail as well, which shows that no
 compiled kernel hides a change of the source.
 
-Usage: python mutation/inject_known_bugs.py SCRATCH_DIR  (a copy of the repository)
+Usage: python mutation/inject_known_bugs.py SCRATCH_DIR [--bug TEXT]  (SCRATCH_DIR: a copy
+of the repository)
 """
 
 from __future__ import annotations
@@ -69,10 +70,12 @@ def harness_commands(rel: str) -> list[tuple[str, list[str]]]:
     return out
 
 
-def main(root: str, tests: list[str]) -> int:
+def main(root: str, tests: list[str], only: str | None = None) -> int:
     root_p = Path(root)
     bad = 0
     for name, rel, old, new, key in BUGS:
+        if only is not None and only not in name:
+            continue
         path = root_p / rel
         src = path.read_text()
         if src.count(old) != 1:
@@ -112,4 +115,11 @@ def main(root: str, tests: list[str]) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[1], sys.argv[2:] or ["tests/test_physics_kills.py"]))
+    import argparse
+
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("root", help="scratch copy of the repository (its files are edited)")
+    ap.add_argument("tests", nargs="*", default=["tests/test_physics_kills.py"])
+    ap.add_argument("--bug", help="only the bugs whose name contains this text")
+    a = ap.parse_args()
+    sys.exit(main(a.root, a.tests, a.bug))

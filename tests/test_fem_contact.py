@@ -46,6 +46,8 @@ def test_nafems_d3613_cylinder_on_block():
     assert a_ref == pytest.approx(6.21e-3, rel=2e-3)  # the published values are Hertz's
     assert p_ref == pytest.approx(3585e6, rel=1e-3)
     r = nafems_d3613(h_contact=0.25e-3)
+    assert (r.analytic_half_width_m, r.analytic_peak_Pa) == (a_ref, p_ref)
+    assert r.s[0] == 0.0 and r.peak_pressure_Pa == r.p[0]  # the peak on the symmetry plane
     assert r.half_width_m == pytest.approx(6.21e-3, rel=0.02)
     assert r.peak_pressure_Pa == pytest.approx(3585e6, rel=0.02)
     # the pressure follows the Hertz ellipse inside the contact
@@ -58,5 +60,6 @@ def test_nafems_d3613_cylinder_on_block():
 def test_hertz_two_steel_cylinders():
     """Two R = 25 mm steel cylinders, 5 kN/mm: Hertz half width and peak pressure within 2 %."""
     r = two_cylinders(5e6, 0.025, 0.025, h_contact=0.05e-3)
+    assert r.s[0] == 0.0 and r.peak_pressure_Pa == r.p[0]  # the peak on the symmetry plane
     assert r.half_width_m == pytest.approx(r.analytic_half_width_m, rel=0.02)
     assert r.peak_pressure_Pa == pytest.approx(r.analytic_peak_Pa, rel=0.02)
