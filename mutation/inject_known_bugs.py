@@ -59,12 +59,17 @@ BUGS = [
 ]
 
 
-def harness_commands(rel: str) -> list[tuple[str, list[str]]]:
-    """``make mutation``'s test command of each target that mutates ``rel``."""
+def harness_commands(root: Path, rel: str, line: int) -> list[tuple[str, list[str]]]:
+    """``make mutation``'s test command of each target that mutates ``line`` of ``rel``."""
+    sys.path.insert(0, str(HERE))
+    from run import function_lines
+
     targets = tomllib.loads((HERE / "targets.toml").read_text())["modules"]
     out = []
     for key, t in targets.items():
-        if t.get("module", key) == rel:
+        if t.get("module", key) != rel:
+            continue
+        if any(a <= line <= b for a, b in function_lines(root / rel, t.get("functions"))):
             cmd = ["mutation/runtests.py"] + (["--no-jit"] if t.get("no_jit") else [])
             out.append((key, cmd + list(t["tests"])))
     return out
@@ -94,7 +99,8 @@ def main(root: str, tests: list[str], only: str | None = None) -> int:
                 text=True,
             )
             runs = [(f"-k {key!r}", r)]
-            for target, cmd in harness_commands(rel):
+            line = src[: src.index(old)].count("\n") + 1
+            for target, cmd in harness_commands(root_p, rel, line):
                 h = subprocess.run(
                     [sys.executable, *cmd],
                     cwd=root_p,
