@@ -62,6 +62,7 @@ def test_matches_enumeration_on_elastic_problems(scale):
         assert sol.p == pytest.approx(scale * p_ref, rel=1e-9, abs=1e-12 * scale * p_ref.max())
         assert sol.q == pytest.approx(scale * q_ref, rel=1e-9)
         assert np.array_equal(sol.active, p_ref > 0)
+        assert sol.p.min() >= 0.0  # no tension, not even round-off
         several += int(np.count_nonzero(p_ref) > 1)
     assert several >= 10  # most problems close several points
 

@@ -67,8 +67,10 @@ def test_missing_stiffness_names_its_unit(kind, unit):
 
 def test_yaml_error_names_line_and_column(tmp_path):
     bad = tmp_path / "bad.yaml"
-    bad.write_text("elements:\n  - {id: 1, inertia: [0.3}\n")
-    with pytest.raises(RigError, match=r"bad.yaml, line 2, column \d+: not valid YAML"):
+    second = "  - {id: 1, inertia: [0.3}"  # the flow sequence is closed by '}'
+    bad.write_text(f"elements:\n{second}\n")
+    column = second.index("}") + 1  # counted from 1, as editors show it
+    with pytest.raises(RigError, match=rf"bad.yaml, line 2, column {column}: not valid YAML"):
         load_rig(bad)
 
 
@@ -102,3 +104,24 @@ def test_with_damping_meshes_and_shafts_are_separate_classes():
             assert (cm.damping_ratio, cs.damping_ratio) == (0.2, c.damping_ratio)
         else:
             assert (cm.damping_ratio, cs.damping_ratio) == (c.damping_ratio, 0.3)
+
+
+@pytest.mark.parametrize(("mismatch", "closes"), [(1e-9, True), (4e-9, False)])
+def test_loop_closure_tolerance_is_relative(mismatch, closes):
+    """Gear 17's radius off by ``mismatch``: the loop's ratios miss by ``mismatch / 2``.
+
+    Against the default ``rtol = 1e-9`` of the deformation over its scale
+    ``sum |v_i theta_i|`` (two equal terms around the loop, hence the half).
+    """
+    import yaml
+
+    raw = yaml.safe_load(RIG_FILE.read_text())
+    for e in raw["elements"]:
+        if e["id"] == 17:
+            e["base_radius_mm"] *= 1.0 + mismatch
+    rig = rig_from_dict(raw)
+    if closes:
+        assert loop_ratios(rig)[rig.index(3)] == pytest.approx(1.0)
+    else:
+        with pytest.raises(RigError, match="does not close"):
+            loop_ratios(rig)
