@@ -194,6 +194,8 @@ def test_start_state_is_at_rest_in_the_ramp_statics(rig, preload):
     else:
         K = stiffness_without_motor(rig, K_MESH)
         static = F0 * v_free(m)
+    # the equations of motion carry the static load plus the ramp's d'Alembert load
+    assert np.asarray(m.system.load) == pytest.approx(static + m.inertia_load, rel=1e-12)
     residual = K @ q0 - static - m.inertia_load
     assert np.abs(residual).max() < 1e-9 * np.abs(static).max()
     assert m.mode0 == 1
@@ -241,6 +243,10 @@ def test_first_motor_is_the_speed_source():
             e["kind"] = "motor"  # a second "motor": the first listed drives the loop
     m = model(rig_from_dict(raw), "torque")
     assert m.free.tolist() == list(range(1, 17))
+    for e in raw["elements"]:
+        if e["kind"] == "motor":
+            e["kind"] = "joint"  # no motor: the first element is the speed source
+    assert model(rig_from_dict(raw), "torque").free.tolist() == list(range(1, 17))
 
 
 def test_pair_that_barely_closes_the_mesh():
