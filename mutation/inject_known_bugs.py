@@ -1,7 +1,12 @@
 """Inject each of the five known bugs into a scratch copy of the tree, one at a time,
-run the test written for it and report whether it failed (it must).
+run the test written for it and report whether it failed (it must). Where the bug's
+file is a module of ``mutation/targets.toml``, the test command ``make mutation`` runs
+on each of that module's mutants (``mutation/runtests.py``, with ``--no-jit`` for the
+numba kernels) is run on the bug too: it must fail as well, which shows that no
+compiled kernel hides a change of the source.
 
-Usage: python mutation/inject_known_bugs.py SCRATCH_DIR  (a copy of the repository)
+Usage: python mutation/inject_known_bugs.py SCRATCH_DIR [--bug TEXT]  (SCRATCH_DIR: a copy
+of the repository)
 """
 
 from __future__ import annotations
@@ -10,7 +15,10 @@ import os
 import subprocess
 import sys
 import tempfile
+import tomllib
 from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
 
 BUGS = [
     (
@@ -51,10 +59,28 @@ BUGS = [
 ]
 
 
-def main(root: str, tests: list[str]) -> int:
+def harness_commands(root: Path, rel: str, line: int) -> list[tuple[str, list[str]]]:
+    """``make mutation``'s test command of each target that mutates ``line`` of ``rel``."""
+    sys.path.insert(0, str(HERE))
+    from run import function_lines
+
+    targets = tomllib.loads((HERE / "targets.toml").read_text())["modules"]
+    out = []
+    for key, t in targets.items():
+        if t.get("module", key) != rel:
+            continue
+        if any(a <= line <= b for a, b in function_lines(root / rel, t.get("functions"))):
+            cmd = ["mutation/runtests.py"] + (["--no-jit"] if t.get("no_jit") else [])
+            out.append((key, cmd + list(t["tests"])))
+    return out
+
+
+def main(root: str, tests: list[str], only: str | None = None) -> int:
     root_p = Path(root)
     bad = 0
     for name, rel, old, new, key in BUGS:
+        if only is not None and only not in name:
+            continue
         path = root_p / rel
         src = path.read_text()
         if src.count(old) != 1:
@@ -72,14 +98,34 @@ def main(root: str, tests: list[str]) -> int:
                 capture_output=True,
                 text=True,
             )
+            runs = [(f"-k {key!r}", r)]
+            line = src[: src.index(old)].count("\n") + 1
+            for target, cmd in harness_commands(root_p, rel, line):
+                h = subprocess.run(
+                    [sys.executable, *cmd],
+                    cwd=root_p,
+                    env=dict(os.environ, PYTHONPATH=str(root_p)),
+                    capture_output=True,
+                    text=True,
+                )
+                runs.append((f"make mutation's command for {target}", h))
         finally:
             path.write_text(src)
-        tail = r.stdout.strip().splitlines()[-1] if r.stdout.strip() else r.stderr[-300:]
-        verdict = "KILLED" if r.returncode == 1 else "SURVIVED"
-        bad += verdict != "KILLED"
-        print(f"{verdict:8s} {name} ({rel}): {tail}")
+        for what, res in runs:
+            out = res.stdout.strip()
+            tail = out.splitlines()[-1] if out else res.stderr[-300:]
+            verdict = "KILLED" if res.returncode == 1 else "SURVIVED"
+            bad += verdict != "KILLED"
+            print(f"{verdict:8s} {name} ({rel}), {what}: {tail}")
     return bad
 
 
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[1], sys.argv[2:] or ["tests/test_physics_kills.py"]))
+    import argparse
+
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("root", help="scratch copy of the repository (its files are edited)")
+    ap.add_argument("tests", nargs="*", default=["tests/test_physics_kills.py"])
+    ap.add_argument("--bug", help="only the bugs whose name contains this text")
+    a = ap.parse_args()
+    sys.exit(main(a.root, a.tests, a.bug))
