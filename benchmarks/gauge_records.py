@@ -25,7 +25,8 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from report.io import read_table, write_table  # noqa: E402
+from formats.table import read as read_table  # noqa: E402
+from formats.table import write as write_table  # noqa: E402
 from report.tsa import replay_record  # noqa: E402
 
 

@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import argparse
 import csv
-import json
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -25,6 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from dynamics.modal import TableError, rows_to_csv
+from formats import pair as pair_file
 
 #: Config keys each subcommand reads; the rules pass exactly these (pipeline/params.py).
 PARAMS = {
@@ -85,21 +85,6 @@ def read_modal_csv(path: str | Path) -> list[ModalCase]:
     if not cases:
         raise TableError(f"{path}: no modes")
     return cases
-
-
-def teeth_from_pair(path: str | Path) -> int:
-    """Tooth count of gear A (= rig element 11) from results/geometry/pair.json."""
-    data = json.loads(Path(path).read_text())
-    gear = data.get("gears", {}).get("a", {})
-    for key in ("teeth", "z", "n_teeth", "number_of_teeth"):
-        if key in gear:
-            return int(gear[key])
-    params = data.get("params", {})
-    for key in ("teeth_a", "z_a", "z1", "teeth", "z"):
-        if key in params:
-            value = params[key]
-            return int(value[0] if isinstance(value, list) else value)
-    raise TableError(f"{path}: no tooth count for gear a (looked for gears.a.teeth / params.teeth)")
 
 
 def crossings(
@@ -267,7 +252,7 @@ def _cmd_campbell(args: argparse.Namespace) -> int:
             f"survey range must satisfy 0 < start < end, got start={args.f_start} Hz, "
             f"end={args.f_end} Hz"
         )
-    teeth = teeth_from_pair(args.pair) if args.pair else int(modal["teeth"])
+    teeth = pair_file.teeth_a(args.pair) if args.pair else int(modal["teeth"])
     cases = read_modal_csv(args.modal)
     orders = modal["campbell_orders"]
     rows = crossing_rows(cases, orders, args.f_start, args.f_end, teeth)

@@ -26,6 +26,9 @@ from typing import Any
 import numpy as np
 import yaml
 
+from formats import kv as kv_file
+from formats.labels import number
+
 #: Config keys each subcommand reads (see pipeline/params.py): the rule passes each case's
 #: preload as a label (``--preloads``), the paper law's from ``dynamics.paper_preload``.
 PARAMS = {
@@ -46,12 +49,6 @@ def _pairs(items: list[str]) -> dict[str, str]:
             raise SystemExit(f"error: expected KEY=PATH, got {it!r}")
         out[key] = val
     return out
-
-
-def _read_kv(path: str | Path) -> dict[str, np.ndarray]:
-    with Path(path).open(newline="") as fh:
-        rows = list(csv.DictReader(fh))
-    return {k: np.array([float(r[k]) for r in rows]) for k in rows[0]} if rows else {}
 
 
 def _modes(path: str | Path) -> tuple[str, np.ndarray, np.ndarray]:
@@ -108,7 +105,7 @@ def compare(
         "cases": {},
     }
     for case, path in kv.items():
-        t = _read_kv(path)
+        t = kv_file.read(path)
         i = int(np.nanargmax(t["kv"]))
         f_pk = float(t["mesh_frequency_Hz"][i])
         row: dict[str, Any] = {
@@ -156,7 +153,7 @@ def compare(
         if "mesh_damping_ratio" in sens:
             loss = {}
             for z, p in sorted(sens["mesh_damping_ratio"].items()):
-                s = _read_kv(p)
+                s = kv_file.read(p)
                 sep = s["contact_loss"] > 0
                 loss[f"{z:g}"] = {
                     "max_contact_loss": float(np.max(s["contact_loss"])),
@@ -172,7 +169,7 @@ def compare(
             row["contact_loss_vs_damping"] = loss
         if "te_amplitude_scale" in sens and len(sens["te_amplitude_scale"]) >= 2:
             sc = np.array(sorted(sens["te_amplitude_scale"]))
-            tabs = [_read_kv(sens["te_amplitude_scale"][x]) for x in sc]
+            tabs = [kv_file.read(sens["te_amplitude_scale"][x]) for x in sc]
             peak = np.array([float(np.max(s["kv"])) for s in tabs])
             end = np.array([_kv_at(s, ENDURANCE_HZ) for s in tabs])
             row["te_scales"] = sc.tolist()
@@ -186,7 +183,7 @@ def compare(
             )
         if "torque_Nm" in sens:
             row["torque_peak_kv"] = {
-                f"{t:g}": float(np.max(_read_kv(p)["kv"]))
+                number(t): float(np.max(kv_file.read(p)["kv"]))
                 for t, p in sorted(sens["torque_Nm"].items())
             }
         out["cases"][case] = row

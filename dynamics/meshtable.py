@@ -55,6 +55,8 @@ from pathlib import Path
 import numpy as np
 from scipy.interpolate import CubicSpline, PchipInterpolator, PPoly, make_interp_spline
 
+from formats import ltca as ltca_file
+
 #: Columns of results/fem/ltca_{torque}Nm.csv that the dynamics stage needs.
 LTCA_COLUMNS = ("mesh_phase", "lste_um", "e0_um", "k_tangent_N_per_m")
 #: The least an LTCA table from outside the FE stage must have (docs/mesh-tables.md):
@@ -670,7 +672,7 @@ def write_synthetic_tables(
     a, e0, _ = synthetic_law_arrays(phase, loads, F0, **kwargs)
     # The tangent and lste at F0 straight from the law (F0 is not a node in general).
     a_f0, _, k_tan = synthetic_law_arrays(phase, np.array([F0]), F0, **kwargs)
-    ltca = directory / f"ltca_{torque_Nm:g}Nm.csv"
+    ltca = directory / ltca_file.name(torque_Nm)
     with ltca.open("w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(

@@ -39,6 +39,7 @@ import numpy as np
 import scipy.linalg
 
 from dynamics.rig import Rig, RigError, assemble, load_rig
+from formats.labels import number
 from pipeline.config import ConfigError
 
 #: Config keys each subcommand reads; the rules pass exactly these (pipeline/params.py).
@@ -160,10 +161,6 @@ class StiffnessCase:
     k_mesh_N_per_m: float
 
 
-def _label_number(x: float) -> str:
-    return f"{x:g}".replace("+", "")
-
-
 def configured_cases(k_values_N_per_m: Iterable[float]) -> list[StiffnessCase]:
     """Cases named ``k_{value}MN_per_m`` from the configured stiffness list."""
     cases = []
@@ -173,7 +170,7 @@ def configured_cases(k_values_N_per_m: Iterable[float]) -> list[StiffnessCase]:
             raise ConfigError(
                 f"dynamics.modal.k_mesh_cases_N_per_m: {k!r} is not allowed: must be > 0 N/m"
             )
-        cases.append(StiffnessCase(f"k_{_label_number(k / 1e6)}MN_per_m", k))
+        cases.append(StiffnessCase(f"k_{number(k / 1e6)}MN_per_m", k))
     return cases
 
 

@@ -46,11 +46,8 @@ Choices (documented here and in the schema)
 from __future__ import annotations
 
 import argparse
-import csv
-import io
 import json
 import math
-import re
 import sys
 import time
 from dataclasses import dataclass
@@ -74,6 +71,10 @@ from dynamics.meshtable import (
     read_ltca_table,
 )
 from dynamics.rig import Rig, RigError, load_rig
+from formats import kv as kv_file
+from formats import ltca as ltca_file
+from formats import pair as pair_file
+from formats.pair import PairFileError
 from pipeline.config import ConfigError
 
 #: Config keys each subcommand reads; the rules pass exactly these (pipeline/params.py).
@@ -118,7 +119,6 @@ PARAMS = {
     },
 }
 
-KV_COLUMNS = ("mesh_frequency_Hz", "kv", "contact_loss", "back_side_impacts")
 #: Absolute-tolerance scale of the vibratory angles (rad): 1 um along the line of
 #: action of the test gears; rates scale with 2 pi f_max. The error is measured
 #: from the static equilibrium, so rtol applies to the vibration itself.
@@ -130,50 +130,13 @@ RAMP_FORCE_WARN = 0.8
 SURVEY_CHUNKS = 150
 
 
-class GeometryError(ValueError):
-    """results/geometry/pair.json lacks what the dynamics stage needs."""
-
-
 # --------------------------------------------------------------------------- inputs
 
 
 def read_geometry(path: str | Path) -> tuple[int, float]:
-    """``(teeth of gear a, total backlash along the line of action in m)`` from pair.json.
-
-    Reads ``gears.a.teeth`` (a positive integer) and ``backlash_mm`` (a finite number
-    >= 0) of the data contract; anything else is a :class:`GeometryError` naming the file.
-    """
-    path = Path(path)
-    try:
-        data = json.loads(path.read_text())
-    except FileNotFoundError:
-        raise GeometryError(f"geometry file not found: {path}") from None
-    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise GeometryError(f"{path}: not a JSON file ({exc})") from None
-    gears = data.get("gears") if isinstance(data, dict) else None
-    gear = gears.get("a") if isinstance(gears, dict) else None
-    teeth = gear.get("teeth") if isinstance(gear, dict) else None
-    if isinstance(teeth, bool) or not isinstance(teeth, int) or teeth <= 0:
-        raise GeometryError(
-            f"{path}: gears.a.teeth must be a positive integer (tooth count), got {teeth!r}"
-        )
-    backlash = data.get("backlash_mm")
-    if (
-        isinstance(backlash, bool)
-        or not isinstance(backlash, (int, float))
-        or not math.isfinite(backlash)
-        or backlash < 0
-    ):
-        raise GeometryError(
-            f"{path}: backlash_mm must be a finite number >= 0 (mm along the line of action), "
-            f"got {backlash!r}"
-        )
-    return teeth, float(backlash) * 1e-3
-
-
-def _ltca_torque(path: str | Path) -> float | None:
-    m = re.search(r"ltca_([0-9.]+)Nm", Path(path).name)
-    return float(m.group(1)) if m else None
+    """``(teeth of gear a, total backlash along the line of action in m)`` from pair.json."""
+    data = pair_file.read(path)
+    return pair_file.teeth_a(path, data), pair_file.backlash_m(path, data)
 
 
 def build_law(
@@ -199,7 +162,7 @@ def build_law(
         fa = load_force_approach(force_approach)
         return nonlinear_law(fa, F0, scale), f"force-approach law {force_approach}"
     make = paper_law if model == "paper" else linear_law
-    if ltca and _ltca_torque(ltca) in (None, torque):
+    if ltca and ltca_file.torque_of(ltca) in (None, torque):
         table = read_ltca_table(ltca)
         note = f"LTCA table {ltca}"
         if model == "paper" and table.k_secant_N_per_m is None:
@@ -504,16 +467,6 @@ def steady(
     return res
 
 
-#: Columns of results/dynamics/kv_periodic_{case}.csv (case linear or paper).
-PERIODIC_COLUMNS = (
-    "mesh_frequency_Hz",
-    "kv",
-    "te_peak_to_peak_um",
-    "min_compression_um",
-    "contact_kept",
-)
-
-
 def periodic_kv(
     params: dict[str, Any],
     ltca: str,
@@ -547,7 +500,7 @@ def periodic_kv(
     setup = prepare(p, ltca, None, geometry, rig_path, f_lo, 0.0, f_hi, 1e-6)
     m = setup.model
     F0 = m.static_force_N
-    out = {c: np.zeros(len(freqs)) for c in PERIODIC_COLUMNS}
+    out = {c: np.zeros(len(freqs)) for c in kv_file.PERIODIC_COLUMNS}
     bar = None
     if progress:
         from tqdm import tqdm
@@ -567,28 +520,6 @@ def periodic_kv(
     if bar is not None:
         bar.close()
     return out
-
-
-def write_periodic_csv(path: str | Path, table: dict[str, np.ndarray]) -> None:
-    """results/dynamics/kv_periodic_linear.csv."""
-    from pipeline.atomic import write_text
-
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(PERIODIC_COLUMNS)
-    for row in zip(*(table[c] for c in PERIODIC_COLUMNS), strict=True):
-        w.writerow([f"{v:.6g}" for v in row[:-1]] + [int(row[-1])])
-    write_text(path, buf.getvalue())
-
-
-def read_periodic_csv(path: str | Path) -> dict[str, np.ndarray]:
-    """Read a kv_periodic_linear.csv back."""
-    with Path(path).open(newline="") as fh:
-        rows = list(csv.DictReader(fh))
-    return {c: np.array([float(r[c]) for r in rows]) for c in PERIODIC_COLUMNS}
-
-
-# --------------------------------------------------------------------------- post-processing
 
 
 def kv_windows(res: RunResult, periods: int) -> dict[str, np.ndarray]:
@@ -707,25 +638,6 @@ def write_h5(path: str | Path, res: RunResult) -> None:
             h5.attrs[key] = value
 
 
-def write_kv_csv(path: str | Path, kv: dict[str, np.ndarray]) -> None:
-    """results/dynamics/kv_{case}.csv."""
-    from pipeline.atomic import write_text
-
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(KV_COLUMNS)
-    for f, k, c, b in zip(*(kv[c] for c in KV_COLUMNS), strict=True):
-        w.writerow([f"{f:.6g}", f"{k:.6g}", f"{c:.6g}", int(b)])
-    write_text(path, buf.getvalue())
-
-
-def read_kv_csv(path: str | Path) -> dict[str, np.ndarray]:
-    """Read a kv_{case}.csv back."""
-    with Path(path).open(newline="") as fh:
-        rows = list(csv.DictReader(fh))
-    return {c: np.array([float(r[c]) for r in rows]) for c in KV_COLUMNS}
-
-
 def kv_figure(
     kv_paths: list[str],
     out: str,
@@ -743,11 +655,11 @@ def kv_figure(
 
     fig, ax = plt.subplots(figsize=(8, 4.5))
     for p in kv_paths:
-        kv = read_kv_csv(p)
+        kv = kv_file.read(p)
         label = Path(p).stem.removeprefix("kv_")
         ax.plot(kv["mesh_frequency_Hz"], kv["kv"], lw=0.8, label=f"survey {label}")
     if periodic:
-        pt = read_periodic_csv(periodic)
+        pt = kv_file.read_periodic(periodic)
         kept = np.where(pt["contact_kept"] > 0, pt["kv"], np.nan)
         ax.plot(
             pt["mesh_frequency_Hz"],
@@ -808,7 +720,7 @@ def _guard(fn):
     def run(args: argparse.Namespace) -> int:
         try:
             return fn(args)
-        except (MeshTableError, GeometryError, ConfigError, RigError, FileNotFoundError) as err:
+        except (MeshTableError, PairFileError, ConfigError, RigError, FileNotFoundError) as err:
             print(f"error: {err}", file=sys.stderr)
             return 2
         except IntegrationError as err:
@@ -838,7 +750,7 @@ def _cmd_survey(args: argparse.Namespace) -> int:
     )
     kv = kv_windows(res, int(params["survey"]["kv_window_mesh_periods"]))
     write_h5(args.out_h5, res)
-    write_kv_csv(args.out_kv, kv)
+    kv_file.write(args.out_kv, kv)
     a = res.attrs
     print(
         f"survey {args.case}: {a['n_steps']} steps ({a['steps_per_mesh_period']:.1f} per mesh "
@@ -888,7 +800,7 @@ def _cmd_periodic(args: argparse.Namespace) -> int:
     params = _params(args)
     t = time.perf_counter()
     table = periodic_kv(params, args.ltca, args.geometry, args.rig, not args.no_progress, args.case)
-    write_periodic_csv(args.out_csv, table)
+    kv_file.write_periodic(args.out_csv, table)
     i = int(np.argmax(np.where(table["contact_kept"] > 0, table["kv"], -np.inf)))
     print(
         f"periodic K_V: {len(table['kv'])} mesh frequencies in {time.perf_counter() - t:.1f} s; "

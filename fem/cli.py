@@ -113,11 +113,6 @@ def _settings(fem: dict):
     return FemSettings.from_config(fem)
 
 
-def torque_label(t: float) -> str:
-    """File label of a torque: 150 -> '150', 12.5 -> '12.5'."""
-    return f"{t:g}"
-
-
 def _npz_save(path: str, data: dict) -> None:
     from pipeline.atomic import atomic_path
 

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from fem.sweep import stiffness_stats
+from formats.labels import number
 from pipeline.cli import load_npz
 
 
@@ -24,7 +25,7 @@ def make_summary(
     out = {"torques": {}}
     for lp, gp in zip(ltca, gauges, strict=True):
         res = load_npz(lp)
-        label = f"{float(res['torque_Nm']):g}"
+        label = number(res["torque_Nm"])
         st = stiffness_stats(res, rb)
         g = np.genfromtxt(gp, delimiter=",", names=True)
         cols = [c for c in g.dtype.names if c.startswith("gauge_")]
@@ -37,7 +38,7 @@ def make_summary(
         st["sweep_wall_s"] = float(res["wall_s"]) if "wall_s" in res else None
         out["torques"][label] = st
     gm = fem["gauges"]
-    nominal = f"{float(fem['nominal_torque_Nm']):g}"
+    nominal = number(fem["nominal_torque_Nm"])
     target = fem["calibration"]["target_k_midrange_MN_per_m"]  # None: no calibration
     meas = {
         "torque_Nm": fem["nominal_torque_Nm"],

@@ -9,6 +9,7 @@ import numpy as np
 from tqdm import tqdm
 
 from fem.gears import GearModel, setup_position, solve_position
+from formats import ltca as ltca_file
 from geometry.kinematics import gear_angles
 
 
@@ -128,17 +129,7 @@ def ltca_table(res: dict, rb: float) -> str:
     q = res["q"]
     ksec = M / (rb**2 * q)
     pairs = [int(j) for j in res["pairs"]]
-    cols = [
-        "mesh_phase",
-        "roll_angle_deg",
-        "hub_rotation_rad",
-        "lste_um",
-        "e0_um",
-        "k_secant_N_per_m",
-        "k_tangent_N_per_m",
-        "pairs_in_contact",
-        "max_contact_pressure_MPa",
-    ]
+    cols = list(ltca_file.COLUMNS)
     cols += [f"load_share_pair_{j}" for j in pairs]
     buf = io.StringIO()
     buf.write(",".join(cols) + "\n")

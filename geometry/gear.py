@@ -441,12 +441,8 @@ def strip_figure(params: dict[str, Any]) -> dict[str, Any]:
     return {k: v for k, v in params.items() if k != "figure"}
 
 
-class PairFileError(ValueError):
-    """``pair.json`` is missing, unreadable or not a geometry stage output."""
-
-
 def pair_from_json(path: str | Path) -> GearPair:
-    """Rebuild the :class:`GearPair` from ``results/geometry/pair.json``.
+    """Rebuild the :class:`GearPair` from ``results/geometry/pair.json`` (:mod:`formats.pair`).
 
     Raises
     ------
@@ -454,14 +450,6 @@ def pair_from_json(path: str | Path) -> GearPair:
         Naming the file, when it cannot be read as a geometry stage output; a
         ``ConfigError`` when its ``params`` are out of range.
     """
-    path = Path(path)
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise PairFileError(f"{path}: not a readable geometry pair file ({exc})") from None
-    if not isinstance(data, dict) or not isinstance(data.get("params"), dict):
-        raise PairFileError(
-            f"{path}: expected a JSON object with a 'params' mapping (the geometry section "
-            "as used); rerun `python -m geometry build`"
-        )
-    return pair_from_params(data["params"])
+    from formats import pair as pair_file
+
+    return pair_from_params(pair_file.params(path))

@@ -144,8 +144,10 @@ def _steady_kv(path: str, periods: int, skip_fraction: float) -> tuple[float, fl
 
 
 def cmd_kv(args) -> int:
+    from formats.kv import read as read_kv
+    from formats.table import write as write_table
     from report import figures
-    from report.io import read_kv, read_run, write_table
+    from report.io import read_run
     from report.kv import separation_bands, separations
 
     p = _params(args)
@@ -213,7 +215,7 @@ def cmd_kv(args) -> int:
 
 
 def cmd_peak(args) -> int:
-    from report.io import read_kv
+    from formats.kv import read as read_kv
     from report.kv import peak_frequency
 
     p = _params(args)
@@ -228,9 +230,10 @@ def cmd_peak(args) -> int:
 
 
 def cmd_frf(args) -> int:
+    from formats.table import write as write_table
     from report import figures
     from report.frf import h1_estimate, identified_modes, identify_poles
-    from report.io import read_modal, read_run, write_table
+    from report.io import read_modal, read_run
 
     p = _params(args)["frf"]
     run = read_run(args.survey, ("time_s", "mesh_frequency_Hz", "dte_um", "excitation_um"))
@@ -307,8 +310,9 @@ def cmd_frf(args) -> int:
 
 
 def cmd_poincare(args) -> int:
+    from formats.table import write as write_table
     from report import figures
-    from report.io import read_run, write_table
+    from report.io import read_run
     from report.poincare import distinct_points, poincare_section
 
     p = _params(args)["poincare"]
@@ -359,7 +363,7 @@ def cmd_poincare_run(args) -> int:
     import json
     import subprocess
 
-    from report.io import read_kv
+    from formats.kv import read as read_kv
     from report.kv import peak_frequency
 
     a = _params(args)["poincare"]
@@ -442,8 +446,9 @@ SENS_UNITS = {"mesh_damping_ratio": "", "te_amplitude_scale": "x", "torque_Nm": 
 
 
 def cmd_sensitivity(args) -> int:
+    from formats.kv import read as read_kv
+    from formats.table import write as write_table
     from report import figures
-    from report.io import read_kv, write_table
 
     curves = [(float(k), read_kv(v)) for k, v in _labelled(args.kv).items()]
     fig = figures.sensitivity_figure(
@@ -469,10 +474,11 @@ def cmd_sensitivity(args) -> int:
 
 
 def cmd_gauges(args) -> int:
+    from formats.table import read as read_table
     from pipeline.atomic import write_json
     from report import figures
     from report.gauges import dynamic_gauge_signal, read_measured_csv
-    from report.io import read_json, read_run, read_table
+    from report.io import read_json, read_run
 
     p = _params(args)["gauges"]
     fem = read_table(args.fem_gauges, ("gear_angle_deg",))
@@ -488,9 +494,9 @@ def cmd_gauges(args) -> int:
     angle, g = angle[order], g[order]
     teeth = 56
     if args.pair:
-        from report.io import teeth_from_pair
+        from formats.pair import teeth_a
 
-        teeth = teeth_from_pair(args.pair)
+        teeth = teeth_a(args.pair)
     run = read_run(args.steady, ("time_s", "mesh_frequency_Hz", "mesh_force_N"))
     f_mesh = float(np.mean(run.mesh_frequency_Hz))
     t = run.time_s
@@ -593,7 +599,7 @@ def cmd_gauges(args) -> int:
 
 
 def cmd_summary(args) -> int:
-    from report.io import teeth_from_pair
+    from formats.pair import teeth_a
     from report.summary import build_summary
 
     text = build_summary(
@@ -608,7 +614,7 @@ def cmd_summary(args) -> int:
         campbell=args.campbell,
         poincare=args.poincare,
         sensitivity=_labelled(args.sensitivity),
-        teeth=teeth_from_pair(args.pair) if args.pair else 56,
+        teeth=teeth_a(args.pair) if args.pair else 56,
         periodic=args.periodic,
         stiffness_reference=args.stiffness_reference,
         stiffness_fe_ltca=args.fe_ltca[0] if args.fe_ltca else None,
@@ -758,9 +764,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    from formats.table import ContractError
     from pipeline.config import ConfigError
     from report.gauges import MeasuredFileError
-    from report.io import ContractError
 
     logging.basicConfig(level=logging.INFO, format="%(levelname)s %(name)s: %(message)s")
     args = build_parser().parse_args(argv)

@@ -7,12 +7,14 @@ loudly here instead of producing a wrong figure.
 
 from __future__ import annotations
 
-import csv
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+
+from formats.table import ContractError
+from formats.table import read as read_table
 
 #: Datasets every survey / steady-state HDF5 file holds.
 SURVEY_DATASETS = (
@@ -33,10 +35,6 @@ SURVEY_ATTRS = (
     "mesh_damping_ratio",
     "sample_rate_Hz",
 )
-
-
-class ContractError(ValueError):
-    """An upstream result file does not hold what its contract promises."""
 
 
 @dataclass
@@ -115,90 +113,6 @@ def write_run(path: str | Path, run: Run) -> None:
             h5.attrs[key] = value
 
 
-def read_table(
-    path: str | Path, required: tuple[str, ...] = (), numeric: tuple[str, ...] = ()
-) -> dict[str, np.ndarray]:
-    """Read a CSV with a header row into ``{column: float array}``.
-
-    Non-numeric columns are kept as string arrays, except the ``numeric`` ones,
-    which must hold a finite number in every row.
-
-    Raises
-    ------
-    ContractError
-        Naming the file (and column, row) when it is unreadable, lacks a required
-        column or has an empty, non-numeric or non-finite value in a numeric column.
-    """
-    path = Path(path)
-    try:
-        with path.open(newline="", encoding="utf-8") as fh:
-            reader = csv.reader(fh)
-            try:
-                header = [h.strip() for h in next(reader)]
-            except StopIteration:
-                raise ContractError(f"{path}: empty file") from None
-            rows = [r for r in reader if r]
-    except (OSError, UnicodeDecodeError, csv.Error) as exc:
-        raise ContractError(f"{path}: cannot read the table: {exc}") from None
-    if "" in header or len(set(header)) != len(header):
-        raise ContractError(f"{path}: empty or duplicate column name in header {header}")
-    missing = [c for c in required if c not in header]
-    if missing:
-        raise ContractError(
-            f"{path}: missing column(s) {', '.join(missing)}; found {', '.join(header)}"
-        )
-    cols: dict[str, np.ndarray] = {}
-    for j, name in enumerate(header):
-        values = [r[j].strip() if j < len(r) else "" for r in rows]
-        try:
-            cols[name] = np.array([float(v) if v != "" else np.nan for v in values])
-        except ValueError:
-            cols[name] = np.array(values)
-        if name in numeric:
-            bad = [i for i, v in enumerate(values) if not _is_number(v)]
-            if bad:
-                i = bad[0]
-                raise ContractError(
-                    f"{path}: column {name!r}, data row {i + 1}: "
-                    f"{values[i]!r} is not a finite number"
-                )
-    return cols
-
-
-def _is_number(text: str) -> bool:
-    try:
-        return np.isfinite(float(text))
-    except ValueError:
-        return False
-
-
-def write_table(path: str | Path, columns: dict[str, np.ndarray | list]) -> None:
-    """Write ``{column: values}`` as CSV atomically."""
-    from pipeline.atomic import atomic_path
-
-    names = list(columns)
-    n = len(next(iter(columns.values()))) if columns else 0
-    with atomic_path(path) as tmp, tmp.open("w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(names)
-        for i in range(n):
-            w.writerow([_fmt(columns[c][i]) for c in names])
-
-
-def _fmt(v):
-    if isinstance(v, float | np.floating):
-        return repr(float(v))
-    if isinstance(v, np.integer):
-        return int(v)
-    return v
-
-
-def read_kv(path: str | Path) -> dict[str, np.ndarray]:
-    """Read ``kv_{case}.csv`` (mesh_frequency_Hz, kv, contact_loss, back_side_impacts)."""
-    columns = ("mesh_frequency_Hz", "kv", "contact_loss", "back_side_impacts")
-    return read_table(path, columns, numeric=columns)
-
-
 def read_modal(path: str | Path, case: str | None = None) -> dict[str, np.ndarray]:
     """Read one stiffness case of ``modal.csv`` (case, k_mesh_N_per_m, mode, frequency_hz, ...).
 
@@ -243,30 +157,3 @@ def read_json(path: str | Path) -> dict:
     if not isinstance(data, dict):
         raise ContractError(f"{path}: expected a JSON object, got {type(data).__name__}")
     return data
-
-
-def teeth_from_pair(path: str | Path) -> int:
-    """Tooth count of gear A (= rig element 11) from results/geometry/pair.json."""
-    data = read_json(path)
-    gears = data.get("gears")
-    gear = gears.get("a") if isinstance(gears, dict) else None
-    gear = gear if isinstance(gear, dict) else {}
-    for key in ("teeth", "z", "n_teeth", "number_of_teeth"):
-        if key in gear:
-            return _tooth_count(gear[key], path, f"gears.a.{key}")
-    params = data.get("params")
-    params = params if isinstance(params, dict) else {}
-    for key in ("teeth_a", "z_a", "z1", "teeth", "z"):
-        if key in params:
-            value = params[key]
-            value = value[0] if isinstance(value, list) and value else value
-            return _tooth_count(value, path, f"params.{key}")
-    raise ContractError(f"{path}: no tooth count for gear a (gears.a.teeth or params.teeth)")
-
-
-def _tooth_count(value, path, key: str) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or value != int(value):
-        raise ContractError(f"{path}: {key} = {value!r} is not a whole number of teeth")
-    if not 3 <= value <= 10_000:
-        raise ContractError(f"{path}: {key} = {value!r} is outside 3 to 10000 teeth")
-    return int(value)

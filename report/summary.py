@@ -7,7 +7,15 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from report.io import read_json, read_kv, read_modal, read_table
+from formats.kv import read as read_kv
+from formats.kv import read_periodic as read_periodic_table
+from formats.labels import number
+
+#: Single-DOF resonance of the test pair quoted by the paper (ISO 6336 mesh stiffness, rig
+from formats.table import read as read_table
+
+#: Single-DOF resonance of the test pair quoted by the paper (ISO 6336 mesh stiffness, rig
+from report.io import read_json, read_modal
 
 #: Single-DOF resonance of the test pair quoted by the paper (ISO 6336 mesh stiffness, rig
 #: inertias), the paper's section on the test gears; not in published_results.yaml.
@@ -58,8 +66,7 @@ def kv_peaks(table: dict, prominence: float = 0.02, n_max: int = 6) -> list[int]
 
 def read_periodic(path: str | Path) -> dict[str, np.ndarray]:
     """``kv_periodic_linear.csv`` as a K_V table (``contact_loss`` 1 where contact is lost)."""
-    cols = ("mesh_frequency_Hz", "kv", "contact_kept")
-    t = read_table(path, cols, numeric=cols)
+    t = read_periodic_table(path)
     t["contact_loss"] = 1.0 - np.asarray(t["contact_kept"], float)
     return t
 
@@ -160,7 +167,7 @@ def stiffness_references(
         return []
     ref = read_json(reference)
     iso = ref["iso6336"]
-    fe = fem.get(f"{float(ref['torque_Nm']):g}", {})
+    fe = fem.get(number(ref["torque_Nm"]), {})
     fe_pitch = fe_pitch_stiffness(fe_ltca, pair) if fe_ltca and pair else None
     rows = [
         ("single pair at the pitch point", fe_pitch, ref["k_single_pitch_MN_per_m"],

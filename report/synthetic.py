@@ -13,8 +13,11 @@ from pathlib import Path
 import numpy as np
 from scipy import signal
 
+from formats import kv as kv_file
+from formats import steady as steady_file
+from formats.table import write as write_table
 from pipeline.atomic import write_json
-from report.io import Run, read_table, write_run, write_table
+from report.io import Run, write_run
 from report.kv import windowed_kv
 
 PUBLISHED_MODES_HZ = [
@@ -108,15 +111,7 @@ def write_kv_csv(path: str | Path, run: Run, periods: int = 20) -> None:
         periods,
         run.contact_state,
     )
-    write_table(
-        path,
-        {
-            "mesh_frequency_Hz": c.mesh_frequency_Hz,
-            "kv": c.kv,
-            "contact_loss": c.contact_loss,
-            "back_side_impacts": c.back_side_impacts,
-        },
-    )
+    kv_file.write(path, {col: getattr(c, col) for col in kv_file.COLUMNS})
 
 
 def gauge_shape(angle_deg: np.ndarray, pp_microstrain: float = 1022.0) -> np.ndarray:
@@ -194,12 +189,12 @@ def write_tree(out: str | Path, survey_duration_s: float = 1.0, fs_Hz: float = 5
             1400, 9800, survey_duration_s, fs_Hz, zeta=zeta, mesh_model=case, noise_um=0.05
         )
         write_run(dyn / f"survey_{case}.h5", run)
-        write_kv_csv(dyn / f"kv_{case}.csv", run)
+        write_kv_csv(dyn / kv_file.name(case), run)
         if case == "linear":  # the steady-state curve (dynamics periodic) of the same model
-            kv = read_table(dyn / "kv_linear.csv", ("mesh_frequency_Hz", "kv"))
+            kv = kv_file.read(dyn / kv_file.name("linear"))
             n = len(kv["kv"])
-            write_table(
-                dyn / "kv_periodic_linear.csv",
+            kv_file.write_periodic(
+                dyn / kv_file.periodic_name("linear"),
                 {
                     "mesh_frequency_Hz": kv["mesh_frequency_Hz"],
                     "kv": kv["kv"],
@@ -209,11 +204,11 @@ def write_tree(out: str | Path, survey_duration_s: float = 1.0, fs_Hz: float = 5
                 },
             )
     steady = make_run(6533.3, 6533.3, 0.05, fs_Hz)
-    write_run(dyn / "steady_6533.3Hz.h5", steady)
+    write_run(dyn / steady_file.name(6533.3, suffix=".h5"), steady)
     # the steady run's figures of merit, as dynamics steady writes them (case comparison)
     f_max, f_mean = float(steady.mesh_force_N.max()), float(steady.mesh_force_N.mean())
     write_json(
-        dyn / "steady_6533.3Hz.json",
+        dyn / steady_file.name(6533.3),
         {
             "mesh_frequency_Hz": 6533.3,
             "kv": f_max / float(steady.attrs["static_mesh_force_N"]),

@@ -14,6 +14,9 @@
 import shlex
 import sys
 
+from formats import labels as _labels
+from formats import ltca as ltca_file
+from formats import steady as steady_file
 from pipeline import params as _params
 
 PY = sys.executable
@@ -56,7 +59,7 @@ def dag_key(key, *rules):
 
 def num(x):
     """File-name label of a number: 0.05 -> '0.05', 150.0 -> '150', 6533.3 -> '6533.3'."""
-    return f"{float(x):g}"
+    return _labels.number(x)
 
 
 def optional(flag, paths):

@@ -71,7 +71,7 @@ if _DYN_MT_LTCA:
 else:
     # the linear laws' FE table is at dynamics.torque_Nm: a new torque runs the FE there
     _DYN_TORQUE = dag_key("dynamics.torque_Nm", "fem_sweep_chunk", "fem_gather", *_DYN_LTCA_RULES)
-    _DYN_LTCA = f"{RESULTS}/fem/ltca_{num(_DYN_TORQUE)}Nm.csv"
+    _DYN_LTCA = f"{RESULTS}/fem/{ltca_file.name(_DYN_TORQUE)}"
 _DYN_FA = _DYN_MT_FA if _DYN_MT_LTCA else (_DYN_MT_FA or f"{RESULTS}/fem/force_approach.csv")
 _DYN_PAIR = f"{RESULTS}/geometry/pair.json"
 _DYN_RIG = dag_key(
@@ -138,9 +138,7 @@ def _dyn_tables(mesh_model):
 
 def _dyn_steady_json(case, f):
     """A case's steady run at ``f``: the mesh_model's is steady_{f}Hz.json (the report's)."""
-    if case == _DYN_MODEL:
-        return f"{RESULTS}/dynamics/steady_{f}Hz.json"
-    return f"{RESULTS}/dynamics/steady_{case}_{f}Hz.json"
+    return f"{RESULTS}/dynamics/{steady_file.name(f, None if case == _DYN_MODEL else case)}"
 
 
 def _dyn_table_args(input):

@@ -13,7 +13,7 @@ _rp_MODAL = f"{_rp_DYN}/modal.csv"
 
 
 def _rp_steady_h5(f):
-    return f"{_rp_DYN}/steady_{num(f)}Hz.h5"
+    return f"{_rp_DYN}/{steady_file.name(float(f), suffix='.h5')}"
 
 
 def _rp_endurance_steady(wc=None):

@@ -21,6 +21,9 @@ import time
 from pathlib import Path
 from typing import Any
 
+from formats import steady as steady_file
+from formats.labels import number
+
 #: Metrics of the FE summary copied to the summary table (fem summary.json keys).
 FE_METRICS = (
     "k_midrange_MN_per_m",
@@ -36,14 +39,9 @@ class StageError(RuntimeError):
     """A stage command of a sweep point failed (names the point and the command)."""
 
 
-def torque_label(t: float) -> str:
-    """File label of a torque as the fem stage writes it (150 -> '150')."""
-    return f"{float(t):g}"
-
-
 def kv_column(f_Hz: float) -> str:
     """Summary column of the steady-run K_V at mesh frequency ``f_Hz``."""
-    return f"K_V_{float(f_Hz):g}Hz"
+    return f"K_V_{number(f_Hz)}Hz"
 
 
 def _run(cmd: list[str], where: str) -> None:
@@ -83,7 +81,7 @@ def run_point(
     geo_p = json.dumps(geometry, sort_keys=True)
     _run([python, "-m", "geometry", "build", "--params", geo_p, "--out-dir", str(g)], label)
     _run(fem_cmd("condense", "--out", model), label)
-    torques = [torque_label(t) for t in fem["torques_Nm"]]
+    torques = [number(t) for t in fem["torques_Nm"]]
     ltca_npz, gauges = [], []
     for t in torques:
         chunk = str(f / "chunks" / f"ltca_{t}Nm_0of1.npz")
@@ -119,7 +117,7 @@ def _run_dynamics(config, out: Path, pair: str, model: str, torques: list[str], 
     fem, dyn = config["fem"], config["dynamics"]
     f_dir, d_dir = out / "fem", out / "dynamics"
     tables: list[str] = []
-    t_dyn = torque_label(dyn["torque_Nm"])
+    t_dyn = number(dyn["torque_Nm"])
     if dyn["mesh_model"] == "linear" and t_dyn in torques:
         tables += ["--ltca", str(f_dir / f"ltca_{t_dyn}Nm.csv")]
     else:  # nonlinear law, or a dynamics torque without its own LTCA table
@@ -130,8 +128,8 @@ def _run_dynamics(config, out: Path, pair: str, model: str, torques: list[str], 
     dyn_p = json.dumps(dyn, sort_keys=True)
     out_steady = {}
     for freq in dyn["steady"]["mesh_frequencies_Hz"]:
-        fl = f"{float(freq):g}"
-        js = d_dir / f"steady_{fl}Hz.json"
+        fl = number(freq)
+        js = d_dir / steady_file.name(fl)
         _run(py + ["dynamics", "steady", "--params", dyn_p, *tables, "--geometry", pair,
                    "--rig", dyn["rig_file"], "--frequency-Hz", fl, "--no-progress",
                    "--out-json", str(js)], label)  # fmt: skip

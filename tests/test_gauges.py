@@ -11,9 +11,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from formats.table import write as write_table
 from pipeline.config import section_defaults
 from report.gauges import GaugeRecord, MeasuredFileError, measured_gauges, read_measured_csv
-from report.io import write_table
 from report.tsa import kv_ratio, order_average, replay_record
 
 TEETH = 56

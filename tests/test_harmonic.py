@@ -118,7 +118,8 @@ def test_one_period_by_fft_matches_direct_evaluation(pair):
 
 def test_periodic_cli_writes_the_steady_state_kv_curve(pair, tmp_path):
     from dynamics.__main__ import main
-    from dynamics.runs import PERIODIC_COLUMNS, read_periodic_csv
+    from formats.kv import PERIODIC_COLUMNS
+    from formats.kv import read_periodic as read_periodic_csv
 
     out = tmp_path / "kv_periodic_linear.csv"
     params = json.dumps(
@@ -151,7 +152,7 @@ def test_periodic_cli_writes_the_steady_state_kv_curve(pair, tmp_path):
 def test_periodic_cli_paper_case_is_the_paper_law_under_the_pair(pair, tmp_path):
     """``periodic --case paper``: the published law with its pair preload, point by point."""
     from dynamics.__main__ import main
-    from dynamics.runs import read_periodic_csv
+    from formats.kv import read_periodic as read_periodic_csv
 
     out = tmp_path / "kv_periodic_paper.csv"
     params = json.dumps(

@@ -446,7 +446,8 @@ def test_fem_stage_on_a_truncated_model_exits_2_naming_it(tmp_path, capsys):
 
 @pytest.mark.parametrize("fraction", [0.02, 0.3, 0.9])
 def test_truncated_h5_run_names_the_file(tmp_path, fraction):
-    from report.io import ContractError, read_run
+    from formats.table import ContractError
+    from report.io import read_run
 
     good = tmp_path / "good.h5"
     with h5py.File(good, "w") as h5:

@@ -27,6 +27,7 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from formats import kv as kv_file
 from pipeline import config as cfg
 from tests.conftest import ROOT, fresh_path
 
@@ -707,8 +708,8 @@ def test_dynamics_pair_json_reader_valid_or_clear_error(tmp_path_factory, pair_j
 @SETTINGS
 @given(edit=pair_doc_edits())
 def test_report_pair_json_reader_valid_or_clear_error(tmp_path_factory, pair_json, edit):
-    """report.io.teeth_from_pair: the tooth count as the file states it, or a clear error."""
-    from report.io import teeth_from_pair
+    """formats.pair.teeth_a: the tooth count as the file states it, or a clear error."""
+    from formats.pair import teeth_a as teeth_from_pair
 
     where, value = edit
     path = fresh_path(tmp_path_factory, "hostile", "pair.json")
@@ -727,7 +728,7 @@ def test_report_pair_json_reader_valid_or_clear_error(tmp_path_factory, pair_jso
 
 
 def _kv_rows(n: int = 12) -> list[list[str]]:
-    rows = [["mesh_frequency_Hz", "kv", "contact_loss", "back_side_impacts"]]
+    rows = [list(kv_file.COLUMNS)]
     for i in range(n):
         rows.append([f"{1400 + 700 * i:g}", f"{1 + 0.05 * i:.6g}", "0", "0"])
     return rows
@@ -737,7 +738,7 @@ def _kv_rows(n: int = 12) -> list[list[str]]:
 @given(edits=csv_mutations(12, 4))
 def test_kv_table_reader_valid_or_clear_error(tmp_path_factory, edits):
     """report.io.read_kv (kv_{case}.csv): finite numbers equal to the file's, or a clear error."""
-    from report.io import read_kv
+    from formats.kv import read as read_kv
 
     rows = mutate_table(_kv_rows(), edits)
     path = fresh_path(tmp_path_factory, "hostile", "kv_linear.csv")

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 import yaml
 
-from dynamics.campbell import crossing_rows, crossings, read_modal_csv, teeth_from_pair
+from dynamics.campbell import crossing_rows, crossings, read_modal_csv
 from dynamics.modal import (
     configured_cases,
     fe_cases,
@@ -24,6 +24,7 @@ from dynamics.modal import (
     modal_summary,
 )
 from dynamics.rig import assemble, load_rig, loop_ratios
+from formats.pair import teeth_a as teeth_from_pair
 from pipeline.config import section_defaults
 from pipeline.params import full_section
 

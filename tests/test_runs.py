@@ -13,6 +13,7 @@ from dynamics import runs
 from dynamics.__main__ import main
 from dynamics.meshtable import write_synthetic_tables
 from dynamics.rig import load_rig
+from formats import kv as kv_file
 from pipeline.config import ConfigError, section_defaults
 from pipeline.params import full_section
 from tests.conftest import ROOT
@@ -256,7 +257,7 @@ def test_short_survey_cli_writes_the_data_contract(inputs, tmp_path):
         assert np.all(np.isfinite(F))
     with kvp.open() as fh:
         rows = list(csv.DictReader(fh))
-    assert list(rows[0]) == ["mesh_frequency_Hz", "kv", "contact_loss", "back_side_impacts"]
+    assert tuple(rows[0]) == kv_file.COLUMNS
     kv = np.array([float(r["kv"]) for r in rows])
     assert len(rows) > 100 and np.all(kv > 0.9)
     # a window of 10 mesh periods: its peak over the samples of that window
