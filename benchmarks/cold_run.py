@@ -43,9 +43,9 @@ KINDS = [
     "fem.cli:condense",
     "fem.cli:sweep",
     "fem.cli:figures",
-    "dynamics.runs:survey",
-    "dynamics.modal:modal-table",
-    "dynamics.campbell:campbell",
+    "dynamics.cli:survey",
+    "dynamics.cli:modal-table",
+    "dynamics.cli:campbell",
     "report.cli:kv",
     "report.cli:summary",
 ]

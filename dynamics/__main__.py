@@ -10,15 +10,27 @@ import sys
 #: integrator's numba kernels are not loaded for a modal table, and a rule's code inputs,
 #: the import closure of its command, stay narrow).
 COMMAND_MODULES = {
-    "modal": "dynamics.modal",
-    "modal-table": "dynamics.modal",
-    "modal-frf": "dynamics.modal",
-    "campbell": "dynamics.campbell",
-    "compare": "dynamics.compare",
-    "survey": "dynamics.runs",
-    "steady": "dynamics.runs",
-    "periodic": "dynamics.runs",
-    "kv-figure": "dynamics.runs",
+    name: "dynamics.cli"
+    for name in (
+        "modal",
+        "modal-table",
+        "modal-frf",
+        "campbell",
+        "compare",
+        "survey",
+        "steady",
+        "periodic",
+        "kv-figure",
+    )
+}
+#: Input errors (exit status 2, the message only), by the module defining them.
+INPUT_ERRORS = {
+    "pipeline.config": "ConfigError",
+    "dynamics.modal": "TableError",
+    "dynamics.rig": "RigError",
+    "dynamics.meshtable": "MeshTableError",
+    "formats.pair": "PairFileError",
+    "formats.table": "ContractError",
 }
 
 
@@ -41,13 +53,20 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser(first).parse_args(argv)
     # the input errors of the modules loaded for this subcommand (importing the others
     # only to name their exceptions would load them for every run)
-    loaded = [sys.modules.get(m) for m in ("dynamics.modal", "dynamics.rig")]
-    errors = (ConfigError,) + tuple(
-        getattr(m, n) for m in loaded if m for n in ("TableError", "RigError") if hasattr(m, n)
-    )
     try:
         return int(args.func(args) or 0)
-    except errors as err:
+    except Exception as err:
+        integration = sys.modules.get("dynamics.integrator")
+        if integration is not None and isinstance(err, integration.IntegrationError):
+            print(f"error: {err}", file=sys.stderr)
+            return 1
+        errors = (ConfigError, FileNotFoundError) + tuple(
+            getattr(sys.modules[mod], name)
+            for mod, name in INPUT_ERRORS.items()
+            if mod in sys.modules
+        )
+        if not isinstance(err, errors):
+            raise
         print(f"error: {err}", file=sys.stderr)
         return 2
 

@@ -17,8 +17,6 @@ TE scale of the TE-amplitude surveys, with the published values beside them wher
 
 from __future__ import annotations
 
-import argparse
-import csv
 import json
 from pathlib import Path
 from typing import Any
@@ -27,13 +25,8 @@ import numpy as np
 import yaml
 
 from formats import kv as kv_file
+from formats import modal as modal_file
 from formats.labels import number
-
-#: Config keys each subcommand reads (see pipeline/params.py): the rule passes each case's
-#: preload as a label (``--preloads``), the paper law's from ``dynamics.paper_preload``.
-PARAMS = {
-    "compare": {"run": "_cmd", "keys": ["dynamics.preload", "dynamics.paper_preload"]},
-}
 
 #: Step of the TE amplitude scale the comparison reports the K_V gain for.
 TE_SCALE_STEP = 0.5
@@ -41,31 +34,11 @@ TE_SCALE_STEP = 0.5
 ENDURANCE_HZ = 6533.0
 
 
-def _pairs(items: list[str]) -> dict[str, str]:
-    out = {}
-    for it in items:
-        key, sep, val = it.partition("=")
-        if not sep:
-            raise SystemExit(f"error: expected KEY=PATH, got {it!r}")
-        out[key] = val
-    return out
-
-
 def _modes(path: str | Path) -> tuple[str, np.ndarray, np.ndarray]:
     """(case, frequencies, mesh-energy fractions) of the modal case at 30.8 MN/m or midrange."""
-    with Path(path).open(newline="") as fh:
-        rows = list(csv.DictReader(fh))
-    names = list(dict.fromkeys(r["case"] for r in rows))
-    pick = next((n for n in names if n.endswith("_midrange")), names[0])
-    for n in names:
-        k = float(next(r for r in rows if r["case"] == n)["k_mesh_N_per_m"])
-        if abs(k - 30.8e6) <= 1e-3 * 30.8e6:
-            pick = n
-            break
-    sel = [r for r in rows if r["case"] == pick]
-    f = np.array([float(r["frequency_hz"]) for r in sel])
-    e = np.array([float(r.get("mesh_energy_fraction") or "nan") for r in sel])
-    return pick, f, e
+    cases = modal_file.read(path)
+    case = modal_file.at_stiffness(cases, 30.8e6) or modal_file.pick(cases, path=path)
+    return case.name, case.frequencies_hz, case.mesh_energy_fraction
 
 
 def _kv_at(kv: dict[str, np.ndarray], f_Hz: float) -> float:
@@ -188,63 +161,3 @@ def compare(
             }
         out["cases"][case] = row
     return out
-
-
-def main(argv: list[str] | None = None) -> int:
-    """``python -m dynamics compare``."""
-    p = argparse.ArgumentParser(prog="python -m dynamics compare", description=__doc__)
-    _add(p)
-    args = p.parse_args(argv)
-    return _cmd(args)
-
-
-def _add(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--kv", nargs="+", required=True, help="CASE=kv_{case}.csv")
-    p.add_argument("--endurance", nargs="*", default=[], help="CASE=steady JSON at ~6533 Hz")
-    p.add_argument("--quasi-static", nargs="*", default=[], help="CASE=steady JSON at 140 Hz")
-    p.add_argument(
-        "--sensitivity",
-        nargs="+",
-        action="append",
-        default=[],
-        metavar="ARG",
-        help="CASE PARAM VALUE=kv.csv ... (repeatable)",
-    )
-    p.add_argument("--modal", default=None, help="results/dynamics/modal.csv")
-    p.add_argument("--published", default=None, help="data/published_results.yaml")
-    p.add_argument("--preloads", nargs="*", default=[], help="CASE=preload")
-    p.add_argument("--out", required=True, help="output JSON")
-
-
-def _cmd(args: argparse.Namespace) -> int:
-    from pipeline.atomic import write_json
-
-    sens: dict[str, dict[str, dict[float, str]]] = {}
-    for spec in args.sensitivity:
-        if len(spec) < 3:
-            raise SystemExit(f"error: --sensitivity CASE PARAM VALUE=PATH..., got {spec}")
-        case, param, *pairs = spec
-        sens.setdefault(case, {})[param] = {float(k): v for k, v in _pairs(pairs).items()}
-    out = compare(
-        _pairs(args.kv),
-        _pairs(args.endurance),
-        _pairs(args.quasi_static),
-        sens,
-        args.modal,
-        args.published,
-        _pairs(args.preloads),
-    )
-    write_json(args.out, out)
-    return 0
-
-
-def register(subparsers: argparse._SubParsersAction) -> None:
-    """Add the ``compare`` subcommand."""
-    p = subparsers.add_parser(
-        "compare",
-        help="the mesh-model cases side by side -> case_comparison.json",
-        description=__doc__,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
-    _add(p)
-    p.set_defaults(func=_cmd)

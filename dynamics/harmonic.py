@@ -34,7 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from dynamics.equations import RigModel
+from dynamics.assembly import RigModel
 from dynamics.meshtable import LINEAR_KERNEL
 
 

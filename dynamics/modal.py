@@ -26,11 +26,7 @@ fraction *is* the stiffness sensitivity, and a mode is flagged
 
 from __future__ import annotations
 
-import argparse
-import csv
-import io
 import math
-import sys
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -38,43 +34,13 @@ from pathlib import Path
 import numpy as np
 import scipy.linalg
 
-from dynamics.rig import Rig, RigError, assemble, load_rig
+from dynamics.rig import Rig, RigError, assemble
+from formats import modal as modal_file
 from formats.labels import number
 from pipeline.config import ConfigError
 
-#: Config keys each subcommand reads; the rules pass exactly these (pipeline/params.py).
-PARAMS = {
-    "modal": {"run": "_cmd_modal", "keys": ["dynamics.rig_file"]},
-    # rig_file: without --rig (a run by hand)
-    "modal-table": {
-        "run": "_cmd_modal_table",
-        "keys": [
-            "dynamics.rig_file",
-            "dynamics.modal.k_mesh_cases_N_per_m",
-            "dynamics.modal.sensitivity_threshold",
-        ],
-    },
-    "modal-frf": {
-        "run": "_cmd_modal_frf",
-        "keys": [
-            "dynamics.rig_file",
-            "dynamics.modal.k_mesh_cases_N_per_m",
-            "dynamics.modal.sensitivity_threshold",
-            "dynamics.survey.mesh_frequency_start_Hz",
-            "dynamics.survey.mesh_frequency_end_Hz",
-        ],
-    },
-}
-
-#: Columns of results/dynamics/modal.csv.
-MODAL_COLUMNS = (
-    "case",
-    "k_mesh_N_per_m",
-    "mode",
-    "frequency_hz",
-    "mesh_energy_fraction",
-    "mesh_sensitive",
-)
+#: Columns of results/dynamics/modal.csv (:mod:`formats.modal`).
+MODAL_COLUMNS = modal_file.COLUMNS
 
 
 class TableError(ValueError):
@@ -227,24 +193,6 @@ def modal_rows(rig: Rig, cases: Sequence[StiffnessCase], threshold: float) -> li
     return rows
 
 
-def rows_to_csv(rows: Sequence[dict], columns: Sequence[str]) -> str:
-    """CSV text (header + rows); floats with enough digits to round-trip."""
-    buf = io.StringIO()
-    writer = csv.writer(buf, lineterminator="\n")
-    writer.writerow(columns)
-    for row in rows:
-        writer.writerow([_fmt(row[c]) for c in columns])
-    return buf.getvalue()
-
-
-def _fmt(x) -> str:
-    if isinstance(x, bool):
-        return "true" if x else "false"
-    if isinstance(x, float):
-        return repr(x)
-    return str(x)
-
-
 def modal_damping_ratios(rig: Rig, res: ModalResult) -> np.ndarray:
     """Damping ratio of each undamped mode, ``phi^T C phi / (2 omega)`` (-).
 
@@ -333,54 +281,17 @@ def mode_shape_rows(case: str, res: ModalResult) -> list[dict]:
 MODE_SHAPE_COLUMNS = ("case", "mode", "frequency_hz", "element", "amplitude_rad")
 
 
-# --------------------------------------------------------------------------- figure
+def stiffness_sweep(
+    rig: Rig, k_nominal_N_per_m: float, threshold: float, decades: float = 1.0, n: int = 81
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Natural frequencies over ``decades`` either side of ``k_nominal_N_per_m``.
 
-
-def plot_mode_shapes(res: ModalResult, threshold: float, title: str = ""):
-    """Figure: per mode, the amplitude of each element (normalised to max |.| = 1).
-
-    The test gears 11 and 12 are drawn in red; a mesh-sensitive mode's panel
-    title is bold.
+    Returns the stiffnesses (N/m), the frequencies (Hz, one row per stiffness) and
+    the mesh-sensitive flags of the modes at the nominal stiffness.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    n = res.shapes.shape[1]
-    ncol = 3
-    nrow = math.ceil(n / ncol)
-    fig, axes = plt.subplots(nrow, ncol, figsize=(11, 1.6 * nrow + 0.8), sharex=True, sharey=True)
-    axes = np.atleast_1d(axes).ravel()
-    x = np.arange(len(res.ids))
-    colors = ["tab:red" if eid in (11, 12) else "tab:blue" for eid in res.ids]
-    flags = res.sensitive(threshold)
-    for j in range(n):
-        ax = axes[j]
-        phi = res.shapes[:, j]
-        ax.bar(x, phi / np.max(np.abs(phi)), color=colors, width=0.7)
-        ax.axhline(0.0, color="k", lw=0.5)
-        ax.set_title(
-            f"mode {j + 1}: {res.frequencies_hz[j]:.0f} Hz, "
-            f"mesh energy {100 * res.mesh_energy_fraction[j]:.1f} %",
-            fontsize=8,
-            fontweight="bold" if flags[j] else "normal",
-        )
-        ax.set_ylim(-1.15, 1.15)
-        ax.tick_params(labelsize=7)
-    for ax in axes[n:]:
-        ax.set_visible(False)
-    for ax in axes[-ncol:]:
-        ax.set_xticks(x, [str(i) for i in res.ids], fontsize=6)
-        ax.set_xlabel("element", fontsize=8)
-    fig.suptitle(
-        title
-        or f"Mode shapes, test mesh {res.k_mesh_N_per_m / 1e6:.1f} MN/m "
-        "(red: test gears 11, 12; bold: mesh-sensitive)",
-        fontsize=10,
-    )
-    fig.tight_layout()
-    return fig
+    ks = k_nominal_N_per_m * np.logspace(-decades, decades, n)
+    f = np.array([modal_analysis(rig, k).frequencies_hz for k in ks])
+    return ks, f, modal_analysis(rig, k_nominal_N_per_m).sensitive(threshold)
 
 
 # --------------------------------------------------------------------------- linear FRF
@@ -436,256 +347,6 @@ def frf_rows(frequencies_hz: np.ndarray, h: np.ndarray, force: np.ndarray) -> li
     ]
 
 
-def plot_frf(
-    res: ModalResult,
-    frequencies_hz: np.ndarray,
-    h: np.ndarray,
-    force: np.ndarray,
-    threshold: float,
-    survey_Hz: tuple[float, float] | None = None,
-):
-    """Figure: |DTE/TE| and |F/(k TE)| against frequency, natural frequencies marked."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(9, 5))
-    if survey_Hz is not None:
-        ax.axvspan(*survey_Hz, color="0.92", lw=0, label="survey range (1x)")
-    ax.semilogy(frequencies_hz, np.abs(h), color="tab:blue", label="|DTE / TE|")
-    ax.semilogy(frequencies_hz, np.abs(force), color="tab:green", lw=1.0,
-                label="|F_dyn / (k TE)|")  # fmt: skip
-    flags = res.sensitive(threshold)
-    for j, f in enumerate(res.frequencies_hz):
-        if 0 < f <= frequencies_hz[-1]:
-            ax.axvline(f, color="tab:red" if flags[j] else "0.7", lw=0.6, ls="--")
-    ax.set_xlim(frequencies_hz[0], frequencies_hz[-1])
-    ax.set_xlabel("excitation frequency (Hz)")
-    ax.set_ylabel("ratio (-)")
-    ax.set_title(
-        f"Linear response to a harmonic transmission error, test mesh "
-        f"{res.k_mesh_N_per_m / 1e6:.1f} MN/m (dashed: natural frequencies, red: mesh-sensitive)",
-        fontsize=9,
-    )
-    ax.legend(fontsize=8, loc="upper right")
-    fig.tight_layout()
-    return fig
-
-
-def plot_stiffness_sweep(
-    rig: Rig,
-    k_nominal_N_per_m: float,
-    threshold: float,
-    k_marks: Sequence[StiffnessCase] = (),
-    decades: float = 1.0,
-    n: int = 81,
-):
-    """Figure: natural frequencies against the test-mesh stiffness (log axis).
-
-    Spans ``decades`` either side of ``k_nominal_N_per_m``; modes flagged
-    mesh-sensitive at the nominal stiffness are red. Vertical lines mark the
-    stiffness cases ``k_marks``.
-    """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    ks = k_nominal_N_per_m * np.logspace(-decades, decades, n)
-    f = np.array([modal_analysis(rig, k).frequencies_hz for k in ks])
-    flags = modal_analysis(rig, k_nominal_N_per_m).sensitive(threshold)
-    fig, ax = plt.subplots(figsize=(8, 6))
-    for j in range(1, rig.n_dof):
-        ax.plot(
-            ks / 1e6, f[:, j], color="tab:red" if flags[j] else "0.55", lw=1.3 if flags[j] else 0.9
-        )
-        ax.text(
-            ks[-1] / 1e6,
-            f[-1, j],
-            f" {j + 1}",
-            fontsize=7,
-            va="center",
-            color="tab:red" if flags[j] else "0.4",
-        )
-    for case in k_marks:
-        ax.axvline(case.k_mesh_N_per_m / 1e6, color="tab:blue", lw=0.8, ls=":")
-    ax.set_xscale("log")
-    ax.set_xlabel("test-mesh stiffness (MN/m)")
-    ax.set_ylabel("natural frequency (Hz)")
-    ax.set_title(
-        "Rig natural frequencies vs test-mesh stiffness (red: mesh-sensitive at "
-        f"{k_nominal_N_per_m / 1e6:.1f} MN/m; dotted: analysed cases)",
-        fontsize=9,
-    )
-    ax.set_ylim(0, 1.05 * f[:, -1].max())
-    fig.tight_layout()
-    return fig
-
-
-# --------------------------------------------------------------------------- CLI
-
-
-def _load(rig_arg: str | None, params: dict) -> Rig:
-    return load_rig(rig_arg or params["rig_file"])
-
-
-def _cmd_modal(args: argparse.Namespace) -> int:
-    from pipeline.cli import check_arg
-    from pipeline.params import parse
-
-    params = parse(args.params, f"dynamics.modal:{args.command}", "dynamics")
-    if args.k_mesh is not None:
-        check_arg(args.k_mesh, "dynamics.modal.k_mesh_cases_N_per_m", "--k-mesh")
-    rig = _load(args.rig, params)
-    res = modal_analysis(rig, args.k_mesh)
-    rows = [
-        {
-            "mode": j + 1,
-            "frequency_hz": float(res.frequencies_hz[j]),
-            "mesh_energy_fraction": float(res.mesh_energy_fraction[j]),
-        }
-        for j in range(rig.n_dof)
-    ]
-    sys.stdout.write(rows_to_csv(rows, ("mode", "frequency_hz", "mesh_energy_fraction")))
-    return 0
-
-
-def _cmd_modal_table(args: argparse.Namespace) -> int:
-    from pipeline.atomic import savefig, write_json, write_text
-    from pipeline.params import parse
-
-    params = parse(args.params, f"dynamics.modal:{args.command}", "dynamics")
-    modal = params["modal"]
-    rig = _load(args.rig, params)
-    cases = configured_cases(modal["k_mesh_cases_N_per_m"])
-    if args.ltca:
-        cases += fe_cases(args.ltca)
-    threshold = modal["sensitivity_threshold"]
-    rows = modal_rows(rig, cases, threshold)
-    write_text(args.out, rows_to_csv(rows, MODAL_COLUMNS))
-    first = modal_analysis(rig, cases[0].k_mesh_N_per_m)
-    if args.shapes_out:
-        write_text(
-            args.shapes_out, rows_to_csv(mode_shape_rows(cases[0].name, first), MODE_SHAPE_COLUMNS)
-        )
-    if args.summary_out:
-        published = None
-        if args.published:
-            import yaml
-
-            data = yaml.safe_load(Path(args.published).read_text())
-            published = data["natural_frequencies_computed_Hz"]
-        write_json(args.summary_out, modal_summary(rig, cases[0], threshold, published))
-    if args.figure:
-        import matplotlib.pyplot as plt
-
-        fig = plot_mode_shapes(first, threshold)
-        savefig(fig, args.figure, dpi=120)
-        plt.close(fig)
-    if args.sweep_figure:
-        import matplotlib.pyplot as plt
-
-        fig = plot_stiffness_sweep(rig, cases[0].k_mesh_N_per_m, threshold, cases)
-        savefig(fig, args.sweep_figure, dpi=120)
-        plt.close(fig)
-    return 0
-
-
-def _cmd_modal_frf(args: argparse.Namespace) -> int:
-    from pipeline.atomic import savefig, write_text
-    from pipeline.cli import check_arg
-    from pipeline.params import parse
-
-    params = parse(args.params, f"dynamics.modal:{args.command}", "dynamics")
-    modal = params["modal"]
-    if args.k_mesh is not None:
-        check_arg(args.k_mesh, "dynamics.modal.k_mesh_cases_N_per_m", "--k-mesh")
-    rig = _load(args.rig, params)
-    k = float(modal["k_mesh_cases_N_per_m"][0]) if args.k_mesh is None else args.k_mesh
-    if not args.f_max > args.f_min > 0:
-        raise ConfigError(
-            f"FRF range must satisfy 0 < f_min < f_max, got {args.f_min} Hz .. {args.f_max} Hz"
-        )
-    f = np.linspace(args.f_min, args.f_max, args.points)
-    h, force = te_frf(rig, k, f)
-    write_text(args.out, rows_to_csv(frf_rows(f, h, force), FRF_COLUMNS))
-    if args.figure:
-        import matplotlib.pyplot as plt
-
-        survey = (args.survey_start, args.survey_end) if args.survey_start else None
-        fig = plot_frf(modal_analysis(rig, k), f, h, force, modal["sensitivity_threshold"], survey)
-        savefig(fig, args.figure, dpi=120)
-        plt.close(fig)
-    return 0
-
-
-def register(subparsers: argparse._SubParsersAction) -> None:
-    """Add the ``modal``, ``modal-table`` and ``modal-frf`` subcommands."""
-    from pipeline.cli import add_params_argument
-
-    p = subparsers.add_parser(
-        "modal",
-        help="natural frequencies at one test-mesh stiffness, as CSV on stdout",
-        description="Undamped free-free modes of the rig; prints "
-        "mode,frequency_hz,mesh_energy_fraction.",
-    )
-    add_params_argument(p, "dynamics")
-    p.add_argument(
-        "--k-mesh",
-        type=float,
-        default=None,
-        help="test-mesh stiffness, N/m (default: the rig file's)",
-    )
-    p.add_argument("--rig", default=None, help="rig YAML (default: dynamics.rig_file)")
-    p.set_defaults(func=_cmd_modal)
-
-    q = subparsers.add_parser(
-        "modal-table",
-        help="modes for all stiffness cases -> modal.csv, mode shapes, figure",
-        description="Modal analysis for dynamics.modal.k_mesh_cases_N_per_m plus the "
-        "min/midrange/max of each given LTCA table.",
-    )
-    add_params_argument(q, "dynamics")
-    q.add_argument("--rig", default=None, help="rig YAML (default: dynamics.rig_file)")
-    q.add_argument("--ltca", nargs="*", default=[], help="results/fem/ltca_{torque}Nm.csv tables")
-    q.add_argument("--out", required=True, help="output modal.csv")
-    q.add_argument("--shapes-out", default=None, help="output mode-shape CSV (first case)")
-    q.add_argument("--figure", default=None, help="output mode-shape figure (PNG/SVG/PDF)")
-    q.add_argument("--summary-out", default=None, help="output JSON summary of the first case")
-    q.add_argument(
-        "--sweep-figure",
-        default=None,
-        help="output figure of the frequencies against the test-mesh stiffness",
-    )
-    q.add_argument(
-        "--published",
-        default=None,
-        help="published_results.yaml: compare the first case with its modes",
-    )
-    q.set_defaults(func=_cmd_modal_table)
-
-    r = subparsers.add_parser(
-        "modal-frf",
-        help="linear FRF of DTE and mesh force to a harmonic transmission error",
-        description="Steady harmonic response of the damped rig (test mesh at constant "
-        "stiffness) to a transmission-error excitation e = E exp(i w t).",
-    )
-    add_params_argument(r, "dynamics")
-    r.add_argument("--rig", default=None, help="rig YAML (default: dynamics.rig_file)")
-    r.add_argument("--k-mesh", type=float, default=None,
-                   help="test-mesh stiffness, N/m (default: first of "
-                   "dynamics.modal.k_mesh_cases_N_per_m)")  # fmt: skip
-    r.add_argument("--f-min", type=float, default=10.0, help="lowest frequency, Hz")
-    r.add_argument("--f-max", type=float, default=9800.0, help="highest frequency, Hz")
-    r.add_argument("--points", type=int, default=4000, help="number of frequencies")
-    r.add_argument("--survey-start", type=float, default=None, help="shade from (Hz)")
-    r.add_argument("--survey-end", type=float, default=None, help="shade to (Hz)")
-    r.add_argument("--out", required=True, help="output modal_frf.csv")
-    r.add_argument("--figure", default=None, help="output figure (PNG/SVG/PDF)")
-    r.set_defaults(func=_cmd_modal_frf)
-
-
 __all__ = [
     "MODAL_COLUMNS",
     "ModalResult",
@@ -698,9 +359,6 @@ __all__ = [
     "modal_damping_ratios",
     "modal_summary",
     "modal_rows",
-    "plot_frf",
-    "plot_mode_shapes",
+    "stiffness_sweep",
     "te_frf",
-    "plot_stiffness_sweep",
-    "register",
 ]

@@ -70,7 +70,7 @@ class FemSettings:
             gauge_angle_deg=g["tangent_angle_deg"],
             gauge_length_m=g["length_mm"] * 1e-3,
             solver=fem["solver"],
-            body=fem.get("body", "whole"),
+            body=fem["body"],
         )
 
 

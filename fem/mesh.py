@@ -156,10 +156,10 @@ def _tooth_pieces(
     pair: GearPair, gear: str, n_teeth: int | None, h_contact_m: float
 ) -> list[_Piece]:
     g = pair.gear(gear)
-    pts = pair.params.get("profile_points", {})
+    pts = pair.params["profile_points"]
     # Enough profile points that the splines follow the curves closely between nodes.
-    n_flank = max(int(pts.get("flank", 80)), int(6e-3 / h_contact_m))
-    prof = tooth_profile(g, n_flank=n_flank, n_fillet=max(int(pts.get("fillet", 40)), 60), n_root=5)
+    n_flank = max(int(pts["flank"]), int(6e-3 / h_contact_m))
+    prof = tooth_profile(g, n_flank=n_flank, n_fillet=max(int(pts["fillet"]), 60), n_root=5)
     # teeth beyond +-2 carry neither contact nor gauges and get h_coarse elements: a
     # lighter spline is enough there (fewer gmsh points for a whole gear)
     far = tooth_profile(g, n_flank=24, n_fillet=20, n_root=3)

@@ -62,7 +62,7 @@ def make_summary(
         "v_max_um": pair.a.relief.v_max_m * 1e6,
         "friction_coef": fem["contact"]["friction_coef"],
         "analysis": fem["analysis"],
-        "body": fem.get("body", "whole"),
+        "body": fem["body"],
     }
     if unloaded_te:
         geo = np.genfromtxt(unloaded_te, delimiter=",", names=True)

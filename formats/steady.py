@@ -2,7 +2,7 @@
 
 The figures of merit of a steady run at mesh frequency ``f`` (the JSON, written by
 :func:`dynamics.runs.steady_summary`) and its time history (the HDF5, the datasets of
-:data:`report.io.SURVEY_DATASETS`). The run of the configured ``dynamics.mesh_model``
+:mod:`formats.history`). The run of the configured ``dynamics.mesh_model``
 has no case in its name (the report's runs); the other cases' runs have.
 """
 

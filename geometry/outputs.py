@@ -17,13 +17,13 @@ from pipeline.atomic import write_json, write_text
 
 def profile_for(pair: GearPair, name: str) -> ToothProfile:
     """The tooth outline of gear ``name`` with the sampling densities of ``pair.params``."""
-    pts = pair.params.get("profile_points", {})
+    pts = pair.params["profile_points"]
     return tooth_profile(
         pair.gear(name),
-        n_flank=pts.get("flank", 80),
-        n_fillet=pts.get("fillet", 40),
-        n_root=pts.get("root", 5),
-        n_tip=pts.get("tip", 9),
+        n_flank=pts["flank"],
+        n_fillet=pts["fillet"],
+        n_root=pts["root"],
+        n_tip=pts["tip"],
     )
 
 

@@ -29,7 +29,7 @@ BUGS = [
     ),
     (
         "half backlash passed as the full backlash",
-        "dynamics/runs.py",
+        "dynamics/setup.py",
         "        0.5 * backlash,\n        zeta,",
         "        backlash,\n        zeta,",
         "backlash",

@@ -315,6 +315,9 @@ def _module_imports(module: str, skip: frozenset[str] = frozenset()) -> frozense
         for child in ast.iter_child_nodes(node):
             if isinstance(child, ast.FunctionDef | ast.AsyncFunctionDef) and child.name in skip:
                 continue
+            if isinstance(child, ast.If) and ast.unparse(child.test) == "TYPE_CHECKING":
+                todo.extend(child.orelse)  # imports for type hints only never run
+                continue
             todo.append(child)
     found = _imports(nodes)
     # importing a.b.c runs a/__init__.py and a/b/__init__.py first

@@ -49,14 +49,14 @@ def main() -> int:
                   "--rig", str(ROOT / "data" / "rig_table4.yaml")]  # fmt: skip
         runs = []
         for model in ("linear", "nonlinear"):
-            p = _dynamics_params("dynamics.runs:survey")
+            p = _dynamics_params("dynamics.cli:survey")
             p["mesh_model"] = model
             p["survey"].update(mesh_frequency_start_Hz=6000, mesh_frequency_end_Hz=6500)
             p["survey"]["ramp_duration_s"] = 0.02
             runs.append([py, "-m", "dynamics", "survey", "--params", json.dumps(p), *common,
                          "--case", model, "--out-h5", str(out / f"s_{model}.h5"),
                          "--out-kv", str(out / f"kv_{model}.csv")])  # fmt: skip
-        p = _dynamics_params("dynamics.runs:steady")
+        p = _dynamics_params("dynamics.cli:steady")
         p["steady"].update(transient_s=0.005, record_s=0.002)
         runs.append([py, "-m", "dynamics", "steady", "--params", json.dumps(p), *common,
                      "--frequency-Hz", "6533", "--out-json", str(out / "steady.json"),

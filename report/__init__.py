@@ -3,8 +3,13 @@ predicted versus measured gauge strain, and results/summary.md (docs/model.md, s
 
 Modules
 -------
-- :mod:`report.io`: readers of the upstream contract files (survey/steady HDF5, kv CSV,
-  modal.csv, FE gauge table) with clear errors when a contract is broken.
+- :mod:`formats` (top level): the upstream result files (survey/steady HDF5, kv CSV,
+  modal.csv, FE gauge table) with clear errors when a format is broken;
+  :mod:`report.io`: the JSON summaries.
+- :mod:`report.cli`: the command line (argument parsing and thin calls of the modules).
+- :mod:`report.survey`: the report's K_V tables (contact-loss bands, steady runs, ISO
+  overlay); :mod:`report.sensitivity`: the sensitivity table;
+  :mod:`report.identification`: the FRF and modal identification of a survey.
 - :mod:`report.kv`: windowed K_V = peak / static mesh force, contact-loss intervals.
 - :mod:`report.frf`: H1 = S_xy / S_xx (Welch) and LSCF poles per model order. The LSCF
   estimator is sdypy-EMA's (PyPI ``pyema`` / ``sdypy-EMA``, maintained); the stability

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -11,6 +13,9 @@ import numpy as np  # noqa: E402
 from report.frf import Frf, IdentifiedMode, PoleTable  # noqa: E402
 from report.poincare import PoincareMap  # noqa: E402
 from report.waterfall import Waterfall  # noqa: E402
+
+if TYPE_CHECKING:
+    from report.gauges import MeasuredGauge
 
 #: Legend names of the mesh-model cases (the paper case is the published formulation).
 CASE_LABELS = {"paper": "paper mesh (published law and loading)"}
@@ -262,5 +267,85 @@ def gauge_figure(
     axes[1].set_title("the gauge tooth's passage through the mesh", fontsize=9)
     axes[1].legend(fontsize=8)
     fig.suptitle(title or "Root strain gauge", fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+def _align(angle_deg: np.ndarray, y: np.ndarray, fe_angle: np.ndarray, fe: np.ndarray) -> float:
+    """Angle (deg) to add to a measured average so that it best overlays the FE signal."""
+    grid = np.asarray(angle_deg, float)
+    ref = np.interp(grid, fe_angle, fe, period=360.0)
+    yy = np.where(np.isnan(y), np.nanmean(y), y)
+    xc = np.fft.irfft(
+        np.fft.rfft(ref - ref.mean()) * np.conj(np.fft.rfft(yy - yy.mean())), n=grid.size
+    )
+    i = int(np.argmax(xc))
+    a, b, c = xc[i - 1], xc[i], xc[(i + 1) % grid.size]
+    den = a - 2 * b + c
+    frac = 0.5 * (a - c) / den if den < 0 else 0.0
+    return float((i + frac) * 360.0 / grid.size)
+
+
+def overlay_figure(
+    fe_angle_deg: np.ndarray,
+    fe_static: np.ndarray,
+    fe_dynamic: np.ndarray,
+    rows: list[MeasuredGauge],
+    f_speed_Hz: float,
+    f_ref_Hz: float,
+    title: str = "",
+):
+    """Averaged measured passages (with the band of the single passages) over the predicted ones.
+
+    One row per gauge (at most four): left the reference record against the FE at the
+    static load, right the record at speed against the FE x dynamic load; the measured
+    averages are shifted in angle onto the prediction (cross-correlation).
+    """
+    rows = rows[:4]
+    fig, axes = plt.subplots(len(rows), 2, figsize=(11, 3.2 * len(rows) + 0.6), squeeze=False)
+    fe_angle_deg = np.asarray(fe_angle_deg, float)
+    active = np.flatnonzero(np.abs(fe_static - np.median(fe_static)) > 0.02 * np.ptp(fe_static))
+    lo, hi = (fe_angle_deg[active[0]], fe_angle_deg[active[-1]]) if active.size else (0, 360)
+    pad = max(0.3 * (hi - lo), 2.0)
+    for r, g in enumerate(rows):
+        for col, (avg, fe, lab_fe, f) in enumerate(
+            (
+                (g.reference, fe_static, "FE, static load", f_ref_Hz),
+                (g.speed, fe_dynamic, "FE x dynamic load", f_speed_Hz),
+            )
+        ):
+            ax = axes[r, col]
+            shift = _align(avg.angle_deg, avg.mean, fe_angle_deg, fe)
+            a = (avg.angle_deg + shift - lo + pad) % 360.0 + lo - pad
+            order = np.argsort(a)
+            ax.fill_between(
+                a[order],
+                avg.band_lo[order],
+                avg.band_hi[order],
+                color="0.8",
+                label=f"single passages (2.5-97.5 %, {avg.n_turns} turns)",
+            )
+            ax.plot(fe_angle_deg, fe, lw=1.2, label=lab_fe)
+            ax.plot(
+                a[order],
+                avg.mean[order],
+                lw=1.0,
+                ls="--",
+                label=f"measured average, pp {avg.pp:.1f} "
+                f"[{avg.pp_ci[0]:.1f}, {avg.pp_ci[1]:.1f}] microstrain",
+            )
+            ax.set_xlim(lo - pad, hi + pad)
+            ax.set_xlabel("gear angle, deg")
+            ax.set_ylabel("root strain, microstrain")
+            ax.set_title(
+                f"{g.name}: {f:g} Hz mesh, {avg.samples_per_mesh_period:.1f} samples per mesh "
+                f"period" + (f", K_V {g.kv:.3f}" if col else ""),
+                fontsize=8,
+            )
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=7)
+    fig.suptitle(
+        title or "Measured (order-domain average) versus predicted gauge passage", fontsize=10
+    )
     fig.tight_layout()
     return fig

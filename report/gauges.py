@@ -460,86 +460,99 @@ def measured_gauges(
     return rows, summary
 
 
-def _align(angle_deg: np.ndarray, y: np.ndarray, fe_angle: np.ndarray, fe: np.ndarray) -> float:
-    """Angle (deg) to add to a measured average so that it best overlays the FE signal."""
-    grid = np.asarray(angle_deg, float)
-    ref = np.interp(grid, fe_angle, fe, period=360.0)
-    yy = np.where(np.isnan(y), np.nanmean(y), y)
-    xc = np.fft.irfft(
-        np.fft.rfft(ref - ref.mean()) * np.conj(np.fft.rfft(yy - yy.mean())), n=grid.size
-    )
-    i = int(np.argmax(xc))
-    a, b, c = xc[i - 1], xc[i], xc[(i + 1) % grid.size]
-    den = a - 2 * b + c
-    frac = 0.5 * (a - c) / den if den < 0 else 0.0
-    return float((i + frac) * 360.0 / grid.size)
+@dataclass
+class GaugeComparison:
+    """The FE gauge signal, its prediction at speed and the measured averages, if any."""
+
+    column: str
+    angle_deg: np.ndarray
+    static: np.ndarray  # FE gauge signal at the static load (microstrain)
+    dynamic: np.ndarray  # predicted signal at speed (microstrain)
+    mesh_frequency_Hz: float
+    measured: list[MeasuredGauge]
+    summary: dict  # gauges.json
 
 
-def overlay_figure(
-    fe_angle_deg: np.ndarray,
-    fe_static: np.ndarray,
-    fe_dynamic: np.ndarray,
-    rows: list[MeasuredGauge],
-    f_speed_Hz: float,
-    f_ref_Hz: float,
-    title: str = "",
-):
-    """Averaged measured passages (with the band of the single passages) over the predicted ones.
+def compare_gauges(
+    fem_gauges: str,
+    steady: str,
+    teeth: int,
+    p: dict,
+    measured_speed: str | None = None,
+    measured_reference: str | None = None,
+) -> GaugeComparison:
+    """FE gauge signal x dynamic load of a steady run, against the published or measured values.
 
-    One row per gauge (at most four): left the reference record against the FE at the
-    static load, right the record at speed against the FE x dynamic load; the measured
-    averages are shifted in angle onto the prediction (cross-correlation).
+    ``p`` is the ``analysis.gauges`` section; ``measured_speed`` / ``measured_reference``
+    (used when ``measured_speed`` is given) are gauge records at speed and at a low
+    reference speed, averaged in the order domain (:func:`measured_gauges`).
     """
-    import matplotlib
+    from formats import history as history_file
+    from formats import table
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    rows = rows[:4]
-    fig, axes = plt.subplots(len(rows), 2, figsize=(11, 3.2 * len(rows) + 0.6), squeeze=False)
-    fe_angle_deg = np.asarray(fe_angle_deg, float)
-    active = np.flatnonzero(np.abs(fe_static - np.median(fe_static)) > 0.02 * np.ptp(fe_static))
-    lo, hi = (fe_angle_deg[active[0]], fe_angle_deg[active[-1]]) if active.size else (0, 360)
-    pad = max(0.3 * (hi - lo), 2.0)
-    for r, g in enumerate(rows):
-        for col, (avg, fe, lab_fe, f) in enumerate(
-            (
-                (g.reference, fe_static, "FE, static load", f_ref_Hz),
-                (g.speed, fe_dynamic, "FE x dynamic load", f_speed_Hz),
-            )
-        ):
-            ax = axes[r, col]
-            shift = _align(avg.angle_deg, avg.mean, fe_angle_deg, fe)
-            a = (avg.angle_deg + shift - lo + pad) % 360.0 + lo - pad
-            order = np.argsort(a)
-            ax.fill_between(
-                a[order],
-                avg.band_lo[order],
-                avg.band_hi[order],
-                color="0.8",
-                label=f"single passages (2.5-97.5 %, {avg.n_turns} turns)",
-            )
-            ax.plot(fe_angle_deg, fe, lw=1.2, label=lab_fe)
-            ax.plot(
-                a[order],
-                avg.mean[order],
-                lw=1.0,
-                ls="--",
-                label=f"measured average, pp {avg.pp:.1f} "
-                f"[{avg.pp_ci[0]:.1f}, {avg.pp_ci[1]:.1f}] microstrain",
-            )
-            ax.set_xlim(lo - pad, hi + pad)
-            ax.set_xlabel("gear angle, deg")
-            ax.set_ylabel("root strain, microstrain")
-            ax.set_title(
-                f"{g.name}: {f:g} Hz mesh, {avg.samples_per_mesh_period:.1f} samples per mesh "
-                f"period" + (f", K_V {g.kv:.3f}" if col else ""),
-                fontsize=8,
-            )
-            ax.grid(alpha=0.3)
-            ax.legend(fontsize=7)
-    fig.suptitle(
-        title or "Measured (order-domain average) versus predicted gauge passage", fontsize=10
+    fem = table.read(fem_gauges, ("gear_angle_deg",))
+    col = p["gauge_column"] or sorted(c for c in fem if c.startswith("gauge_"))[0]
+    if col not in fem:
+        raise table.ContractError(f"{fem_gauges}: no column {col!r}")
+    angle, g = fem["gear_angle_deg"], fem[col]
+    order = np.argsort(angle)
+    angle, g = angle[order], g[order]
+    run = history_file.read(steady, ("time_s", "mesh_frequency_Hz", "mesh_force_N"))
+    f_mesh = float(np.mean(run.mesh_frequency_Hz))
+    t = run.time_s
+    skip_s = t[0] + p["steady_skip_fraction"] * (t[-1] - t[0])
+    dyn = dynamic_gauge_signal(
+        angle, g, t, run.mesh_force_N, run.static_mesh_force_N, f_mesh, teeth, skip_s=skip_s
     )
-    fig.tight_layout()
-    return fig
+    out = {
+        "gauge_column": col,
+        "n_teeth": teeth,
+        "static": {
+            "torque_Nm": p["torque_Nm"],
+            "fe_pp_microstrain": dyn.pp_static,
+            "measured_pp_microstrain": p["published_pp_microstrain"],
+            "measured_source": "published (data/published_results.yaml)",
+        },
+        "dynamic": {
+            "mesh_frequency_Hz": f_mesh,
+            "kv_mesh_force": float(np.max(run.mesh_force_N[t >= skip_s]) / run.static_mesh_force_N),
+            "kv_gauge_predicted": dyn.kv_gauge,
+            "kv_gauge_predicted_median_passage": dyn.pp_dynamic_median / dyn.pp_static,
+            "pp_dynamic_microstrain": dyn.pp_dynamic_max,
+            "kv_measured": p["published_kv"],
+            "measured_source": "published (data/published_results.yaml)",
+            "assumption": "mesh-induced gauge strain scales with F_dyn(t)/F_static along the "
+            "gauge tooth's passage (linear FE, load share independent of the load)",
+        },
+    }
+    rows: list[MeasuredGauge] = []
+    if measured_speed:
+        rate = p["measured_sample_rate_Hz"]
+        spd = read_measured_csv(measured_speed, rate)
+        ref = read_measured_csv(measured_reference, rate)
+        rows, meas = measured_gauges(spd, ref, teeth, p)
+        del spd, ref  # the averages hold what the figure needs
+        out["measured"] = meas
+        d, s = out["dynamic"], out["static"]
+        d["kv_measured"] = meas["kv"]
+        d["kv_measured_ci"] = meas["kv_ci"]
+        d["kv_measured_per_gauge"] = {k: v["kv"] for k, v in meas["per_gauge"].items()}
+        d["measured_source"] = f"{measured_speed} / {measured_reference}"
+        # the speed of the record (its file header or the config), for the summary's labels
+        first = next(iter(meas["per_gauge"].values()))
+        d["kv_measured_mesh_frequency_Hz"] = first["speed"]["mesh_frequency_Hz"]
+        s["measured_pp_microstrain"] = meas["static_pp_microstrain"]
+        s["measured_pp_ci_microstrain"] = meas["static_pp_ci_microstrain"]
+        s["measured_source"] = measured_reference
+        for sec in (s, d):
+            sec["measured_confidence_level"] = p["confidence_level"]
+            sec["measured_turns"] = {
+                "reference": min(r.reference.n_turns for r in rows),
+                "speed": min(r.speed.n_turns for r in rows),
+            }
+    for sec in ("static", "dynamic"):
+        d = out[sec]
+        pred = d.get("fe_pp_microstrain", d.get("kv_gauge_predicted"))
+        meas_v = d.get("measured_pp_microstrain", d.get("kv_measured"))
+        d["relative_difference"] = (pred - meas_v) / meas_v if meas_v else None
+    return GaugeComparison(col, angle, g, dyn.dynamic_microstrain, f_mesh, rows, out)

@@ -70,3 +70,62 @@ def distinct_points(pmap: PoincareMap, rel_tol: float = 1e-3) -> int:
             if len(centres) > 1000:  # a cloud (quasi-periodic or chaotic): stop counting
                 break
     return len(centres)
+
+
+@dataclass
+class RunSection:
+    """The Poincare map of one steady run and what the report says about it."""
+
+    pmap: PoincareMap
+    n_distinct: int
+    mesh_frequency_Hz: float
+    title: str
+    summary: dict
+
+
+def run_section(
+    path: str, distinct_tol: float, skip_fraction: float, label: str = ""
+) -> RunSection:
+    """The map of the steady run ``path`` after ``skip_fraction`` of it, its distinct points."""
+    from formats import history as history_file
+
+    run = history_file.read(path, ("time_s", "mesh_frequency_Hz", "dte_um"))
+    t = run.time_s
+    skip = t[0] + skip_fraction * (t[-1] - t[0])
+    pm = poincare_section(t, run.mesh_frequency_Hz, run.dte_um, skip_s=skip)
+    n = distinct_points(pm, distinct_tol)
+    f = float(np.mean(run.mesh_frequency_Hz))
+    kind = "a cloud (>1000)" if n > 1000 else f"{n} distinct point(s)"
+    title = (
+        f"Poincare map, {run.attrs.get('mesh_model', '')} mesh, {f:.1f} Hz, "
+        f"mesh damping {run.attrs.get('mesh_damping_ratio')}, {label}\n"
+        f"{len(pm.time_s)} mesh periods after the transient: {kind}"
+    )
+    summary = {
+        "mesh_frequency_Hz": f,
+        "mesh_damping_ratio": run.attrs.get("mesh_damping_ratio"),
+        "initial_offset_um": run.attrs.get("initial_offset_um"),
+        "mesh_model": run.attrs.get("mesh_model"),
+        "n_periods": len(pm.time_s),
+        "n_distinct": n,
+        "te_spread_um": float(np.ptp(pm.te_um)) if len(pm.te_um) else 0.0,
+        "te_span_um": pm.te_span_um,
+    }
+    return RunSection(pm, n, f, title, summary)
+
+
+def steady_params(dynamics: dict, poincare: dict, zeta: float, f_Hz: float) -> dict:
+    """The dynamics section of a Poincare run: the steady run's, with the Poincare settings.
+
+    The sample rate is ``samples_per_period`` x the mesh frequency so that the
+    once-per-period samples fall on the output grid (no interpolation error in the map).
+    """
+    dyn = dict(dynamics, steady=dict(dynamics["steady"]))
+    dyn["mesh_damping_ratio"] = float(zeta)
+    dyn["mesh_model"] = poincare["mesh_model"]
+    dyn["steady"]["sample_rate_Hz"] = poincare["samples_per_period"] * f_Hz
+    dyn["steady"]["rtol"] = poincare["rtol"]
+    for key in ("transient_s", "record_s"):
+        if poincare[key] is not None:
+            dyn["steady"][key] = poincare[key]
+    return dyn

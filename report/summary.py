@@ -7,15 +7,15 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+#: Single-DOF resonance of the test pair quoted by the paper (ISO 6336 mesh stiffness, rig
+from formats import modal as modal_file
 from formats.kv import read as read_kv
 from formats.kv import read_periodic as read_periodic_table
 from formats.labels import number
 
 #: Single-DOF resonance of the test pair quoted by the paper (ISO 6336 mesh stiffness, rig
 from formats.table import read as read_table
-
-#: Single-DOF resonance of the test pair quoted by the paper (ISO 6336 mesh stiffness, rig
-from report.io import read_json, read_modal
+from report.io import read_json
 
 #: Single-DOF resonance of the test pair quoted by the paper (ISO 6336 mesh stiffness, rig
 #: inertias), the paper's section on the test gears; not in published_results.yaml.
@@ -38,19 +38,6 @@ def _num(x, fmt: str = ".4g") -> str:
     if x is None or (isinstance(x, float) and not np.isfinite(x)):
         return "n/a"
     return format(x, fmt)
-
-
-def _case_at_stiffness(modal: str | Path, k_N_per_m: float):
-    """(case name, frequencies) of the modal.csv case at ``k_N_per_m`` (0.1 %), or None."""
-    t = read_table(modal)
-    if "case" not in t or "k_mesh_N_per_m" not in t:
-        return None
-    for name in dict.fromkeys(str(c) for c in t["case"]):
-        sel = np.array([str(c) == name for c in t["case"]], dtype=bool)
-        if abs(float(t["k_mesh_N_per_m"][sel][0]) - k_N_per_m) <= 1e-3 * k_N_per_m:
-            m = read_modal(modal, name)
-            return name, np.asarray(m["frequency_Hz"], float)
-    return None
 
 
 def kv_peaks(table: dict, prominence: float = 0.02, n_max: int = 6) -> list[int]:
@@ -223,7 +210,7 @@ def build_summary(
         "|---|---|---|---|---|",
     ]
     fem = read_json(fem_summary).get("torques", {}) if fem_summary else {}
-    t150 = fem.get("150", fem.get(str(pub["mesh_stiffness_computed"]["torque_Nm"]), {}))
+    t150 = fem.get(number(pub["mesh_stiffness_computed"]["torque_Nm"]), {})
     k_ref = pub["mesh_stiffness_computed"]["midrange_MN_per_m"]
     k_pred = t150.get("k_midrange_MN_per_m")
     lines.append(
@@ -306,14 +293,15 @@ def build_summary(
     sens = set(pub["natural_frequencies_computed_Hz"].get("mesh_sensitive_modes", []))
     lines += ["## Natural frequencies (free-free, test mesh at its midrange stiffness)", ""]
     if modal and Path(modal).exists():
-        m = read_modal(modal)
-        f_pred = np.asarray(m["frequency_Hz"], float)
+        cases = modal_file.read(modal)
+        m = modal_file.pick(cases, path=modal)
+        f_pred = m.frequencies_hz
         k_pub = pub["natural_frequencies_computed_Hz"].get("mesh_stiffness_MN_per_m", 30.8)
-        rig = _case_at_stiffness(modal, k_pub * 1e6)
-        if rig and rig[0] == m.get("case_name"):
-            rig = None  # the only / chosen case is already the paper's stiffness
+        at = modal_file.at_stiffness(cases, k_pub * 1e6)
+        # the only / chosen case may already be the paper's stiffness
+        rig = (at.name, at.frequencies_hz) if at is not None and at.name != m.name else None
         lines.append(
-            f"Predicted: case `{m.get('case_name', '')}` of `{modal}` (the FE midrange mesh "
+            f"Predicted: case `{m.name}` of `{modal}` (the FE midrange mesh "
             f"stiffness when FE tables are used)"
             + (
                 f"; also case `{rig[0]}` at the paper's {k_pub} MN/m (checks the rig model alone)"

@@ -15,9 +15,9 @@ from scipy import signal
 
 from formats import kv as kv_file
 from formats import steady as steady_file
+from formats.history import Run, write_run
 from formats.table import write as write_table
 from pipeline.atomic import write_json
-from report.io import Run, write_run
 from report.kv import windowed_kv
 
 PUBLISHED_MODES_HZ = [

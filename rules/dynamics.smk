@@ -1,5 +1,5 @@
-# Rules of the dynamics stage's time integration (dynamics/integrator.py, equations.py,
-# meshtable.py, runs.py, compare.py): one job per survey case (dynamics.cases, each a mesh
+# Rules of the dynamics stage's time integration (dynamics/setup.py, runs.py, compare.py,
+# through dynamics/cli.py): one job per survey case (dynamics.cases, each a mesh
 # model), one per steady mesh frequency and case, the harmonic-balance curves, the
 # sensitivity surveys of the analysis (one job per parameter value and case), and the
 # comparison of the cases (published model vs this model) for the summary. Append final
@@ -37,7 +37,7 @@ def _dyn_preload(cases, case_of=None, adjust=None):
     """``cfg_params`` arguments passing each job only its own preload.
 
     The paper law runs under dynamics.paper_preload, the other laws under dynamics.preload
-    (dynamics/runs.py, case_preload). The command reads both keys; each job gets its own
+    (dynamics/setup.py, case_preload). The command reads both keys; each job gets its own
     law's value in both (the other is unused there), so a new paper preload reruns the paper
     jobs only. ``cases``: the mesh models of the rule's jobs; ``case_of(wc)``: a job's.
     """
@@ -155,13 +155,13 @@ rule dynamics_survey:
         unpack(lambda wc: _dyn_tables(wc.dyncase)),
         geometry=_DYN_PAIR,
         rig=_DYN_RIG,
-        code=code("dynamics.runs:survey"),
+        code=code("dynamics.cli:survey"),
     output:
         h5=f"{RESULTS}/dynamics/survey_{{dyncase}}.h5",
         kv=f"{RESULTS}/dynamics/kv_{{dyncase}}.csv",
     params:
         p=cfg_params(
-            "dynamics.runs:survey",
+            "dynamics.cli:survey",
             "dynamics",
             mesh_model=lambda wc: wc.dyncase,
             **_dyn_preload(_DYN_CASES, lambda wc: wc.dyncase),
@@ -184,12 +184,12 @@ rule dynamics_steady:
         unpack(lambda wc: _dyn_tables(_DYN_MODEL)),
         geometry=_DYN_PAIR,
         rig=_DYN_RIG,
-        code=code("dynamics.runs:steady"),
+        code=code("dynamics.cli:steady"),
     output:
         json=f"{RESULTS}/dynamics/steady_{{dynfreq}}Hz.json",
         h5=f"{RESULTS}/dynamics/steady_{{dynfreq}}Hz.h5",
     params:
-        p=cfg_params("dynamics.runs:steady", "dynamics", **_dyn_preload([_DYN_MODEL])),
+        p=cfg_params("dynamics.cli:steady", "dynamics", **_dyn_preload([_DYN_MODEL])),
         tables=lambda wc, input: _dyn_table_args(input),
     threads: 1
     resources:
@@ -210,12 +210,12 @@ rule dynamics_steady_case:
         unpack(lambda wc: _dyn_tables(wc.dyncase)),
         geometry=_DYN_PAIR,
         rig=_DYN_RIG,
-        code=code("dynamics.runs:steady"),
+        code=code("dynamics.cli:steady"),
     output:
         json=f"{RESULTS}/dynamics/steady_{{dyncase}}_{{dynfreq}}Hz.json",
     params:
         p=cfg_params(
-            "dynamics.runs:steady",
+            "dynamics.cli:steady",
             "dynamics",
             mesh_model=lambda wc: wc.dyncase,
             **_dyn_preload(_DYN_CASES, lambda wc: wc.dyncase),
@@ -238,14 +238,14 @@ rule dynamics_periodic:
         ltca=_DYN_LTCA,
         geometry=_DYN_PAIR,
         rig=_DYN_RIG,
-        code=code("dynamics.runs:periodic"),
+        code=code("dynamics.cli:periodic"),
     output:
         f"{RESULTS}/dynamics/kv_periodic_{{pcase}}.csv",
     wildcard_constraints:
         pcase=r"linear|paper",
     params:
         p=cfg_params(
-            "dynamics.runs:periodic", "dynamics", **_dyn_preload(_DYN_PERIODIC, lambda wc: wc.pcase)
+            "dynamics.cli:periodic", "dynamics", **_dyn_preload(_DYN_PERIODIC, lambda wc: wc.pcase)
         ),
     threads: 1
     resources:
@@ -286,7 +286,7 @@ _DYN_SENS_VALUES = {
 
 
 def _dyn_sens_kv(case, param):
-    base = _DYN.get(param)
+    base = _DYN[param]
     own = case == _DYN_SENS_OWN
     folder = f"{RESULTS}/dynamics/sensitivity" + ("" if own else f"/{case}")
     out = []
@@ -309,7 +309,7 @@ rule dynamics_sensitivity_case:
         fa_all=[_DYN_FA] if _DYN_FA else [],
         geometry=_DYN_PAIR,
         rig=_DYN_RIG,
-        code=code("dynamics.runs:survey"),
+        code=code("dynamics.cli:survey"),
     output:
         h5=temp(f"{RESULTS}/dynamics/sensitivity/{{dyncase}}/survey_{{sparam}}_{{svalue}}.h5"),
         kv=f"{RESULTS}/dynamics/sensitivity/{{dyncase}}/kv_{{sparam}}_{{svalue}}.csv",
@@ -318,7 +318,7 @@ rule dynamics_sensitivity_case:
         svalue=r"[0-9.eE+-]+",
     params:
         p=cfg_params(
-            "dynamics.runs:survey",
+            "dynamics.cli:survey",
             "dynamics",
             mesh_model=lambda wc: wc.dyncase,
             survey__ramp_duration_s=cfg_key("analysis.sensitivity.ramp_duration_s"),
@@ -462,7 +462,7 @@ _DYN_PRELOAD_ARGS = " ".join(
     for c in _DYN_CASES
 )
 _DYN_PRELOAD_PARAMS = {
-    name: cfg_value("dynamics.compare:compare", f"dynamics.{name}")
+    name: cfg_value("dynamics.cli:compare", f"dynamics.{name}")
     for name, used in (
         ("preload", any(c != "paper" for c in _DYN_CASES)),
         ("paper_preload", "paper" in _DYN_CASES),
@@ -474,7 +474,7 @@ _DYN_PRELOAD_PARAMS = {
 rule dynamics_case_comparison:
     input:
         unpack(_dyn_compare_inputs),
-        code=code("dynamics.compare:compare"),
+        code=code("dynamics.cli:compare"),
     output:
         f"{RESULTS}/dynamics/case_comparison.json",
     params:
@@ -502,7 +502,7 @@ rule dynamics_kv_figure:
         periodic=f"{RESULTS}/dynamics/kv_periodic_linear.csv",
         steady=expand(f"{RESULTS}/dynamics/steady_{{f}}Hz.json", f=_DYN_STEADY),
         published="data/published_results.yaml",
-        code=code("dynamics.runs:kv-figure"),
+        code=code("dynamics.cli:kv-figure"),
     output:
         report(
             f"{RESULTS}/dynamics/kv_survey.png",
@@ -537,7 +537,7 @@ rule analysis_sensitivity_survey:
         force_approach=[_DYN_FA] if _DYN_FA else [],
         pair=_DYN_PAIR,
         rig=_DYN_RIG,
-        code=code("dynamics.runs:survey"),
+        code=code("dynamics.cli:survey"),
     output:
         h5=temp(f"{RESULTS}/dynamics/sensitivity/survey_{{param}}_{{value}}.h5"),
         kv=f"{RESULTS}/dynamics/sensitivity/kv_{{param}}_{{value}}.csv",
@@ -547,7 +547,7 @@ rule analysis_sensitivity_survey:
     params:
         fa=lambda wc, input: optional("--force-approach", input.force_approach),
         p=cfg_params(
-            "dynamics.runs:survey",
+            "dynamics.cli:survey",
             "dynamics",
             mesh_model=cfg_key("analysis.sensitivity.mesh_model"),
             survey__ramp_duration_s=cfg_key("analysis.sensitivity.ramp_duration_s"),

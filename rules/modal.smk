@@ -1,4 +1,5 @@
-# Rules of the rig model's modal analysis (dynamics/rig.py, modal.py, campbell.py).
+# Rules of the rig model's modal analysis (dynamics/rig.py, modal.py, campbell.py,
+# through dynamics/cli.py).
 # Included by the Snakefile after rules/dynamics.smk.
 
 _MODAL_FE = dag_key("dynamics.modal.use_fe_tables", "dynamics_modal", "dynamics_campbell")
@@ -35,7 +36,7 @@ def _modal_pair(wildcards):
 
 rule dynamics_modal:
     input:
-        code=code("dynamics.modal:modal-table"),
+        code=code("dynamics.cli:modal-table"),
         rig=_DYN_RIG,
         published="data/published_results.yaml",
         ltca=_modal_fe_tables,
@@ -54,7 +55,7 @@ rule dynamics_modal:
             caption="../report/captions/modal_stiffness_sweep.rst",
         ),
     params:
-        p=cfg_params("dynamics.modal:modal-table", "dynamics"),
+        p=cfg_params("dynamics.cli:modal-table", "dynamics"),
         ltca=lambda wc, input: optional("--ltca", input.ltca),
     threads: 1
     resources:
@@ -71,7 +72,7 @@ rule dynamics_modal:
 
 rule dynamics_campbell:
     input:
-        code=code("dynamics.campbell:campbell"),
+        code=code("dynamics.cli:campbell"),
         modal=f"{RESULTS}/dynamics/modal.csv",
         pair=_modal_pair,
     output:
@@ -82,9 +83,9 @@ rule dynamics_campbell:
             caption="../report/captions/modal_campbell.rst",
         ),
     params:
-        p=cfg_params("dynamics.campbell:campbell", "dynamics"),
-        f_start=cfg_value("dynamics.campbell:campbell", "dynamics.survey.mesh_frequency_start_Hz"),
-        f_end=cfg_value("dynamics.campbell:campbell", "dynamics.survey.mesh_frequency_end_Hz"),
+        p=cfg_params("dynamics.cli:campbell", "dynamics"),
+        f_start=cfg_value("dynamics.cli:campbell", "dynamics.survey.mesh_frequency_start_Hz"),
+        f_end=cfg_value("dynamics.cli:campbell", "dynamics.survey.mesh_frequency_end_Hz"),
         pair=lambda wc, input: optional("--pair", input.pair),
     threads: 1
     resources:
@@ -100,7 +101,7 @@ rule dynamics_campbell:
 
 rule dynamics_modal_frf:
     input:
-        code=code("dynamics.modal:modal-frf"),
+        code=code("dynamics.cli:modal-frf"),
         rig=_DYN_RIG,
     output:
         csv=f"{RESULTS}/dynamics/modal_frf.csv",
@@ -110,9 +111,9 @@ rule dynamics_modal_frf:
             caption="../report/captions/modal_frf.rst",
         ),
     params:
-        p=cfg_params("dynamics.modal:modal-frf", "dynamics"),
-        f_start=cfg_value("dynamics.modal:modal-frf", "dynamics.survey.mesh_frequency_start_Hz"),
-        f_end=cfg_value("dynamics.modal:modal-frf", "dynamics.survey.mesh_frequency_end_Hz"),
+        p=cfg_params("dynamics.cli:modal-frf", "dynamics"),
+        f_start=cfg_value("dynamics.cli:modal-frf", "dynamics.survey.mesh_frequency_start_Hz"),
+        f_end=cfg_value("dynamics.cli:modal-frf", "dynamics.survey.mesh_frequency_end_Hz"),
     threads: 1
     resources:
         mem_mb=1000,

@@ -34,7 +34,7 @@ PARAMS = {
             "fem.cli:gauges",
             "fem.cli:summary",
             "fem.cli:force-approach",
-            "dynamics.runs:steady",
+            "dynamics.cli:steady",
         ],
     },
     "collect": {"run": "_collect", "keys": ["sweeps.designs"]},

@@ -15,8 +15,32 @@ ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
+#: The rig of the published model (table 4 of the paper), as a path and as a string.
+RIG_FILE = ROOT / "data" / "rig_table4.yaml"
+RIG = str(RIG_FILE)
+#: Base radius of the test gears (m) and the static mesh force at 150 N m (N).
+R_B = 0.0645
+F0 = 150.0 / R_B
+
 # Two cores are shared by the whole suite: keep BLAS from oversubscribing them.
 os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+
+def hostile_settings():
+    """Hypothesis settings of the hostile-input tests.
+
+    derandomize: the same examples on every run, so CI pass/fail does not flip between
+    runs (the known hostile cases found by random search are pinned as explicit tests).
+    """
+    from hypothesis import HealthCheck, settings
+
+    return settings(
+        max_examples=60,
+        deadline=None,
+        derandomize=True,
+        database=None,
+        suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
+    )
 
 
 _fresh_counter = itertools.count()

@@ -13,7 +13,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from dynamics.compare import compare, main
+from dynamics.__main__ import main
+from dynamics.compare import compare
 from report.summary import published_vs_model
 from tests.conftest import ROOT
 
@@ -105,7 +106,7 @@ def test_comparison_numbers_by_construction(inputs):
 def test_compare_cli_writes_json(inputs, tmp_path):
     kv, endurance, quasi, sens, modal = inputs
     out = tmp_path / "cmp.json"
-    args = ["--kv", *(f"{c}={p}" for c, p in kv.items())]
+    args = ["compare", "--kv", *(f"{c}={p}" for c, p in kv.items())]
     args += ["--endurance", *(f"{c}={p}" for c, p in endurance.items())]
     args += ["--quasi-static", *(f"{c}={p}" for c, p in quasi.items())]
     te = sens["paper"]["te_amplitude_scale"]

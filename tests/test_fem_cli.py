@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from fem import cli
+from formats import ltca as ltca_file
 from geometry.gear import pair_from_params
 from geometry.outputs import write_all
 from pipeline.params import full_section
@@ -132,18 +133,9 @@ def run(tmp_path_factory):
 
 def test_ltca_columns_and_values(run):
     cols = header(run / "ltca_150Nm.csv")
-    assert cols[:9] == [
-        "mesh_phase",
-        "roll_angle_deg",
-        "hub_rotation_rad",
-        "lste_um",
-        "e0_um",
-        "k_secant_N_per_m",
-        "k_tangent_N_per_m",
-        "pairs_in_contact",
-        "max_contact_pressure_MPa",
-    ]
-    assert all(c.startswith("load_share_pair_") for c in cols[9:]) and len(cols) > 10
+    n = len(ltca_file.COLUMNS)
+    assert tuple(cols[:n]) == ltca_file.COLUMNS
+    assert all(c.startswith("load_share_pair_") for c in cols[n:]) and len(cols) > n + 1
     data = np.genfromtxt(run / "ltca_150Nm.csv", delimiter=",", names=True)
     assert data["mesh_phase"].tolist() == pytest.approx(np.arange(16) / 16)
     shares = np.loadtxt(run / "ltca_150Nm.csv", delimiter=",", skiprows=1)[:, 9:]

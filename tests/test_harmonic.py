@@ -17,9 +17,8 @@ from dynamics import runs
 from dynamics.harmonic import periodic_response
 from pipeline.config import section_defaults
 from pipeline.params import full_section
-from tests.conftest import ROOT, run_from_orbit
+from tests.conftest import RIG, ROOT, run_from_orbit
 
-RIG = str(ROOT / "data" / "rig_table4.yaml")
 FE_LTCA = str(ROOT / "tests" / "data" / "fe_ltca_150Nm.csv")
 
 

@@ -23,21 +23,15 @@ import numpy as np
 import pytest
 import scipy.linalg
 import yaml
-from hypothesis import HealthCheck, given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 
 from pipeline import cli
 from pipeline import config as cfg
-from tests.conftest import ROOT, fresh_path
+from tests.conftest import ROOT, fresh_path, hostile_settings
 from tests.workflow_utils import SNAKEMAKE, copy_project
 
-SETTINGS = settings(
-    max_examples=60,
-    deadline=None,
-    derandomize=True,
-    database=None,
-    suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
-)
+SETTINGS = hostile_settings()
 
 
 def _clear(exc: BaseException, *names: str) -> str:
@@ -193,7 +187,7 @@ def test_modal_accepts_no_table_the_runs_refuse(tmp_path_factory, edits):
     path = fresh_path(tmp_path_factory, "faults", "ltca_150Nm.csv")
     path.write_text(buf.getvalue())
     try:
-        read_ltca_table(path)  # the reader of every run (dynamics.runs.build_law)
+        read_ltca_table(path)  # the reader of every run (dynamics.setup.build_law)
         runs_ok = True
     except ValueError as exc:
         _clear(exc, str(path))
@@ -446,8 +440,8 @@ def test_fem_stage_on_a_truncated_model_exits_2_naming_it(tmp_path, capsys):
 
 @pytest.mark.parametrize("fraction", [0.02, 0.3, 0.9])
 def test_truncated_h5_run_names_the_file(tmp_path, fraction):
+    from formats.history import read as read_run
     from formats.table import ContractError
-    from report.io import read_run
 
     good = tmp_path / "good.h5"
     with h5py.File(good, "w") as h5:

@@ -24,22 +24,14 @@ import math
 import numpy as np
 import pytest
 import yaml
-from hypothesis import HealthCheck, given, settings
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from formats import kv as kv_file
 from pipeline import config as cfg
-from tests.conftest import ROOT, fresh_path
+from tests.conftest import ROOT, fresh_path, hostile_settings
 
-#: derandomize: the same examples on every run, so CI pass/fail does not flip between runs
-#: (the known hostile cases found by random search are pinned as explicit tests below).
-SETTINGS = settings(
-    max_examples=60,
-    deadline=None,
-    derandomize=True,
-    database=None,
-    suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
-)
+SETTINGS = hostile_settings()
 
 #: Cell texts a CSV writer or a hand-edited file can contain.
 BAD_CELLS = ["", " ", "nan", "NaN", "inf", "-inf", "1e400", "-1e400", "abc", "0x10", "1,5",
@@ -683,8 +675,8 @@ def _pair_doc(pair_json, where, value) -> str:
 @SETTINGS
 @given(edit=pair_doc_edits())
 def test_dynamics_pair_json_reader_valid_or_clear_error(tmp_path_factory, pair_json, edit):
-    """dynamics.runs.read_geometry: (teeth of gear a, backlash in m) as the file states them."""
-    from dynamics.runs import read_geometry
+    """dynamics.setup.read_geometry: (teeth of gear a, backlash in m) as the file states them."""
+    from dynamics.setup import read_geometry
 
     where, value = edit
     path = fresh_path(tmp_path_factory, "hostile", "pair.json")

@@ -13,7 +13,8 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from dynamics.equations import NumpyRHS, make_system, rig_model
+from dynamics.assembly import rig_model
+from dynamics.equations import NumpyRHS, make_system
 from dynamics.integrator import IntegrationError, integrate
 from dynamics.meshtable import (
     MeshLaw,
@@ -26,10 +27,7 @@ from dynamics.meshtable import (
     write_synthetic_tables,
 )
 from dynamics.rig import load_rig
-from tests.conftest import ROOT
-
-RIG = ROOT / "data" / "rig_table4.yaml"
-R_B = 0.0645
+from tests.conftest import R_B, RIG
 
 
 @pytest.fixture(scope="module")

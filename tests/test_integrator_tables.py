@@ -19,8 +19,7 @@ from dynamics.meshtable import (
     synthetic_law_arrays,
     write_synthetic_tables,
 )
-
-F0 = 150.0 / 0.0645
+from tests.conftest import F0
 
 
 @pytest.fixture(scope="module")

@@ -17,12 +17,11 @@ import numpy as np
 import pytest
 
 from dynamics.meshtable import MeshTableError, paper_law, read_ltca_table
-from tests.conftest import ROOT
+from tests.conftest import F0, ROOT
 from tests.test_e2e import _merge, tiny_config
 from tests.workflow_utils import copy_project, planned_jobs, snakemake
 
 EXAMPLE = ROOT / "data" / "example_ltca_150Nm_digitized.csv"
-F0 = 150.0 / 0.0645
 
 
 def _rows(n: int = 16) -> list[list[str]]:

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 import yaml
 
-from dynamics.campbell import crossing_rows, crossings, read_modal_csv
+from dynamics.campbell import crossing_rows, crossings
 from dynamics.modal import (
     configured_cases,
     fe_cases,
@@ -24,12 +24,13 @@ from dynamics.modal import (
     modal_summary,
 )
 from dynamics.rig import assemble, load_rig, loop_ratios
+from formats import modal as modal_file
 from formats.pair import teeth_a as teeth_from_pair
 from pipeline.config import section_defaults
 from pipeline.params import full_section
+from tests.conftest import RIG_FILE
 
 ROOT = Path(__file__).resolve().parents[1]
-RIG_FILE = ROOT / "data" / "rig_table4.yaml"
 PUBLISHED = yaml.safe_load((ROOT / "data" / "published_results.yaml").read_text())[
     "natural_frequencies_computed_Hz"
 ]
@@ -221,14 +222,7 @@ def test_cli_table_and_campbell(tmp_path, capsys):
     assert rc == 0
     with out.open() as fh:
         rows = list(csv.DictReader(fh))
-    assert list(rows[0]) == [
-        "case",
-        "k_mesh_N_per_m",
-        "mode",
-        "frequency_hz",
-        "mesh_energy_fraction",
-        "mesh_sensitive",
-    ]
+    assert tuple(rows[0]) == modal_file.COLUMNS
     assert len(rows) == 4 * 17
     assert {r["mesh_sensitive"] for r in rows} == {"true", "false"}
     assert (tmp_path / "shapes.png").stat().st_size > 10_000
@@ -266,7 +260,7 @@ def test_cli_table_and_campbell(tmp_path, capsys):
         assert int(r["order"]) * fm == pytest.approx(float(r["frequency_hz"]))
         assert float(r["shaft_speed_rpm"]) == pytest.approx(60 * fm / 56)
     # the in-process reader and row builder agree with the CLI
-    again = crossing_rows(read_modal_csv(out), [1, 2], 1400, 9800, 56)
+    again = crossing_rows(modal_file.read(out), [1, 2], 1400, 9800, 56)
     assert len(again) == len(cr)
     rc_bad = _main(
         "campbell",

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from dynamics import runs
-from dynamics.equations import loop_compliance, rig_model, static_state
+from dynamics.assembly import loop_compliance, rig_model
 from dynamics.harmonic import periodic_response
 from dynamics.integrator import integrate
 from dynamics.meshtable import (
@@ -28,13 +28,11 @@ from dynamics.meshtable import (
     paper_law,
 )
 from dynamics.rig import assemble, load_rig, loop_ratios
+from dynamics.statics import static_state
 from pipeline.config import section_defaults
-from tests.conftest import ROOT, run_from_orbit
+from tests.conftest import F0, R_B, RIG, ROOT, run_from_orbit
 
-RIG = str(ROOT / "data" / "rig_table4.yaml")
 FE_LTCA = str(ROOT / "tests" / "data" / "fe_ltca_150Nm.csv")
-R_B = 0.0645
-F0 = 150.0 / R_B
 
 
 @pytest.fixture(scope="module")

@@ -17,7 +17,8 @@ import pytest
 from skfem import MeshTri
 
 from dynamics import runs
-from dynamics.equations import NumpyRHS, rig_model
+from dynamics.assembly import rig_model
+from dynamics.equations import NumpyRHS
 from dynamics.integrator import integrate
 from dynamics.meshtable import linear_law, load_ltca, write_synthetic_tables
 from dynamics.rig import load_rig

@@ -14,6 +14,7 @@ import math
 import numpy as np
 import pytest
 
+from dynamics.assembly import rig_model
 from dynamics.equations import (
     NumpyRHS,
     acceleration,
@@ -23,7 +24,6 @@ from dynamics.equations import (
     mesh_phase,
     pack,
     rhs,
-    rig_model,
     spline_slope,
     spline_value,
 )
@@ -36,10 +36,8 @@ from dynamics.meshtable import (
     write_synthetic_tables,
 )
 from dynamics.rig import load_rig
-from tests.conftest import ROOT
+from tests.conftest import F0, RIG
 
-RIG = ROOT / "data" / "rig_table4.yaml"
-F0 = 150.0 / 0.0645
 B = 40e-6  # half backlash
 
 

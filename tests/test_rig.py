@@ -22,9 +22,9 @@ from dynamics.rig import (
     loop_ratios,
     rig_from_dict,
 )
+from tests.conftest import RIG_FILE
 
 ROOT = Path(__file__).resolve().parents[1]
-RIG_FILE = ROOT / "data" / "rig_table4.yaml"
 
 
 @pytest.fixture(scope="module")

@@ -13,12 +13,11 @@ from dynamics import runs
 from dynamics.__main__ import main
 from dynamics.meshtable import write_synthetic_tables
 from dynamics.rig import load_rig
+from formats import history as history_file
 from formats import kv as kv_file
 from pipeline.config import ConfigError, section_defaults
 from pipeline.params import full_section
-from tests.conftest import ROOT
-
-RIG = str(ROOT / "data" / "rig_table4.yaml")
+from tests.conftest import RIG, ROOT
 
 
 @pytest.fixture(scope="module")
@@ -129,7 +128,7 @@ def test_torque_preload_statics_exact_at_every_phase_on_fe_table(inputs):
     test mesh M / r_b at every phase, and the approach is the FE loaded TE, to
     rounding; the position-controlled twist misses by the loop compliance.
     """
-    from dynamics.equations import static_state
+    from dynamics.statics import static_state
 
     rig = load_rig(RIG)
     M, F0 = 150.0, 150.0 / 0.0645
@@ -231,16 +230,7 @@ def test_short_survey_cli_writes_the_data_contract(inputs, tmp_path):
     )
     assert rc == 0
     with h5py.File(h5p) as h5:
-        for name in (
-            "time_s",
-            "mesh_frequency_Hz",
-            "dte_um",
-            "excitation_um",
-            "mesh_force_N",
-            "contact_state",
-            "accel_11_rad_per_s2",
-            "accel_12_rad_per_s2",
-        ):
+        for name in history_file.DATASETS:
             assert h5[name].shape == (30001,)
         for key in (
             "torque_Nm",

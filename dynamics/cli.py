@@ -1,0 +1,588 @@
+"""Command line of the dynamics stage: the subcommands' arguments, declared keys and handlers.
+
+Each handler reads its inputs, calls the stage's modules and writes its outputs:
+
+- ``survey``, ``steady``, ``periodic``: :mod:`dynamics.runs` (set up by :mod:`dynamics.setup`)
+- ``kv-figure``: :func:`dynamics.figures.kv_figure`
+- ``modal``, ``modal-table``, ``modal-frf``: :mod:`dynamics.modal`
+- ``campbell``: :mod:`dynamics.campbell`
+- ``compare``: :mod:`dynamics.compare`
+
+Every handler imports what it runs inside its body, so a command's code inputs (the
+import closure of its handler, pipeline/params.py) stay its own: a figure does not
+rerun when the integrator changes. Example::
+
+    python -m dynamics survey --params JSON --ltca results/fem/ltca_150Nm.csv \\
+        --force-approach results/fem/force_approach.csv \\
+        --geometry results/geometry/pair.json --rig data/rig_table4.yaml \\
+        --case linear --out-h5 results/dynamics/survey_linear.h5 \\
+        --out-kv results/dynamics/kv_linear.csv
+    python -m dynamics steady ... --frequency-Hz 6533 --out-json ... --out-h5 ...
+    python -m dynamics kv-figure --kv results/dynamics/kv_*.csv --out ....png
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+#: Config keys each subcommand reads; the rules pass exactly these (pipeline/params.py).
+PARAMS = {
+    "survey": {
+        "run": "_cmd_survey",
+        "keys": ["@dynamics.setup:law", "dynamics.mesh_model", "dynamics.survey"],
+    },
+    "steady": {
+        "run": "_cmd_steady",
+        "keys": [
+            "@dynamics.setup:law",
+            "dynamics.mesh_model",
+            "dynamics.steady.rtol",
+            "dynamics.steady.transient_s",
+            "dynamics.steady.record_s",
+            "dynamics.steady.sample_rate_Hz",
+        ],
+    },
+    "periodic": {
+        "run": "_cmd_periodic",
+        "keys": [
+            "@dynamics.setup:law",
+            "dynamics.survey.mesh_frequency_start_Hz",
+            "dynamics.survey.mesh_frequency_end_Hz",
+            "dynamics.periodic",
+        ],
+    },
+    "kv-figure": {"run": "_cmd_kv_figure", "keys": []},
+    "modal": {"run": "_cmd_modal", "keys": ["dynamics.rig_file"]},
+    # rig_file: without --rig (a run by hand)
+    "modal-table": {
+        "run": "_cmd_modal_table",
+        "keys": [
+            "dynamics.rig_file",
+            "dynamics.modal.k_mesh_cases_N_per_m",
+            "dynamics.modal.sensitivity_threshold",
+        ],
+    },
+    "modal-frf": {
+        "run": "_cmd_modal_frf",
+        "keys": [
+            "dynamics.rig_file",
+            "dynamics.modal.k_mesh_cases_N_per_m",
+            "dynamics.modal.sensitivity_threshold",
+            "dynamics.survey.mesh_frequency_start_Hz",
+            "dynamics.survey.mesh_frequency_end_Hz",
+        ],
+    },
+    "campbell": {
+        "run": "_cmd_campbell",
+        "keys": [
+            "dynamics.modal.campbell_orders",
+            "dynamics.modal.teeth",
+            "dynamics.survey.mesh_frequency_start_Hz",
+            "dynamics.survey.mesh_frequency_end_Hz",
+        ],
+    },
+    # the rule passes each case's preload as a label (--preloads), the paper law's
+    # from dynamics.paper_preload
+    "compare": {"run": "_cmd_compare", "keys": ["dynamics.preload", "dynamics.paper_preload"]},
+}
+
+
+# --------------------------------------------------------------------------- runs
+
+
+def _add_inputs(p: argparse.ArgumentParser) -> None:
+    from pipeline.cli import add_params_argument
+
+    add_params_argument(p, "dynamics")
+    p.add_argument(
+        "--ltca", default=None, help="results/fem/ltca_{torque}Nm.csv (linear model at that torque)"
+    )
+    p.add_argument("--force-approach", default=None, help="results/fem/force_approach.csv")
+    p.add_argument("--geometry", required=True, help="results/geometry/pair.json (teeth, backlash)")
+    p.add_argument("--rig", required=True, help="rig YAML, e.g. data/rig_table4.yaml")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
+def _params(args: argparse.Namespace) -> dict[str, Any]:
+    from pipeline.params import parse
+
+    return parse(args.params, f"dynamics.cli:{args.command}", "dynamics")
+
+
+def _cmd_survey(args: argparse.Namespace) -> int:
+    import time
+
+    import numpy as np
+
+    from dynamics.runs import kv_windows, survey, write_h5
+    from formats import kv as kv_file
+
+    params = _params(args)
+    t = time.perf_counter()
+    res = survey(
+        params,
+        args.ltca,
+        args.force_approach,
+        args.geometry,
+        args.rig,
+        args.case,
+        progress=not args.no_progress,
+    )
+    kv = kv_windows(res, int(params["survey"]["kv_window_mesh_periods"]))
+    write_h5(args.out_h5, res)
+    kv_file.write(args.out_kv, kv)
+    a = res.attrs
+    print(
+        f"survey {args.case}: {a['n_steps']} steps ({a['steps_per_mesh_period']:.1f} per mesh "
+        f"period), {a['n_events']} contact events, integration {a['wall_s']:.2f} s, total "
+        f"{time.perf_counter() - t:.2f} s; K_V max {kv['kv'].max():.3f} at "
+        f"{kv['mesh_frequency_Hz'][np.argmax(kv['kv'])]:.0f} Hz; mesh law: {a['mesh_law']}",
+        file=sys.stderr,
+    )
+    return 0
+
+
+def _cmd_steady(args: argparse.Namespace) -> int:
+    import json
+
+    from dynamics.runs import steady, steady_summary, write_h5
+    from pipeline.atomic import write_json
+    from pipeline.cli import check_in_section
+
+    params = _params(args)
+    check_in_section(  # the rules of a configured steady frequency (speed limit, sampling)
+        params, "dynamics", "steady.mesh_frequencies_Hz", args.frequency_Hz, "--frequency-Hz"
+    )
+    res = steady(
+        params,
+        args.ltca,
+        args.force_approach,
+        args.geometry,
+        args.rig,
+        args.frequency_Hz,
+        progress=not args.no_progress,
+        initial_offset_m=args.initial_offset_um * 1e-6,
+    )
+    res.attrs["case"] = args.case or params["mesh_model"]
+    summary = steady_summary(res)
+    if args.out_h5:
+        write_h5(args.out_h5, res)
+    write_json(args.out_json, summary)
+    print(json.dumps(summary, indent=1), file=sys.stderr)
+    return 0
+
+
+def _cmd_kv_figure(args: argparse.Namespace) -> int:
+    from dynamics.figures import kv_figure
+
+    kv_figure(args.kv, args.out, args.steady, args.published, args.periodic)
+    return 0
+
+
+def _cmd_periodic(args: argparse.Namespace) -> int:
+    import time
+
+    import numpy as np
+
+    from dynamics.runs import periodic_kv
+    from formats import kv as kv_file
+    from pipeline.config import ConfigError
+
+    if args.ltca is None:
+        raise ConfigError("periodic needs --ltca (the linear law's FE table)")
+    params = _params(args)
+    t = time.perf_counter()
+    table = periodic_kv(params, args.ltca, args.geometry, args.rig, not args.no_progress, args.case)
+    kv_file.write_periodic(args.out_csv, table)
+    i = int(np.argmax(np.where(table["contact_kept"] > 0, table["kv"], -np.inf)))
+    print(
+        f"periodic K_V: {len(table['kv'])} mesh frequencies in {time.perf_counter() - t:.1f} s; "
+        f"max {table['kv'][i]:.3f} at {table['mesh_frequency_Hz'][i]:.0f} Hz (in contact); "
+        f"{int(np.sum(table['contact_kept'] == 0))} with contact loss",
+        file=sys.stderr,
+    )
+    return 0
+
+
+def _register_runs(subparsers: argparse._SubParsersAction) -> None:
+    """Add the ``survey``, ``steady``, ``periodic`` and ``kv-figure`` subcommands."""
+    p = subparsers.add_parser(
+        "survey",
+        help="speed-ramp vibration survey -> survey_{case}.h5 and kv_{case}.csv",
+        description="Integrate the rig over the mesh-frequency ramp of dynamics.survey "
+        "(model dynamics.mesh_model; --case only names the outputs).",
+    )
+    _add_inputs(p)
+    p.add_argument("--case", required=True, help="case label stored in the file, e.g. linear")
+    p.add_argument("--out-h5", required=True, help="output survey HDF5")
+    p.add_argument("--out-kv", required=True, help="output K_V CSV (per window)")
+    p.set_defaults(func=_cmd_survey)
+
+    q = subparsers.add_parser(
+        "steady",
+        help="constant-speed run -> steady_{f}Hz.json (+ .h5)",
+        description="Integrate at a constant mesh frequency, discard dynamics.steady.transient_s "
+        "and record dynamics.steady.record_s.",
+    )
+    _add_inputs(q)
+    q.add_argument("--frequency-Hz", type=float, required=True, help="mesh frequency (Hz)")
+    q.add_argument("--case", default=None, help="label stored in the JSON (default: mesh model)")
+    q.add_argument(
+        "--initial-offset-um",
+        type=float,
+        default=0.0,
+        help="added to the initial approach (um; Poincare studies)",
+    )
+    q.add_argument("--out-json", required=True, help="output summary JSON")
+    q.add_argument("--out-h5", default=None, help="output time history HDF5")
+    q.set_defaults(func=_cmd_steady)
+
+    h = subparsers.add_parser(
+        "periodic",
+        help="steady-state K_V curve by harmonic balance -> kv_periodic_{case}.csv",
+        description="Periodic steady state of the linear or paper model at every dynamics.periodic."
+        "resolution_Hz over the survey range (permanent contact; no time integration).",
+    )
+    _add_inputs(h)
+    h.add_argument("--out-csv", required=True, help="output CSV (mesh_frequency_Hz, kv, ...)")
+    h.add_argument(
+        "--case",
+        default="linear",
+        help="mesh law: linear or paper (both linear in the compression; checked by the run)",
+    )
+    h.set_defaults(func=_cmd_periodic)
+
+    r = subparsers.add_parser("kv-figure", help="figure of K_V against mesh frequency")
+    r.add_argument("--kv", nargs="+", required=True, help="kv_{case}.csv files")
+    r.add_argument("--steady", nargs="*", default=[], help="steady_{f}Hz.json files")
+    r.add_argument("--published", default=None, help="data/published_results.yaml (measured)")
+    r.add_argument("--periodic", default=None, help="kv_periodic_linear.csv (harmonic balance)")
+    r.add_argument("--out", required=True, help="output figure (PNG/SVG/PDF)")
+    r.set_defaults(func=_cmd_kv_figure)
+
+
+# --------------------------------------------------------------------------- modal analysis
+
+
+def _cmd_modal(args: argparse.Namespace) -> int:
+    from dynamics.modal import modal_analysis
+    from dynamics.rig import load_rig
+    from formats import modal as modal_file
+    from pipeline.cli import check_arg
+    from pipeline.params import parse
+
+    params = parse(args.params, f"dynamics.cli:{args.command}", "dynamics")
+    if args.k_mesh is not None:
+        check_arg(args.k_mesh, "dynamics.modal.k_mesh_cases_N_per_m", "--k-mesh")
+    rig = load_rig(args.rig or params["rig_file"])
+    res = modal_analysis(rig, args.k_mesh)
+    rows = [
+        {
+            "mode": j + 1,
+            "frequency_hz": float(res.frequencies_hz[j]),
+            "mesh_energy_fraction": float(res.mesh_energy_fraction[j]),
+        }
+        for j in range(rig.n_dof)
+    ]
+    sys.stdout.write(modal_file.to_csv(rows, ("mode", "frequency_hz", "mesh_energy_fraction")))
+    return 0
+
+
+def _cmd_modal_table(args: argparse.Namespace) -> int:
+    from dynamics.figures import plot_mode_shapes, plot_stiffness_sweep
+    from dynamics.modal import (
+        MODE_SHAPE_COLUMNS,
+        configured_cases,
+        fe_cases,
+        modal_analysis,
+        modal_rows,
+        modal_summary,
+        mode_shape_rows,
+        stiffness_sweep,
+    )
+    from dynamics.rig import load_rig
+    from formats import modal as modal_file
+    from pipeline.atomic import savefig, write_json, write_text
+    from pipeline.params import parse
+
+    params = parse(args.params, f"dynamics.cli:{args.command}", "dynamics")
+    modal = params["modal"]
+    rig = load_rig(args.rig or params["rig_file"])
+    cases = configured_cases(modal["k_mesh_cases_N_per_m"])
+    if args.ltca:
+        cases += fe_cases(args.ltca)
+    threshold = modal["sensitivity_threshold"]
+    rows = modal_rows(rig, cases, threshold)
+    modal_file.write(args.out, rows)
+    first = modal_analysis(rig, cases[0].k_mesh_N_per_m)
+    if args.shapes_out:
+        write_text(
+            args.shapes_out,
+            modal_file.to_csv(mode_shape_rows(cases[0].name, first), MODE_SHAPE_COLUMNS),
+        )
+    if args.summary_out:
+        published = None
+        if args.published:
+            import yaml
+
+            data = yaml.safe_load(Path(args.published).read_text())
+            published = data["natural_frequencies_computed_Hz"]
+        write_json(args.summary_out, modal_summary(rig, cases[0], threshold, published))
+    if args.figure:
+        import matplotlib.pyplot as plt
+
+        fig = plot_mode_shapes(first, threshold)
+        savefig(fig, args.figure, dpi=120)
+        plt.close(fig)
+    if args.sweep_figure:
+        import matplotlib.pyplot as plt
+
+        k0 = cases[0].k_mesh_N_per_m
+        fig = plot_stiffness_sweep(*stiffness_sweep(rig, k0, threshold), k0, cases)
+        savefig(fig, args.sweep_figure, dpi=120)
+        plt.close(fig)
+    return 0
+
+
+def _cmd_modal_frf(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    from dynamics.figures import plot_frf
+    from dynamics.modal import FRF_COLUMNS, frf_rows, modal_analysis, te_frf
+    from dynamics.rig import load_rig
+    from formats import modal as modal_file
+    from pipeline.atomic import savefig, write_text
+    from pipeline.cli import check_arg
+    from pipeline.config import ConfigError
+    from pipeline.params import parse
+
+    params = parse(args.params, f"dynamics.cli:{args.command}", "dynamics")
+    modal = params["modal"]
+    if args.k_mesh is not None:
+        check_arg(args.k_mesh, "dynamics.modal.k_mesh_cases_N_per_m", "--k-mesh")
+    rig = load_rig(args.rig or params["rig_file"])
+    k = float(modal["k_mesh_cases_N_per_m"][0]) if args.k_mesh is None else args.k_mesh
+    if not args.f_max > args.f_min > 0:
+        raise ConfigError(
+            f"FRF range must satisfy 0 < f_min < f_max, got {args.f_min} Hz .. {args.f_max} Hz"
+        )
+    f = np.linspace(args.f_min, args.f_max, args.points)
+    h, force = te_frf(rig, k, f)
+    write_text(args.out, modal_file.to_csv(frf_rows(f, h, force), FRF_COLUMNS))
+    if args.figure:
+        import matplotlib.pyplot as plt
+
+        survey = (args.survey_start, args.survey_end) if args.survey_start else None
+        fig = plot_frf(modal_analysis(rig, k), f, h, force, modal["sensitivity_threshold"], survey)
+        savefig(fig, args.figure, dpi=120)
+        plt.close(fig)
+    return 0
+
+
+def _register_modal(subparsers: argparse._SubParsersAction) -> None:
+    """Add the ``modal``, ``modal-table`` and ``modal-frf`` subcommands."""
+    from pipeline.cli import add_params_argument
+
+    p = subparsers.add_parser(
+        "modal",
+        help="natural frequencies at one test-mesh stiffness, as CSV on stdout",
+        description="Undamped free-free modes of the rig; prints "
+        "mode,frequency_hz,mesh_energy_fraction.",
+    )
+    add_params_argument(p, "dynamics")
+    p.add_argument(
+        "--k-mesh",
+        type=float,
+        default=None,
+        help="test-mesh stiffness, N/m (default: the rig file's)",
+    )
+    p.add_argument("--rig", default=None, help="rig YAML (default: dynamics.rig_file)")
+    p.set_defaults(func=_cmd_modal)
+
+    q = subparsers.add_parser(
+        "modal-table",
+        help="modes for all stiffness cases -> modal.csv, mode shapes, figure",
+        description="Modal analysis for dynamics.modal.k_mesh_cases_N_per_m plus the "
+        "min/midrange/max of each given LTCA table.",
+    )
+    add_params_argument(q, "dynamics")
+    q.add_argument("--rig", default=None, help="rig YAML (default: dynamics.rig_file)")
+    q.add_argument("--ltca", nargs="*", default=[], help="results/fem/ltca_{torque}Nm.csv tables")
+    q.add_argument("--out", required=True, help="output modal.csv")
+    q.add_argument("--shapes-out", default=None, help="output mode-shape CSV (first case)")
+    q.add_argument("--figure", default=None, help="output mode-shape figure (PNG/SVG/PDF)")
+    q.add_argument("--summary-out", default=None, help="output JSON summary of the first case")
+    q.add_argument(
+        "--sweep-figure",
+        default=None,
+        help="output figure of the frequencies against the test-mesh stiffness",
+    )
+    q.add_argument(
+        "--published",
+        default=None,
+        help="published_results.yaml: compare the first case with its modes",
+    )
+    q.set_defaults(func=_cmd_modal_table)
+
+    r = subparsers.add_parser(
+        "modal-frf",
+        help="linear FRF of DTE and mesh force to a harmonic transmission error",
+        description="Steady harmonic response of the damped rig (test mesh at constant "
+        "stiffness) to a transmission-error excitation e = E exp(i w t).",
+    )
+    add_params_argument(r, "dynamics")
+    r.add_argument("--rig", default=None, help="rig YAML (default: dynamics.rig_file)")
+    r.add_argument("--k-mesh", type=float, default=None,
+                   help="test-mesh stiffness, N/m (default: first of "
+                   "dynamics.modal.k_mesh_cases_N_per_m)")  # fmt: skip
+    r.add_argument("--f-min", type=float, default=10.0, help="lowest frequency, Hz")
+    r.add_argument("--f-max", type=float, default=9800.0, help="highest frequency, Hz")
+    r.add_argument("--points", type=int, default=4000, help="number of frequencies")
+    r.add_argument("--survey-start", type=float, default=None, help="shade from (Hz)")
+    r.add_argument("--survey-end", type=float, default=None, help="shade to (Hz)")
+    r.add_argument("--out", required=True, help="output modal_frf.csv")
+    r.add_argument("--figure", default=None, help="output figure (PNG/SVG/PDF)")
+    r.set_defaults(func=_cmd_modal_frf)
+
+
+# --------------------------------------------------------------------------- Campbell diagram
+
+
+def _cmd_campbell(args: argparse.Namespace) -> int:
+    from dynamics.campbell import CROSSING_COLUMNS, crossing_rows, crossings
+    from dynamics.figures import plot_campbell
+    from formats import modal as modal_file
+    from formats import pair as pair_file
+    from pipeline.atomic import savefig, write_text
+    from pipeline.config import ConfigError
+    from pipeline.params import parse
+
+    params = parse(args.params, "dynamics.cli:campbell", "dynamics")
+    modal = params["modal"]
+    if not args.f_end > args.f_start > 0:
+        raise ConfigError(
+            f"survey range must satisfy 0 < start < end, got start={args.f_start} Hz, "
+            f"end={args.f_end} Hz"
+        )
+    teeth = pair_file.teeth_a(args.pair) if args.pair else int(modal["teeth"])
+    cases = modal_file.read(args.modal)
+    orders = modal["campbell_orders"]
+    rows = crossing_rows(cases, orders, args.f_start, args.f_end, teeth)
+    write_text(args.out, modal_file.to_csv(rows, CROSSING_COLUMNS))
+    if args.figure:
+        import matplotlib.pyplot as plt
+
+        cr = crossings(cases[0].frequencies_hz, orders, args.f_start, args.f_end)
+        fig = plot_campbell(cases, orders, args.f_start, args.f_end, teeth, cr)
+        savefig(fig, args.figure, dpi=120)
+        plt.close(fig)
+    return 0
+
+
+def _register_campbell(subparsers: argparse._SubParsersAction) -> None:
+    """Add the ``campbell`` subcommand."""
+    from pipeline.cli import add_params_argument
+
+    p = subparsers.add_parser(
+        "campbell",
+        help="Campbell diagram and order crossings from modal.csv",
+        description="Crossings of the natural frequencies in modal.csv with the mesh orders "
+        "dynamics.modal.campbell_orders over a mesh-frequency range.",
+    )
+    add_params_argument(p, "dynamics")
+    p.add_argument("--modal", required=True, help="results/dynamics/modal.csv")
+    p.add_argument(
+        "--f-start",
+        type=float,
+        default=1400.0,
+        help="survey start mesh frequency, Hz (default 1400)",
+    )
+    p.add_argument(
+        "--f-end", type=float, default=9800.0, help="survey end mesh frequency, Hz (default 9800)"
+    )
+    p.add_argument(
+        "--pair",
+        default=None,
+        help="results/geometry/pair.json for the tooth count of gear 11 "
+        "(default: dynamics.modal.teeth)",
+    )
+    p.add_argument("--out", required=True, help="output campbell_crossings.csv")
+    p.add_argument("--figure", default=None, help="output Campbell figure (PNG/SVG/PDF)")
+    p.set_defaults(func=_cmd_campbell)
+
+
+# --------------------------------------------------------------------------- case comparison
+
+
+def _pairs(items: list[str]) -> dict[str, str]:
+    out = {}
+    for it in items:
+        key, sep, val = it.partition("=")
+        if not sep:
+            raise SystemExit(f"error: expected KEY=PATH, got {it!r}")
+        out[key] = val
+    return out
+
+
+def _add(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--kv", nargs="+", required=True, help="CASE=kv_{case}.csv")
+    p.add_argument("--endurance", nargs="*", default=[], help="CASE=steady JSON at ~6533 Hz")
+    p.add_argument("--quasi-static", nargs="*", default=[], help="CASE=steady JSON at 140 Hz")
+    p.add_argument(
+        "--sensitivity",
+        nargs="+",
+        action="append",
+        default=[],
+        metavar="ARG",
+        help="CASE PARAM VALUE=kv.csv ... (repeatable)",
+    )
+    p.add_argument("--modal", default=None, help="results/dynamics/modal.csv")
+    p.add_argument("--published", default=None, help="data/published_results.yaml")
+    p.add_argument("--preloads", nargs="*", default=[], help="CASE=preload")
+    p.add_argument("--out", required=True, help="output JSON")
+
+
+def _cmd_compare(args: argparse.Namespace) -> int:
+    from dynamics.compare import compare
+    from pipeline.atomic import write_json
+
+    sens: dict[str, dict[str, dict[float, str]]] = {}
+    for spec in args.sensitivity:
+        if len(spec) < 3:
+            raise SystemExit(f"error: --sensitivity CASE PARAM VALUE=PATH..., got {spec}")
+        case, param, *pairs = spec
+        sens.setdefault(case, {})[param] = {float(k): v for k, v in _pairs(pairs).items()}
+    out = compare(
+        _pairs(args.kv),
+        _pairs(args.endurance),
+        _pairs(args.quasi_static),
+        sens,
+        args.modal,
+        args.published,
+        _pairs(args.preloads),
+    )
+    write_json(args.out, out)
+    return 0
+
+
+def _register_compare(subparsers: argparse._SubParsersAction) -> None:
+    """Add the ``compare`` subcommand."""
+    p = subparsers.add_parser(
+        "compare",
+        help="the mesh-model cases side by side -> case_comparison.json",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    _add(p)
+    p.set_defaults(func=_cmd_compare)
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add every subcommand of the dynamics stage."""
+    _register_runs(subparsers)
+    _register_modal(subparsers)
+    _register_campbell(subparsers)
+    _register_compare(subparsers)
