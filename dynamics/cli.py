@@ -149,7 +149,7 @@ def _cmd_steady(args: argparse.Namespace) -> int:
     import json
 
     from dynamics.runs import steady, steady_summary, write_h5
-    from pipeline.atomic import write_json
+    from formats import steady as steady_file
     from pipeline.cli import check_in_section
 
     params = _params(args)
@@ -170,7 +170,7 @@ def _cmd_steady(args: argparse.Namespace) -> int:
     summary = steady_summary(res)
     if args.out_h5:
         write_h5(args.out_h5, res)
-    write_json(args.out_json, summary)
+    steady_file.write(args.out_json, summary)
     print(json.dumps(summary, indent=1), file=sys.stderr)
     return 0
 

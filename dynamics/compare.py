@@ -17,7 +17,6 @@ TE scale of the TE-amplitude surveys, with the published values beside them wher
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Any
 
@@ -26,6 +25,7 @@ import yaml
 
 from formats import kv as kv_file
 from formats import modal as modal_file
+from formats import steady as steady_file
 from formats.labels import number
 
 #: Step of the TE amplitude scale the comparison reports the K_V gain for.
@@ -96,7 +96,7 @@ def compare(
                 nearest_mode_published_Hz=float(pub_modes[j]) if j < len(pub_modes) else None,
             )
         if case in endurance:
-            d = json.loads(Path(endurance[case]).read_text())
+            d = steady_file.read(endurance[case])
             row.update(
                 endurance_mesh_frequency_Hz=float(d["mesh_frequency_Hz"]),
                 endurance_kv=float(d["kv"]),
@@ -111,7 +111,7 @@ def compare(
                 else None,
             )
         if case in quasi:
-            d = json.loads(Path(quasi[case]).read_text())
+            d = steady_file.read(quasi[case])
             F0 = float(d["static_mesh_force_N"])
             row.update(
                 quasi_static_mesh_frequency_Hz=float(d["mesh_frequency_Hz"]),

@@ -9,7 +9,6 @@
 
 from __future__ import annotations
 
-import json
 import math
 from collections.abc import Sequence
 from pathlib import Path
@@ -18,6 +17,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from formats import kv as kv_file
+from formats import steady as steady_file
 
 if TYPE_CHECKING:  # types only: a figure's code inputs stay this module (pipeline/params.py)
     from dynamics.modal import ModalResult, StiffnessCase
@@ -56,7 +56,7 @@ def kv_figure(
             label="steady state, linear (harmonic balance)",
         )
     for p in steady_json or []:
-        d = json.loads(Path(p).read_text())
+        d = steady_file.read(p)
         ax.plot(
             d["mesh_frequency_Hz"],
             d["kv"],

@@ -133,3 +133,8 @@ def at_stiffness(cases: Sequence[ModalCase], k_N_per_m: float) -> ModalCase | No
         if abs(c.k_mesh_N_per_m - k_N_per_m) <= 1e-3 * k_N_per_m:
             return c
     return None
+
+
+def frequencies(path: str | Path) -> np.ndarray:
+    """Natural frequencies (Hz) of the midrange (or first) case of a modal.csv."""
+    return pick(read(path), path=path).frequencies_hz

@@ -1,14 +1,34 @@
 """``results/dynamics/steady_[{case}_]{f}Hz.json`` (+ ``.h5``): one constant-speed run.
 
-The figures of merit of a steady run at mesh frequency ``f`` (the JSON, written by
-:func:`dynamics.runs.steady_summary`) and its time history (the HDF5, the datasets of
-:mod:`formats.history`). The run of the configured ``dynamics.mesh_model``
-has no case in its name (the report's runs); the other cases' runs have.
+The JSON holds the figures of merit of a steady run at mesh frequency ``f``
+(:func:`dynamics.runs.steady_summary`): at least the :data:`FIGURES` below (SI units,
+TE in um) and the run's bookkeeping (case, torque, static mesh force, tolerances, ...);
+the HDF5 its time history (:mod:`formats.history`). The run of the configured
+``dynamics.mesh_model`` has no case in its name (the report's runs); the other cases'
+runs have. The dynamics stage writes it (:func:`write`); the K_V figure, the case
+comparison and the sweeps read it (:func:`read`).
 """
 
 from __future__ import annotations
 
+import json
+import math
+from pathlib import Path
+from typing import Any
+
 from formats.labels import number
+from formats.table import ContractError
+
+#: Figures of merit every steady JSON holds (finite numbers).
+FIGURES = (
+    "mesh_frequency_Hz",
+    "kv",
+    "te_pp_um",
+    "contact_loss_fraction",
+    "mesh_force_min_N",
+    "mesh_force_max_N",
+    "mesh_force_mean_N",
+)
 
 
 def name(frequency_Hz: float | str, case: str | None = None, suffix: str = ".json") -> str:
@@ -16,3 +36,34 @@ def name(frequency_Hz: float | str, case: str | None = None, suffix: str = ".jso
     ('paper') -> 'steady_paper_6533.3Hz.json'. A string frequency is taken as a label."""
     label = frequency_Hz if isinstance(frequency_Hz, str) else number(frequency_Hz)
     return f"steady_{label}Hz{suffix}" if case is None else f"steady_{case}_{label}Hz{suffix}"
+
+
+def _check(path: str | Path, data: Any) -> dict[str, Any]:
+    if not isinstance(data, dict):
+        raise ContractError(f"{path}: expected a JSON object, got {type(data).__name__}")
+    bad = [
+        k
+        for k in FIGURES
+        if isinstance(data.get(k), bool)
+        or not isinstance(data.get(k), int | float)
+        or not math.isfinite(data[k])
+    ]
+    if bad:
+        raise ContractError(f"{path}: no finite number at {', '.join(bad)}")
+    return data
+
+
+def read(path: str | Path) -> dict[str, Any]:
+    """The summary of a steady run (raises ContractError naming the file and the keys)."""
+    try:
+        data = json.loads(Path(path).read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise ContractError(f"{path}: not a readable steady-run summary ({exc})") from None
+    return _check(path, data)
+
+
+def write(path: str | Path, summary: dict[str, Any]) -> None:
+    """Write a steady run's summary (checked like :func:`read` first)."""
+    from pipeline.atomic import write_json
+
+    write_json(path, _check(path, summary))

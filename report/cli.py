@@ -93,13 +93,6 @@ def _labelled(items: list[str] | None) -> dict[str, str]:
     return out
 
 
-def _modal_frequencies(path: str | None) -> np.ndarray:
-    """Natural frequencies (Hz) of the midrange (or first) case of a modal.csv, if given."""
-    from formats import modal as modal_file
-
-    return modal_file.pick(modal_file.read(path), path=path).frequencies_hz if path else np.empty(0)
-
-
 def _save(fig, path: str | None, dpi: int = 120) -> None:
     import matplotlib.pyplot as plt
 
@@ -165,13 +158,14 @@ def cmd_peak(args) -> int:
 
 
 def cmd_frf(args) -> int:
+    from formats import modal as modal_file
     from formats.table import write as write_table
     from report import figures
     from report.identification import frf_table, identify, modes_table
 
     p = _params(args)["frf"]
     ident = identify(args.survey, p)
-    modal = _modal_frequencies(args.modal)
+    modal = modal_file.frequencies(args.modal) if args.modal else np.empty(0)
     title = f"{args.case} mesh model" if args.case else ""
     lo, hi = p["f_min_Hz"], p["f_max_Hz"]
     fig = figures.frf_figure(
@@ -252,6 +246,7 @@ def cmd_poincare_run(args) -> int:
 
 
 def cmd_waterfall(args) -> int:
+    from formats import modal as modal_file
     from formats.history import read as read_run
     from report import figures
     from report.waterfall import waterfall
@@ -267,7 +262,7 @@ def cmd_waterfall(args) -> int:
         p["window_s"],
         p["max_frequency_Hz"],
     )
-    modal = _modal_frequencies(args.modal)
+    modal = modal_file.frequencies(args.modal) if args.modal else np.empty(0)
     title = f"Waterfall of gear {args.element} angular acceleration, {args.case or ''} survey"
     _save(figures.waterfall_figure(wf, p["orders"], modal, title), args.out_fig)
     return 0
@@ -512,14 +507,20 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Parse ``argv`` and run the subcommand; bad input exits with status 2."""
     from formats.table import ContractError
     from pipeline.config import ConfigError
-    from report.gauges import MeasuredFileError
 
     logging.basicConfig(level=logging.INFO, format="%(levelname)s %(name)s: %(message)s")
     args = build_parser().parse_args(argv)
     try:
         return int(args.func(args) or 0)
-    except (ConfigError, ContractError, MeasuredFileError) as err:
+    except Exception as err:
+        # the gauge records' errors when their reader ran (importing it here would make
+        # report/gauges.py a code input of every report command)
+        gauges = sys.modules.get("report.gauges")
+        errors = (ConfigError, ContractError) + ((gauges.MeasuredFileError,) if gauges else ())
+        if not isinstance(err, errors):
+            raise
         print(f"error: {err}", file=sys.stderr)
         return 2

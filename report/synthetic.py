@@ -207,12 +207,13 @@ def write_tree(out: str | Path, survey_duration_s: float = 1.0, fs_Hz: float = 5
     write_run(dyn / steady_file.name(6533.3, suffix=".h5"), steady)
     # the steady run's figures of merit, as dynamics steady writes them (case comparison)
     f_max, f_mean = float(steady.mesh_force_N.max()), float(steady.mesh_force_N.mean())
-    write_json(
+    steady_file.write(
         dyn / steady_file.name(6533.3),
         {
             "mesh_frequency_Hz": 6533.3,
             "kv": f_max / float(steady.attrs["static_mesh_force_N"]),
             "te_pp_um": float(np.ptp(steady.dte_um)),
+            "mesh_force_min_N": float(steady.mesh_force_N.min()),
             "mesh_force_max_N": f_max,
             "mesh_force_mean_N": f_mean,
             "contact_loss_fraction": float(np.mean(steady.contact_state == 0)),

@@ -133,7 +133,7 @@ def _run_dynamics(config, out: Path, pair: str, model: str, torques: list[str], 
         _run(py + ["dynamics", "steady", "--params", dyn_p, *tables, "--geometry", pair,
                    "--rig", dyn["rig_file"], "--frequency-Hz", fl, "--no-progress",
                    "--out-json", str(js)], label)  # fmt: skip
-        out_steady[fl] = json.loads(js.read_text())
+        out_steady[fl] = steady_file.read(js)
     return out_steady
 
 

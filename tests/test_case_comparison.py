@@ -15,6 +15,8 @@ import pytest
 
 from dynamics.__main__ import main
 from dynamics.compare import compare
+from formats import kv as kv_file
+from formats import steady as steady_file
 from report.summary import published_vs_model
 from tests.conftest import ROOT
 
@@ -23,9 +25,8 @@ PUBLISHED = str(ROOT / "data" / "published_results.yaml")
 
 def _kv(path: Path, f, kv, loss=None) -> str:
     loss = np.zeros(len(f)) if loss is None else loss
-    lines = ["mesh_frequency_Hz,kv,contact_loss,back_side_impacts"]
-    lines += [f"{a:g},{b:.6g},{c:g},0" for a, b, c in zip(f, kv, loss, strict=True)]
-    path.write_text("\n".join(lines) + "\n")
+    zero = np.zeros(len(f))
+    kv_file.write(path, dict(zip(kv_file.COLUMNS, (f, kv, loss, zero), strict=True)))
     return str(path)
 
 
@@ -41,7 +42,7 @@ def _steady(path: Path, f, kv, mean_share) -> str:
         "mesh_force_min_N": 0.9 * mean_share * F0,
         "mesh_force_mean_N": mean_share * F0,
     }
-    path.write_text(json.dumps(d))
+    steady_file.write(path, d)
     return str(path)
 
 
