@@ -17,20 +17,16 @@ TE scale of the TE-amplitude surveys, with the published values beside them wher
 
 from __future__ import annotations
 
-import argparse
-import csv
-import json
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import yaml
 
-#: Config keys each subcommand reads (see pipeline/params.py): the rule passes each case's
-#: preload as a label (``--preloads``), the paper law's from ``dynamics.paper_preload``.
-PARAMS = {
-    "compare": {"run": "_cmd", "keys": ["dynamics.preload", "dynamics.paper_preload"]},
-}
+from formats import kv as kv_file
+from formats import modal as modal_file
+from formats import steady as steady_file
+from formats.labels import number
 
 #: Step of the TE amplitude scale the comparison reports the K_V gain for.
 TE_SCALE_STEP = 0.5
@@ -38,37 +34,11 @@ TE_SCALE_STEP = 0.5
 ENDURANCE_HZ = 6533.0
 
 
-def _pairs(items: list[str]) -> dict[str, str]:
-    out = {}
-    for it in items:
-        key, sep, val = it.partition("=")
-        if not sep:
-            raise SystemExit(f"error: expected KEY=PATH, got {it!r}")
-        out[key] = val
-    return out
-
-
-def _read_kv(path: str | Path) -> dict[str, np.ndarray]:
-    with Path(path).open(newline="") as fh:
-        rows = list(csv.DictReader(fh))
-    return {k: np.array([float(r[k]) for r in rows]) for k in rows[0]} if rows else {}
-
-
 def _modes(path: str | Path) -> tuple[str, np.ndarray, np.ndarray]:
     """(case, frequencies, mesh-energy fractions) of the modal case at 30.8 MN/m or midrange."""
-    with Path(path).open(newline="") as fh:
-        rows = list(csv.DictReader(fh))
-    names = list(dict.fromkeys(r["case"] for r in rows))
-    pick = next((n for n in names if n.endswith("_midrange")), names[0])
-    for n in names:
-        k = float(next(r for r in rows if r["case"] == n)["k_mesh_N_per_m"])
-        if abs(k - 30.8e6) <= 1e-3 * 30.8e6:
-            pick = n
-            break
-    sel = [r for r in rows if r["case"] == pick]
-    f = np.array([float(r["frequency_hz"]) for r in sel])
-    e = np.array([float(r.get("mesh_energy_fraction") or "nan") for r in sel])
-    return pick, f, e
+    cases = modal_file.read(path)
+    case = modal_file.at_stiffness(cases, 30.8e6) or modal_file.pick(cases, path=path)
+    return case.name, case.frequencies_hz, case.mesh_energy_fraction
 
 
 def _kv_at(kv: dict[str, np.ndarray], f_Hz: float) -> float:
@@ -108,7 +78,7 @@ def compare(
         "cases": {},
     }
     for case, path in kv.items():
-        t = _read_kv(path)
+        t = kv_file.read(path)
         i = int(np.nanargmax(t["kv"]))
         f_pk = float(t["mesh_frequency_Hz"][i])
         row: dict[str, Any] = {
@@ -126,7 +96,7 @@ def compare(
                 nearest_mode_published_Hz=float(pub_modes[j]) if j < len(pub_modes) else None,
             )
         if case in endurance:
-            d = json.loads(Path(endurance[case]).read_text())
+            d = steady_file.read(endurance[case])
             row.update(
                 endurance_mesh_frequency_Hz=float(d["mesh_frequency_Hz"]),
                 endurance_kv=float(d["kv"]),
@@ -141,7 +111,7 @@ def compare(
                 else None,
             )
         if case in quasi:
-            d = json.loads(Path(quasi[case]).read_text())
+            d = steady_file.read(quasi[case])
             F0 = float(d["static_mesh_force_N"])
             row.update(
                 quasi_static_mesh_frequency_Hz=float(d["mesh_frequency_Hz"]),
@@ -156,7 +126,7 @@ def compare(
         if "mesh_damping_ratio" in sens:
             loss = {}
             for z, p in sorted(sens["mesh_damping_ratio"].items()):
-                s = _read_kv(p)
+                s = kv_file.read(p)
                 sep = s["contact_loss"] > 0
                 loss[f"{z:g}"] = {
                     "max_contact_loss": float(np.max(s["contact_loss"])),
@@ -172,7 +142,7 @@ def compare(
             row["contact_loss_vs_damping"] = loss
         if "te_amplitude_scale" in sens and len(sens["te_amplitude_scale"]) >= 2:
             sc = np.array(sorted(sens["te_amplitude_scale"]))
-            tabs = [_read_kv(sens["te_amplitude_scale"][x]) for x in sc]
+            tabs = [kv_file.read(sens["te_amplitude_scale"][x]) for x in sc]
             peak = np.array([float(np.max(s["kv"])) for s in tabs])
             end = np.array([_kv_at(s, ENDURANCE_HZ) for s in tabs])
             row["te_scales"] = sc.tolist()
@@ -186,68 +156,8 @@ def compare(
             )
         if "torque_Nm" in sens:
             row["torque_peak_kv"] = {
-                f"{t:g}": float(np.max(_read_kv(p)["kv"]))
+                number(t): float(np.max(kv_file.read(p)["kv"]))
                 for t, p in sorted(sens["torque_Nm"].items())
             }
         out["cases"][case] = row
     return out
-
-
-def main(argv: list[str] | None = None) -> int:
-    """``python -m dynamics compare``."""
-    p = argparse.ArgumentParser(prog="python -m dynamics compare", description=__doc__)
-    _add(p)
-    args = p.parse_args(argv)
-    return _cmd(args)
-
-
-def _add(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--kv", nargs="+", required=True, help="CASE=kv_{case}.csv")
-    p.add_argument("--endurance", nargs="*", default=[], help="CASE=steady JSON at ~6533 Hz")
-    p.add_argument("--quasi-static", nargs="*", default=[], help="CASE=steady JSON at 140 Hz")
-    p.add_argument(
-        "--sensitivity",
-        nargs="+",
-        action="append",
-        default=[],
-        metavar="ARG",
-        help="CASE PARAM VALUE=kv.csv ... (repeatable)",
-    )
-    p.add_argument("--modal", default=None, help="results/dynamics/modal.csv")
-    p.add_argument("--published", default=None, help="data/published_results.yaml")
-    p.add_argument("--preloads", nargs="*", default=[], help="CASE=preload")
-    p.add_argument("--out", required=True, help="output JSON")
-
-
-def _cmd(args: argparse.Namespace) -> int:
-    from pipeline.atomic import write_json
-
-    sens: dict[str, dict[str, dict[float, str]]] = {}
-    for spec in args.sensitivity:
-        if len(spec) < 3:
-            raise SystemExit(f"error: --sensitivity CASE PARAM VALUE=PATH..., got {spec}")
-        case, param, *pairs = spec
-        sens.setdefault(case, {})[param] = {float(k): v for k, v in _pairs(pairs).items()}
-    out = compare(
-        _pairs(args.kv),
-        _pairs(args.endurance),
-        _pairs(args.quasi_static),
-        sens,
-        args.modal,
-        args.published,
-        _pairs(args.preloads),
-    )
-    write_json(args.out, out)
-    return 0
-
-
-def register(subparsers: argparse._SubParsersAction) -> None:
-    """Add the ``compare`` subcommand."""
-    p = subparsers.add_parser(
-        "compare",
-        help="the mesh-model cases side by side -> case_comparison.json",
-        description=__doc__,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
-    _add(p)
-    p.set_defaults(func=_cmd)

@@ -1,320 +1,30 @@
-"""Vibration surveys and steady-state runs of the rig: setup, K_V, output files.
+"""Vibration surveys, steady-state runs and the harmonic-balance K_V curve of the rig.
 
-A run is built from the ``dynamics`` config section, the FE mesh tables, the
-geometry (tooth count, backlash) and the rig file, integrated by
-:mod:`dynamics.integrator` and written as HDF5/CSV/JSON (docs/model.md,
-section 6). Command line::
-
-    python -m dynamics survey --params JSON --ltca results/fem/ltca_150Nm.csv \\
-        --force-approach results/fem/force_approach.csv \\
-        --geometry results/geometry/pair.json --rig data/rig_table4.yaml \\
-        --case linear --out-h5 results/dynamics/survey_linear.h5 \\
-        --out-kv results/dynamics/kv_linear.csv
-    python -m dynamics steady ... --frequency-Hz 6533 --out-json ... --out-h5 ...
-    python -m dynamics kv-figure --kv results/dynamics/kv_*.csv --out ....png
-
-Choices (documented here and in the schema)
--------------------------------------------
-- The mesh model is ``params.mesh_model``; ``--case`` is only the label
-  (the Snakemake rule sets ``mesh_model`` from the case name).
-- Tolerances: ``rtol`` from config, applied to the deviation from the static
-  equilibrium (not to the static loop twist, which is ~100x the vibration);
-  ``atol = rtol * 1 um / r_b`` on the angles and ``* 2 pi f_max`` on the rates.
-- The linear model uses ``--ltca`` when its file name states the configured
-  torque (``ltca_{torque}Nm.csv``); otherwise (preload sensitivity) ``lste``
-  and ``k_tangent`` come from the force-approach law at that torque.
-- ``b`` (half the free play along the line of action) is ``backlash_mm / 2``
-  with ``backlash_mm`` from the geometry unless ``params.backlash_mm`` is set.
-- K_V windows are ``kv_window_mesh_periods`` whole mesh periods of the rigid
-  schedule; K_V = peak mesh force / (M / r_b) in the window.
-- Initial state: at rest in the mean static state (preload at the approach
-  whose phase-averaged force is M / r_b, plus the ramp's inertia load), see
-  :func:`dynamics.equations.rig_model`; ``survey.settle_s`` optionally runs in
-  at the start frequency first. Lightly damped low modes (51 Hz, zeta 0.001)
-  keep a memory of the start for seconds, which matters for short test ramps.
-- Speed ramp with the torque servo (``preload: torque``): the branch 5-...-11
-  that the servo frees is accelerated by the test mesh alone, so the mean
-  static mesh force during the ramp is ``M / r_b`` minus that inertia load
-  (``ramp_mesh_force_N`` in the attrs): -4.8 % for the default 15 s survey,
-  -14 % for a 5 s ramp; a warning is printed below 80 %. K_V stays
-  peak / (M / r_b). (The twist servo's stiff slave shaft carries it: +0.1 %.)
-- ``steady.rtol``: the schema default is the paper's 1e-3; ``config.yaml`` sets
-  1e-6 because at 1e-3 the sub-micrometre TE peak-to-peak at 6533 Hz is off by
-  ~0.7 um (K_V by ~0.6 %); a 1.2 s run costs ~1 s at 1e-6.
+Each run is set up by :func:`dynamics.setup.prepare` (inputs, mesh law, model,
+tolerances; the modelling choices are listed there), integrated by
+:mod:`dynamics.integrator` and reduced here to the figures of merit (K_V windows,
+steady summary); the files are those of :mod:`formats.kv` and :mod:`formats.history`.
+The command line is :mod:`dynamics.cli`.
 """
 
 from __future__ import annotations
 
-import argparse
-import csv
-import io
-import json
 import math
-import re
-import sys
-import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from dynamics import checks
-from dynamics.equations import RigModel, rig_model
-from dynamics.integrator import IntegrationError, Solution, integrate
-from dynamics.meshtable import (
-    LINEAR_KERNEL,
-    MeshLaw,
-    MeshTableError,
-    linear_from_force_approach,
-    linear_law,
-    load_force_approach,
-    nonlinear_law,
-    paper_law,
-    read_ltca_table,
-)
-from dynamics.rig import Rig, RigError, load_rig
+from dynamics.integrator import Solution, integrate
+from dynamics.meshtable import LINEAR_KERNEL
+from dynamics.setup import Setup, prepare
+from formats import history as history_file
+from formats import kv as kv_file
 from pipeline.config import ConfigError
 
-#: Config keys each subcommand reads; the rules pass exactly these (pipeline/params.py).
-PARAMS = {
-    "survey": {
-        "run": "_cmd_survey",
-        "keys": ["@dynamics.runs:law", "dynamics.mesh_model", "dynamics.survey"],
-    },
-    "steady": {
-        "run": "_cmd_steady",
-        "keys": [
-            "@dynamics.runs:law",
-            "dynamics.mesh_model",
-            "dynamics.steady.rtol",
-            "dynamics.steady.transient_s",
-            "dynamics.steady.record_s",
-            "dynamics.steady.sample_rate_Hz",
-        ],
-    },
-    "periodic": {
-        "run": "_cmd_periodic",
-        "keys": [
-            "@dynamics.runs:law",
-            "dynamics.survey.mesh_frequency_start_Hz",
-            "dynamics.survey.mesh_frequency_end_Hz",
-            "dynamics.periodic",
-        ],
-    },
-    "kv-figure": {"run": "_cmd_kv_figure", "keys": []},
-    # not a subcommand: what every run's model reads (prepare)
-    "law": {
-        "run": None,
-        "keys": [
-            "dynamics.torque_Nm",
-            "dynamics.te_amplitude_scale",
-            "dynamics.backlash_mm",
-            "dynamics.max_speed_rpm",
-            "dynamics.mesh_damping_ratio",
-            "dynamics.preload",
-            "dynamics.paper_preload",
-        ],
-    },
-}
-
-KV_COLUMNS = ("mesh_frequency_Hz", "kv", "contact_loss", "back_side_impacts")
-#: Absolute-tolerance scale of the vibratory angles (rad): 1 um along the line of
-#: action of the test gears; rates scale with 2 pi f_max. The error is measured
-#: from the static equilibrium, so rtol applies to the vibration itself.
-ATOL_ANGLE_RAD = 1e-6 / 0.0645
-#: A ramp whose inertia load leaves the test mesh less than this fraction of M / r_b
-#: (mean static force during the ramp) is warned about.
-RAMP_FORCE_WARN = 0.8
 #: Progress-bar updates (integration chunks) of a full-length survey.
 SURVEY_CHUNKS = 150
-
-
-class GeometryError(ValueError):
-    """results/geometry/pair.json lacks what the dynamics stage needs."""
-
-
-# --------------------------------------------------------------------------- inputs
-
-
-def read_geometry(path: str | Path) -> tuple[int, float]:
-    """``(teeth of gear a, total backlash along the line of action in m)`` from pair.json.
-
-    Reads ``gears.a.teeth`` (a positive integer) and ``backlash_mm`` (a finite number
-    >= 0) of the data contract; anything else is a :class:`GeometryError` naming the file.
-    """
-    path = Path(path)
-    try:
-        data = json.loads(path.read_text())
-    except FileNotFoundError:
-        raise GeometryError(f"geometry file not found: {path}") from None
-    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise GeometryError(f"{path}: not a JSON file ({exc})") from None
-    gears = data.get("gears") if isinstance(data, dict) else None
-    gear = gears.get("a") if isinstance(gears, dict) else None
-    teeth = gear.get("teeth") if isinstance(gear, dict) else None
-    if isinstance(teeth, bool) or not isinstance(teeth, int) or teeth <= 0:
-        raise GeometryError(
-            f"{path}: gears.a.teeth must be a positive integer (tooth count), got {teeth!r}"
-        )
-    backlash = data.get("backlash_mm")
-    if (
-        isinstance(backlash, bool)
-        or not isinstance(backlash, (int, float))
-        or not math.isfinite(backlash)
-        or backlash < 0
-    ):
-        raise GeometryError(
-            f"{path}: backlash_mm must be a finite number >= 0 (mm along the line of action), "
-            f"got {backlash!r}"
-        )
-    return teeth, float(backlash) * 1e-3
-
-
-def _ltca_torque(path: str | Path) -> float | None:
-    m = re.search(r"ltca_([0-9.]+)Nm", Path(path).name)
-    return float(m.group(1)) if m else None
-
-
-def build_law(
-    params: dict[str, Any], ltca: str | None, force_approach: str | None, base_radius_m: float
-) -> tuple[MeshLaw, str]:
-    """The test-mesh law of ``params`` and a note saying which tables it came from.
-
-    ``linear`` and ``paper`` take ``--ltca`` (the FE table or one from outside,
-    :func:`dynamics.meshtable.read_ltca_table`) when its file name states the
-    configured torque or none; otherwise ``lste`` and ``k_tangent`` at that torque
-    come from the force-approach law (the paper law's secant is then ``F0 / lste``).
-    """
-    torque = float(params["torque_Nm"])
-    F0 = torque / base_radius_m
-    scale = float(params["te_amplitude_scale"])
-    model = params["mesh_model"]
-    if model == "nonlinear":
-        if not force_approach:
-            raise MeshTableError(
-                "mesh_model nonlinear needs --force-approach (with dynamics.mesh_tables.ltca "
-                "set, also dynamics.mesh_tables.force_approach)"
-            )
-        fa = load_force_approach(force_approach)
-        return nonlinear_law(fa, F0, scale), f"force-approach law {force_approach}"
-    make = paper_law if model == "paper" else linear_law
-    if ltca and _ltca_torque(ltca) in (None, torque):
-        table = read_ltca_table(ltca)
-        note = f"LTCA table {ltca}"
-        if model == "paper" and table.k_secant_N_per_m is None:
-            note += " (k_secant = F0 / lste: no k_secant_N_per_m column)"
-        if model == "linear" and table.k_tangent_N_per_m is None:
-            note += " (k_tangent taken as k_secant: no k_tangent_N_per_m column)"
-        return make(table, F0, scale), note
-    if not force_approach:
-        raise MeshTableError(
-            f"torque_Nm = {torque:g} has no LTCA table (got {ltca}); pass --force-approach "
-            "to derive k and lste at that load"
-        )
-    fa = load_force_approach(force_approach)
-    note = f"k_tangent and lste at {torque:g} N m from the force-approach law {force_approach}"
-    return make(linear_from_force_approach(fa, F0), F0, scale), note
-
-
-def case_preload(params: dict[str, Any]) -> str:
-    """The run's preload: ``paper_preload`` for the paper law, else ``preload``."""
-    if params["mesh_model"] == "paper":
-        return str(params["paper_preload"])
-    return str(params["preload"])
-
-
-def check_speed(rig: Rig, ratios: np.ndarray, teeth: int, f_max_Hz: float, max_rpm: float):
-    """Refuse a schedule that spins any rig shaft beyond ``max_rpm``."""
-    test = rig.test_mesh
-    rho11 = abs(ratios[rig.index(test.a)])
-    motor_rpm = 60.0 * f_max_Hz / (teeth * rho11)
-    fastest = float(np.max(np.abs(ratios))) * motor_rpm
-    if fastest > max_rpm * (1 + 1e-12):
-        f_allowed = max_rpm / 60.0 * teeth * rho11 / float(np.max(np.abs(ratios)))
-        raise ConfigError(
-            f"mesh frequency {f_max_Hz:g} Hz turns the fastest rig shaft at {fastest:.0f} rpm, "
-            f"above dynamics.max_speed_rpm = {max_rpm:g} rpm (with {teeth} teeth the limit is "
-            f"{f_allowed:.0f} Hz)"
-        )
-
-
-@dataclass
-class Setup:
-    """Everything one run needs, checked before integrating."""
-
-    rig: Rig
-    model: RigModel
-    law_note: str
-    teeth: int
-    half_backlash_m: float
-    damping_ratio: float
-    rtol: float
-    atol: np.ndarray
-    h_max: float
-
-
-def prepare(
-    params: dict[str, Any],
-    ltca: str | None,
-    force_approach: str | None,
-    geometry: str,
-    rig_path: str,
-    f0_Hz: float,
-    alpha_Hz_per_s: float,
-    f_max_Hz: float,
-    rtol: float,
-    initial: str = "mean",
-) -> Setup:
-    """Load and check the inputs, build the model (no integration yet).
-
-    ``initial``: ``"mean"`` (the runs' start, see the module docstring) or
-    ``"static"`` (exact static equilibrium at phase 0, for quasi-static checks).
-    """
-    checks.check_config(params)
-    rig = load_rig(rig_path)
-    teeth, backlash = read_geometry(geometry)
-    if params["backlash_mm"] is not None:
-        backlash = float(params["backlash_mm"]) * 1e-3
-    from dynamics.rig import loop_ratios
-
-    check_speed(rig, loop_ratios(rig), teeth, f_max_Hz, float(params["max_speed_rpm"]))
-    test = rig.test_mesh
-    zeta = params["mesh_damping_ratio"]
-    zeta = test.damping_ratio if zeta is None else float(zeta)
-    r_b = rig.element(test.a).base_radius_m
-    law, note = build_law(params, ltca, force_approach, r_b)
-    model = rig_model(
-        rig,
-        law,
-        teeth,
-        0.5 * backlash,
-        zeta,
-        f0_Hz,
-        alpha_Hz_per_s,
-        initial=initial,
-        preload=case_preload(params),
-    )
-    if model.ramp_mesh_force_N < RAMP_FORCE_WARN * model.static_force_N:
-        # Not refused (short test ramps are legitimate), but the results are then far
-        # from a survey at M / r_b: say so where the run is logged.
-        print(
-            f"warning: the speed ramp ({alpha_Hz_per_s:g} Hz/s of mesh frequency) takes "
-            f"{model.static_force_N - model.ramp_mesh_force_N:.0f} N of the test mesh's "
-            f"{model.static_force_N:.0f} N static force to accelerate the loop "
-            f"(dynamics.preload = {model.preload}; mean static mesh force during the ramp "
-            f"{model.ramp_mesh_force_N:.0f} N): lengthen dynamics.survey.ramp_duration_s "
-            "for a survey at M / r_b",
-            file=sys.stderr,
-        )
-    n = model.system.n
-    atol = np.concatenate(
-        [
-            np.full(n, rtol * ATOL_ANGLE_RAD),
-            np.full(n, rtol * ATOL_ANGLE_RAD * 2 * math.pi * f_max_Hz),
-        ]
-    )
-    return Setup(rig, model, note, teeth, 0.5 * backlash, zeta, rtol, atol, 0.5 / f_max_Hz)
 
 
 # --------------------------------------------------------------------------- runs
@@ -504,16 +214,6 @@ def steady(
     return res
 
 
-#: Columns of results/dynamics/kv_periodic_{case}.csv (case linear or paper).
-PERIODIC_COLUMNS = (
-    "mesh_frequency_Hz",
-    "kv",
-    "te_peak_to_peak_um",
-    "min_compression_um",
-    "contact_kept",
-)
-
-
 def periodic_kv(
     params: dict[str, Any],
     ltca: str,
@@ -547,7 +247,7 @@ def periodic_kv(
     setup = prepare(p, ltca, None, geometry, rig_path, f_lo, 0.0, f_hi, 1e-6)
     m = setup.model
     F0 = m.static_force_N
-    out = {c: np.zeros(len(freqs)) for c in PERIODIC_COLUMNS}
+    out = {c: np.zeros(len(freqs)) for c in kv_file.PERIODIC_COLUMNS}
     bar = None
     if progress:
         from tqdm import tqdm
@@ -567,28 +267,6 @@ def periodic_kv(
     if bar is not None:
         bar.close()
     return out
-
-
-def write_periodic_csv(path: str | Path, table: dict[str, np.ndarray]) -> None:
-    """results/dynamics/kv_periodic_linear.csv."""
-    from pipeline.atomic import write_text
-
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(PERIODIC_COLUMNS)
-    for row in zip(*(table[c] for c in PERIODIC_COLUMNS), strict=True):
-        w.writerow([f"{v:.6g}" for v in row[:-1]] + [int(row[-1])])
-    write_text(path, buf.getvalue())
-
-
-def read_periodic_csv(path: str | Path) -> dict[str, np.ndarray]:
-    """Read a kv_periodic_linear.csv back."""
-    with Path(path).open(newline="") as fh:
-        rows = list(csv.DictReader(fh))
-    return {c: np.array([float(r[c]) for r in rows]) for c in PERIODIC_COLUMNS}
-
-
-# --------------------------------------------------------------------------- post-processing
 
 
 def kv_windows(res: RunResult, periods: int) -> dict[str, np.ndarray]:
@@ -663,15 +341,11 @@ def steady_summary(res: RunResult) -> dict[str, Any]:
     return out
 
 
-# --------------------------------------------------------------------------- writers
+# --------------------------------------------------------------------------- output
 
 
 def write_h5(path: str | Path, res: RunResult) -> None:
-    """The run's time history (datasets and attributes of the data contract)."""
-    import h5py
-
-    from pipeline.atomic import atomic_path
-
+    """The run's time history (:mod:`formats.history`, with the dynamics stage's extras)."""
     sol = res.solution
     data = {
         "time_s": sol.time_s,
@@ -686,272 +360,10 @@ def write_h5(path: str | Path, res: RunResult) -> None:
         "event_time_s": sol.event_time_s,
         "event_contact_state": sol.event_mode.astype(np.int8),
     }
-    with atomic_path(path) as tmp, h5py.File(tmp, "w") as h5:
-        for name, arr in data.items():
-            h5.create_dataset(
-                name,
-                data=arr,
-                compression="gzip",
-                compression_opts=1,
-                shuffle=True,
-                chunks=True if len(arr) else None,
-            )
-        h5["dte_um"].attrs["description"] = (
-            "approach r11 q11 + r12 q12 relative to the rigid rotation (um); "
-            "static value = loaded static transmission error"
-        )
-        h5["excitation_um"].attrs["description"] = (
-            "the mesh law's excitation e(xi) (um): linear lste - F0/k_tangent, nonlinear e0"
-        )
-        for key, value in res.attrs.items():
-            h5.attrs[key] = value
-
-
-def write_kv_csv(path: str | Path, kv: dict[str, np.ndarray]) -> None:
-    """results/dynamics/kv_{case}.csv."""
-    from pipeline.atomic import write_text
-
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(KV_COLUMNS)
-    for f, k, c, b in zip(*(kv[c] for c in KV_COLUMNS), strict=True):
-        w.writerow([f"{f:.6g}", f"{k:.6g}", f"{c:.6g}", int(b)])
-    write_text(path, buf.getvalue())
-
-
-def read_kv_csv(path: str | Path) -> dict[str, np.ndarray]:
-    """Read a kv_{case}.csv back."""
-    with Path(path).open(newline="") as fh:
-        rows = list(csv.DictReader(fh))
-    return {c: np.array([float(r[c]) for r in rows]) for c in KV_COLUMNS}
-
-
-def kv_figure(
-    kv_paths: list[str],
-    out: str,
-    steady_json: list[str] | None = None,
-    published: str | None = None,
-    periodic: str | None = None,
-) -> None:
-    """K_V against mesh frequency: survey cases, steady runs, periodic curve, measurement."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from pipeline.atomic import savefig
-
-    fig, ax = plt.subplots(figsize=(8, 4.5))
-    for p in kv_paths:
-        kv = read_kv_csv(p)
-        label = Path(p).stem.removeprefix("kv_")
-        ax.plot(kv["mesh_frequency_Hz"], kv["kv"], lw=0.8, label=f"survey {label}")
-    if periodic:
-        pt = read_periodic_csv(periodic)
-        kept = np.where(pt["contact_kept"] > 0, pt["kv"], np.nan)
-        ax.plot(
-            pt["mesh_frequency_Hz"],
-            kept,
-            color="k",
-            lw=0.9,
-            ls="--",
-            label="steady state, linear (harmonic balance)",
-        )
-    for p in steady_json or []:
-        d = json.loads(Path(p).read_text())
-        ax.plot(
-            d["mesh_frequency_Hz"],
-            d["kv"],
-            "ks",
-            ms=6,
-            label=f"steady {d['mesh_frequency_Hz']:g} Hz ({d.get('mesh_model', '')})",
-        )
-    if published:
-        import yaml
-
-        pub = yaml.safe_load(Path(published).read_text())
-        for i, row in enumerate(pub.get("dynamic_overload_factor_measured", [])):
-            ax.plot(
-                row["mesh_frequency_Hz"],
-                row["K_V"],
-                "r*",
-                ms=12,
-                label="measured (gauges)" if i == 0 else None,
-            )
-    ax.axhline(1.0, color="0.6", lw=0.6)
-    ax.set_xlabel("mesh frequency (Hz)")
-    ax.set_ylabel("K_V = peak mesh force / (M / r_b)")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    savefig(fig, out, dpi=150)
-    plt.close(fig)
-
-
-# --------------------------------------------------------------------------- CLI
-
-
-def _add_inputs(p: argparse.ArgumentParser) -> None:
-    from pipeline.cli import add_params_argument
-
-    add_params_argument(p, "dynamics")
-    p.add_argument(
-        "--ltca", default=None, help="results/fem/ltca_{torque}Nm.csv (linear model at that torque)"
-    )
-    p.add_argument("--force-approach", default=None, help="results/fem/force_approach.csv")
-    p.add_argument("--geometry", required=True, help="results/geometry/pair.json (teeth, backlash)")
-    p.add_argument("--rig", required=True, help="rig YAML, e.g. data/rig_table4.yaml")
-    p.add_argument("--no-progress", action="store_true", help="no progress bar")
-
-
-def _guard(fn):
-    def run(args: argparse.Namespace) -> int:
-        try:
-            return fn(args)
-        except (MeshTableError, GeometryError, ConfigError, RigError, FileNotFoundError) as err:
-            print(f"error: {err}", file=sys.stderr)
-            return 2
-        except IntegrationError as err:
-            print(f"error: {err}", file=sys.stderr)
-            return 1
-
-    return run
-
-
-def _params(args: argparse.Namespace) -> dict[str, Any]:
-    from pipeline.params import parse
-
-    return parse(args.params, f"dynamics.runs:{args.command}", "dynamics")
-
-
-def _cmd_survey(args: argparse.Namespace) -> int:
-    params = _params(args)
-    t = time.perf_counter()
-    res = survey(
-        params,
-        args.ltca,
-        args.force_approach,
-        args.geometry,
-        args.rig,
-        args.case,
-        progress=not args.no_progress,
-    )
-    kv = kv_windows(res, int(params["survey"]["kv_window_mesh_periods"]))
-    write_h5(args.out_h5, res)
-    write_kv_csv(args.out_kv, kv)
-    a = res.attrs
-    print(
-        f"survey {args.case}: {a['n_steps']} steps ({a['steps_per_mesh_period']:.1f} per mesh "
-        f"period), {a['n_events']} contact events, integration {a['wall_s']:.2f} s, total "
-        f"{time.perf_counter() - t:.2f} s; K_V max {kv['kv'].max():.3f} at "
-        f"{kv['mesh_frequency_Hz'][np.argmax(kv['kv'])]:.0f} Hz; mesh law: {a['mesh_law']}",
-        file=sys.stderr,
-    )
-    return 0
-
-
-def _cmd_steady(args: argparse.Namespace) -> int:
-    from pipeline.atomic import write_json
-    from pipeline.cli import check_in_section
-
-    params = _params(args)
-    check_in_section(  # the rules of a configured steady frequency (speed limit, sampling)
-        params, "dynamics", "steady.mesh_frequencies_Hz", args.frequency_Hz, "--frequency-Hz"
-    )
-    res = steady(
-        params,
-        args.ltca,
-        args.force_approach,
-        args.geometry,
-        args.rig,
-        args.frequency_Hz,
-        progress=not args.no_progress,
-        initial_offset_m=args.initial_offset_um * 1e-6,
-    )
-    res.attrs["case"] = args.case or params["mesh_model"]
-    summary = steady_summary(res)
-    if args.out_h5:
-        write_h5(args.out_h5, res)
-    write_json(args.out_json, summary)
-    print(json.dumps(summary, indent=1), file=sys.stderr)
-    return 0
-
-
-def _cmd_kv_figure(args: argparse.Namespace) -> int:
-    kv_figure(args.kv, args.out, args.steady, args.published, args.periodic)
-    return 0
-
-
-def _cmd_periodic(args: argparse.Namespace) -> int:
-    if args.ltca is None:
-        raise ConfigError("periodic needs --ltca (the linear law's FE table)")
-    params = _params(args)
-    t = time.perf_counter()
-    table = periodic_kv(params, args.ltca, args.geometry, args.rig, not args.no_progress, args.case)
-    write_periodic_csv(args.out_csv, table)
-    i = int(np.argmax(np.where(table["contact_kept"] > 0, table["kv"], -np.inf)))
-    print(
-        f"periodic K_V: {len(table['kv'])} mesh frequencies in {time.perf_counter() - t:.1f} s; "
-        f"max {table['kv'][i]:.3f} at {table['mesh_frequency_Hz'][i]:.0f} Hz (in contact); "
-        f"{int(np.sum(table['contact_kept'] == 0))} with contact loss",
-        file=sys.stderr,
-    )
-    return 0
-
-
-def register(subparsers: argparse._SubParsersAction) -> None:
-    """Add the ``survey``, ``steady``, ``periodic`` and ``kv-figure`` subcommands."""
-    p = subparsers.add_parser(
-        "survey",
-        help="speed-ramp vibration survey -> survey_{case}.h5 and kv_{case}.csv",
-        description="Integrate the rig over the mesh-frequency ramp of dynamics.survey "
-        "(model dynamics.mesh_model; --case only names the outputs).",
-    )
-    _add_inputs(p)
-    p.add_argument("--case", required=True, help="case label stored in the file, e.g. linear")
-    p.add_argument("--out-h5", required=True, help="output survey HDF5")
-    p.add_argument("--out-kv", required=True, help="output K_V CSV (per window)")
-    p.set_defaults(func=_guard(_cmd_survey))
-
-    q = subparsers.add_parser(
-        "steady",
-        help="constant-speed run -> steady_{f}Hz.json (+ .h5)",
-        description="Integrate at a constant mesh frequency, discard dynamics.steady.transient_s "
-        "and record dynamics.steady.record_s.",
-    )
-    _add_inputs(q)
-    q.add_argument("--frequency-Hz", type=float, required=True, help="mesh frequency (Hz)")
-    q.add_argument("--case", default=None, help="label stored in the JSON (default: mesh model)")
-    q.add_argument(
-        "--initial-offset-um",
-        type=float,
-        default=0.0,
-        help="added to the initial approach (um; Poincare studies)",
-    )
-    q.add_argument("--out-json", required=True, help="output summary JSON")
-    q.add_argument("--out-h5", default=None, help="output time history HDF5")
-    q.set_defaults(func=_guard(_cmd_steady))
-
-    h = subparsers.add_parser(
-        "periodic",
-        help="steady-state K_V curve by harmonic balance -> kv_periodic_{case}.csv",
-        description="Periodic steady state of the linear or paper model at every dynamics.periodic."
-        "resolution_Hz over the survey range (permanent contact; no time integration).",
-    )
-    _add_inputs(h)
-    h.add_argument("--out-csv", required=True, help="output CSV (mesh_frequency_Hz, kv, ...)")
-    h.add_argument(
-        "--case",
-        default="linear",
-        choices=LINEAR_KERNEL,
-        help="mesh law (linear or paper; both linear in the compression)",
-    )
-    h.set_defaults(func=_guard(_cmd_periodic))
-
-    r = subparsers.add_parser("kv-figure", help="figure of K_V against mesh frequency")
-    r.add_argument("--kv", nargs="+", required=True, help="kv_{case}.csv files")
-    r.add_argument("--steady", nargs="*", default=[], help="steady_{f}Hz.json files")
-    r.add_argument("--published", default=None, help="data/published_results.yaml (measured)")
-    r.add_argument("--periodic", default=None, help="kv_periodic_linear.csv (harmonic balance)")
-    r.add_argument("--out", required=True, help="output figure (PNG/SVG/PDF)")
-    r.set_defaults(func=_guard(_cmd_kv_figure))
+    descriptions = {
+        "dte_um": "approach r11 q11 + r12 q12 relative to the rigid rotation (um); "
+        "static value = loaded static transmission error",
+        "excitation_um": "the mesh law's excitation e(xi) (um): linear lste - F0/k_tangent, "
+        "nonlinear e0",
+    }
+    history_file.write(path, data, res.attrs, descriptions, compress=True)

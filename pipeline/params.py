@@ -34,7 +34,7 @@ from typing import Any
 
 ROOT = Path(__file__).resolve().parent.parent
 #: Top-level packages of the project (import closures stop at other packages).
-PACKAGES = ("geometry", "fem", "dynamics", "report", "sweeps", "pipeline")
+PACKAGES = ("geometry", "fem", "dynamics", "report", "sweeps", "pipeline", "formats")
 
 
 # --------------------------------------------------------------------------- schema keys
@@ -314,6 +314,9 @@ def _module_imports(module: str, skip: frozenset[str] = frozenset()) -> frozense
         nodes.append(node)
         for child in ast.iter_child_nodes(node):
             if isinstance(child, ast.FunctionDef | ast.AsyncFunctionDef) and child.name in skip:
+                continue
+            if isinstance(child, ast.If) and ast.unparse(child.test) == "TYPE_CHECKING":
+                todo.extend(child.orelse)  # imports for type hints only never run
                 continue
             todo.append(child)
     found = _imports(nodes)
