@@ -213,8 +213,10 @@ def rig_model(
         q_mean = sized[:n]
         pair = eps * kp
         load = eps * tvec + inertia_load
-        F_in = v @ np.linalg.solve(K + law.stiffness.mean() * np.outer(v, v), inertia_load)
-        ramp_force = F0 - law.stiffness.mean() * float(F_in)
+        # the ramp's d'Alembert load deflects the loop with the mesh as a parallel spring:
+        # (K + k v v^T) dq = inertia_load, and the mesh force grows by k v . dq
+        F_in = v @ np.linalg.solve(K + k_mean * np.outer(v, v), inertia_load)
+        ramp_force = F0 + k_mean * float(F_in)
     elif preload == "pair":
         # The published loading: external torques on the test gears, the generalized
         # force F0 v (M on each gear for equal base radii), the loop closed (K regular).
@@ -227,7 +229,7 @@ def rig_model(
         q_mean = np.linalg.solve(K, v * (F0 - F_mean))
         load = F0 * v + inertia_load
         F_in = v @ np.linalg.solve(K + k_mean * np.outer(v, v), inertia_load)
-        ramp_force = F_mean - k_mean * float(F_in)
+        ramp_force = F_mean + k_mean * float(F_in)
     else:
         # The servo holds the slave-shaft torque: the connection leaves K and C and a
         # constant pair T u acts instead. T from the statics of the branch the cut
@@ -271,10 +273,8 @@ def rig_model(
         # ramp's inertia load: the lightly damped low modes (51 Hz, zeta ~0.001) then
         # start near their mean and do not ring for seconds as after a start from the
         # equilibrium at one particular phase.
-        if preload == "twist":
-            dq = np.linalg.solve(K, inertia_load)
-        else:
-            dq = np.linalg.solve(K + k_mean * np.outer(v, v), inertia_load)
+        # (every servo law: the mesh is a spring in parallel with the loop)
+        dq = np.linalg.solve(K + k_mean * np.outer(v, v), inertia_load)
         q0 = q_mean + dq
         y0 = np.concatenate([q0, np.zeros(n)])
         s0 = float(v @ q0 - law.excitation(system.pgain * q0[d11]))

@@ -19,7 +19,8 @@ import numpy as np
 import pytest
 import yaml
 
-from dynamics.equations import rig_model
+from dynamics.assembly import rig_model
+from dynamics.equations import NumpyRHS
 from dynamics.meshtable import LtcaTable, linear_law
 from dynamics.rig import assemble, load_rig, rig_from_dict
 from tests.conftest import ROOT
@@ -168,13 +169,9 @@ def test_ramp_mesh_force_size_closed_loop(rig, preload):
     assert abs(m.ramp_mesh_force_N - at_rest) == pytest.approx(abs(ref - at_rest), rel=1e-7)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="rig_model subtracts the ramp's inertia term under the twist and pair preloads "
-    "(ramp_force = F - k F_in): the statics of the equations of motion add it",
-)
 @pytest.mark.parametrize("preload", ["twist", "pair"])
 def test_ramp_mesh_force_closed_loop(rig, preload):
+    """The ramp's d'Alembert load adds to the mesh force (the mesh a spring in parallel)."""
     m = model(rig, preload, ALPHA)
     ref = ramp_statics(rig, m, preload, m.inertia_load)
     assert m.ramp_mesh_force_N == pytest.approx(ref, rel=1e-7)
@@ -198,6 +195,18 @@ def test_start_state_is_at_rest_in_the_ramp_statics(rig, preload):
     assert np.asarray(m.system.load) == pytest.approx(static + m.inertia_load, rel=1e-12)
     residual = K @ q0 - static - m.inertia_load
     assert np.abs(residual).max() < 1e-9 * np.abs(static).max()
+
+
+@pytest.mark.parametrize("preload", ["torque", "twist", "pair"])
+def test_start_state_has_no_acceleration_under_the_ramp_load(rig, preload):
+    """At the start state (at rest, constant mesh law) the equations of motion give
+    q'' = 0 under every servo law: the ramp's deflection includes the mesh spring."""
+    m = model(rig, preload, ALPHA)
+    n = m.system.n
+    rhs = NumpyRHS(m.system, m.law, m.M, m.K, m.C)
+    acc = rhs(0.0, m.y0)[n:]
+    scale = np.abs(np.asarray(m.system.load) / m.M).max()
+    assert np.abs(acc).max() < 1e-9 * scale
     assert m.mode0 == 1
 
 
