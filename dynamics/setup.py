@@ -29,7 +29,7 @@ Choices (documented here and in the schema)
   static mesh force during the ramp is ``M / r_b`` minus that inertia load
   (``ramp_mesh_force_N`` in the attrs): -4.8 % for the default 15 s survey,
   -14 % for a 5 s ramp; a warning is printed below 80 %. K_V stays
-  peak / (M / r_b). (The twist servo's stiff slave shaft carries it: +0.1 %.)
+  peak / (M / r_b). (The twist servo's stiff slave shaft carries it: -0.1 %.)
 - ``steady.rtol``: the schema default is the paper's 1e-3; ``config.yaml`` sets
   1e-6 because at 1e-3 the sub-micrometre TE peak-to-peak at 6533 Hz is off by
   ~0.7 um (K_V by ~0.6 %); a 1.2 s run costs ~1 s at 1e-6.

@@ -280,3 +280,26 @@ def test_pair_that_barely_closes_the_mesh():
     assert m.mean_static_force_N == pytest.approx(0.5 / (1 + K_MESH * h), rel=1e-6)
     with pytest.raises(ValueError, match="do not close the test mesh"):
         model(rig, "pair", law=law(h * F0 + 1e-6))
+
+
+def test_pair_mean_force_is_the_phase_mean_of_the_parallel_springs():
+    """Under the pair preload a linear law in contact gives the closed form
+    ``F = (h F0 mean(k) - mean(k e)) / (1 + h mean(k))`` (``a = h (F0 - F)``), here with a
+    stiffness and an excitation that both ripple over the mesh cycle (means by quad)."""
+    from scipy.integrate import quad
+
+    from dynamics.assembly import pair_mean_force
+
+    n = 64
+    phase = np.arange(n) / n
+    k = K_MESH * (1.0 + 0.3 * np.cos(2 * math.pi * phase))
+    lste = 2e-6 + 1e-6 * np.sin(2 * math.pi * phase)
+    law = linear_law(LtcaTable(phase, lste, None, k, "ripple"), F0)
+    h = 1.0 / (4.5 * K_MESH)  # the loop ~4.5x more compliant than the mesh
+    k_bar = quad(lambda x: float(law.stiffness(x)), 0.0, 1.0, limit=200)[0]
+    ke = quad(lambda x: float(law.stiffness(x) * law.excitation(x)), 0.0, 1.0, limit=200)[0]
+    ref = (h * F0 * k_bar - ke) / (1.0 + h * k_bar)
+    assert pair_mean_force(law, h) == pytest.approx(ref, rel=1e-6)
+    # the phase matters: the force at one phase differs by far more than the tolerance
+    at0 = (h * F0 * k[0] - k[0] * lste[0]) / (1.0 + h * k[0])
+    assert abs(at0 - ref) > 1e-2 * ref
