@@ -33,9 +33,11 @@ report: run
 	$(BIN)/snakemake --cores $(CORES) --report results/report.html
 
 # Two pytest workers (one per core); a test file stays on one worker, so its
-# module fixtures (a finished tiny workflow, a SLURM cluster) are built once.
+# module fixtures (a finished tiny workflow, a SLURM cluster) are built once. The
+# files go out in the order tests/conftest.py gives them (the longest first), not
+# xdist's default by number of tests.
 test: setup
-	$(BIN)/python -m pytest -q -n $(CORES) --dist loadfile
+	$(BIN)/python -m pytest -q -n $(CORES) --dist loadfile --no-loadscope-reorder
 
 test-fast: setup
 	$(BIN)/python -m pytest -q -m "not slow"

@@ -39,10 +39,12 @@ def _speed(f_Hz: float, key: str, section: dict[str, Any]) -> None:
 
 def check_mesh_tables(section: dict[str, Any]) -> None:
     """``mesh_tables``: the files exist and validate; the cases have the tables they need."""
-    from dynamics.meshtable import MeshTableError, load_force_approach, read_ltca_table
-
     mt = section.get("mesh_tables") or {}
     ltca, fa = mt.get("ltca"), mt.get("force_approach")
+    if ltca is None and fa is None:
+        return  # (the table reader imports scipy.interpolate: only when there are tables)
+    from dynamics.meshtable import MeshTableError, load_force_approach, read_ltca_table
+
     for key, path, reader in (
         ("ltca", ltca, read_ltca_table),
         ("force_approach", fa, load_force_approach),

@@ -11,7 +11,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
 
 from geometry import involute as inv_mod
 from geometry.gear import Gear
@@ -73,6 +72,10 @@ def roll_of_point(gear: Gear, xy, side: str = "right", relieved: bool = True) ->
 
 def tip_corner_roll(gear: Gear) -> float:
     """Roll parameter at which the relieved flank reaches the tip circle."""
+    # imported here: scipy.optimize costs ~0.4 s, and importing the geometry package
+    # (the Snakefile's config checks, every stage's pair reader) must not pay it
+    from scipy.optimize import brentq
+
     ua = gear.tip_roll_rad
     if not gear.relief.active:
         return ua

@@ -75,3 +75,43 @@ def run_from_orbit(setup, model, response, f_mesh: float):
         h_max=setup.h_max,
         y_ref=model.y_ref,
     )
+
+
+#: the longest test files, longest first (durations of a full run on two workers)
+LONGEST = (
+    "test_e2e.py",
+    "test_rerun_matrix.py",
+    "test_slurm.py",
+    "test_mesh_tables.py",
+    "test_sweeps.py",
+    "test_report_rules.py",
+    "test_fem_workflow.py",
+    "test_report.py",
+    "test_cluster.py",
+)
+
+
+def pytest_collection_modifyitems(config, items):
+    """The longest files first, then the other files with slow tests, then the rest;
+    each file's tests kept together and in their order.
+
+    ``make test`` runs two workers that take one file at a time: starting the long
+    workflow files first keeps both busy to the end instead of leaving one of them
+    with a workflow file after the other has run out of work.
+    """
+    first_of: dict[str, int] = {}
+    slow_files = set()
+    for i, item in enumerate(items):
+        path = str(item.path)
+        first_of.setdefault(path, i)
+        if item.get_closest_marker("slow"):
+            slow_files.add(path)
+
+    def rank(item) -> tuple[int, int]:
+        path = str(item.path)
+        name = item.path.name
+        if name in LONGEST:
+            return LONGEST.index(name), first_of[path]
+        return len(LONGEST) + (path not in slow_files), first_of[path]
+
+    items.sort(key=rank)
