@@ -305,7 +305,7 @@ def _cmd_modal_table(args: argparse.Namespace) -> int:
     )
     from dynamics.rig import load_rig
     from formats import modal as modal_file
-    from pipeline.atomic import savefig, write_json, write_text
+    from pipeline.atomic import write_json, write_text
     from pipeline.params import parse
 
     params = parse(args.params, f"dynamics.cli:{args.command}", "dynamics")
@@ -332,18 +332,12 @@ def _cmd_modal_table(args: argparse.Namespace) -> int:
             published = data["natural_frequencies_computed_Hz"]
         write_json(args.summary_out, modal_summary(rig, cases[0], threshold, published))
     if args.figure:
-        import matplotlib.pyplot as plt
-
         fig = plot_mode_shapes(first, threshold)
-        savefig(fig, args.figure, dpi=120)
-        plt.close(fig)
+        _save_figure(fig, args.figure)
     if args.sweep_figure:
-        import matplotlib.pyplot as plt
-
         k0 = cases[0].k_mesh_N_per_m
         fig = plot_stiffness_sweep(*stiffness_sweep(rig, k0, threshold), k0, cases)
-        savefig(fig, args.sweep_figure, dpi=120)
-        plt.close(fig)
+        _save_figure(fig, args.sweep_figure)
     return 0
 
 
@@ -354,7 +348,7 @@ def _cmd_modal_frf(args: argparse.Namespace) -> int:
     from dynamics.modal import FRF_COLUMNS, frf_rows, modal_analysis, te_frf
     from dynamics.rig import load_rig
     from formats import modal as modal_file
-    from pipeline.atomic import savefig, write_text
+    from pipeline.atomic import write_text
     from pipeline.cli import check_arg
     from pipeline.config import ConfigError
     from pipeline.params import parse
@@ -373,13 +367,20 @@ def _cmd_modal_frf(args: argparse.Namespace) -> int:
     h, force = te_frf(rig, k, f)
     write_text(args.out, modal_file.to_csv(frf_rows(f, h, force), FRF_COLUMNS))
     if args.figure:
-        import matplotlib.pyplot as plt
-
         survey = (args.survey_start, args.survey_end) if args.survey_start else None
         fig = plot_frf(modal_analysis(rig, k), f, h, force, modal["sensitivity_threshold"], survey)
-        savefig(fig, args.figure, dpi=120)
-        plt.close(fig)
+        _save_figure(fig, args.figure)
     return 0
+
+
+def _save_figure(fig, path) -> None:
+    """Write a handler's figure (atomically, 120 dpi) and free it."""
+    import matplotlib.pyplot as plt
+
+    from pipeline.atomic import savefig
+
+    savefig(fig, path, dpi=120)
+    plt.close(fig)
 
 
 def _register_modal(subparsers: argparse._SubParsersAction) -> None:
@@ -456,7 +457,7 @@ def _cmd_campbell(args: argparse.Namespace) -> int:
     from dynamics.figures import plot_campbell
     from formats import modal as modal_file
     from formats import pair as pair_file
-    from pipeline.atomic import savefig, write_text
+    from pipeline.atomic import write_text
     from pipeline.config import ConfigError
     from pipeline.params import parse
 
@@ -473,12 +474,9 @@ def _cmd_campbell(args: argparse.Namespace) -> int:
     rows = crossing_rows(cases, orders, args.f_start, args.f_end, teeth)
     write_text(args.out, modal_file.to_csv(rows, CROSSING_COLUMNS))
     if args.figure:
-        import matplotlib.pyplot as plt
-
         cr = crossings(cases[0].frequencies_hz, orders, args.f_start, args.f_end)
         fig = plot_campbell(cases, orders, args.f_start, args.f_end, teeth, cr)
-        savefig(fig, args.figure, dpi=120)
-        plt.close(fig)
+        _save_figure(fig, args.figure)
     return 0
 
 
