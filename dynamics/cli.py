@@ -117,7 +117,8 @@ def _cmd_survey(args: argparse.Namespace) -> int:
 
     import numpy as np
 
-    from dynamics.runs import kv_windows, survey, write_h5
+    from dynamics.kv import windowed_kv
+    from dynamics.runs import survey, write_h5
     from formats import kv as kv_file
 
     params = _params(args)
@@ -131,15 +132,23 @@ def _cmd_survey(args: argparse.Namespace) -> int:
         args.case,
         progress=not args.no_progress,
     )
-    kv = kv_windows(res, int(params["survey"]["kv_window_mesh_periods"]))
+    sol = res.solution
+    kv = windowed_kv(
+        res.rigid_phase,
+        res.mesh_frequency_Hz,
+        sol.mesh_force_N,
+        res.attrs["static_mesh_force_N"],
+        int(params["survey"]["kv_window_mesh_periods"]),
+        sol.contact_state,
+    )
     write_h5(args.out_h5, res)
-    kv_file.write(args.out_kv, kv)
+    kv_file.write(args.out_kv, kv.columns())
     a = res.attrs
     print(
         f"survey {args.case}: {a['n_steps']} steps ({a['steps_per_mesh_period']:.1f} per mesh "
         f"period), {a['n_events']} contact events, integration {a['wall_s']:.2f} s, total "
-        f"{time.perf_counter() - t:.2f} s; K_V max {kv['kv'].max():.3f} at "
-        f"{kv['mesh_frequency_Hz'][np.argmax(kv['kv'])]:.0f} Hz; mesh law: {a['mesh_law']}",
+        f"{time.perf_counter() - t:.2f} s; K_V max {kv.kv.max():.3f} at "
+        f"{kv.mesh_frequency_Hz[np.argmax(kv.kv)]:.0f} Hz; mesh law: {a['mesh_law']}",
         file=sys.stderr,
     )
     return 0

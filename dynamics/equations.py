@@ -23,7 +23,7 @@ Test mesh
 ---------
 ``a = r_11 q_11 + r_12 q_12`` is the approach (dynamic transmission error,
 relative to the rigid rotation) and ``s = a - e(xi)`` the drive-flank
-compression; with half the backlash ``b`` (so the spec's
+compression; with half the backlash ``b`` (so docs/model.md's
 ``delta = s + b``):
 
 - drive contact ``s >= 0``: ``F = G(xi, s) + c a'``;
@@ -152,11 +152,25 @@ def make_system(
 
 # --------------------------------------------------------------------------- compiled kernels
 #
-# The compiled code gets the system as five arrays ``Q = (fv, iv, sp, tab, kc)``:
-# passing a namedtuple of ~20 arrays costs a reference-count update per array
-# per call, which dominated the right-hand side (the non-inlined kernels below are
-# also compiled with ``_nrt=False``, which drops those updates altogether; see
-# dynamics/integrator.py). Offsets into ``fv``/``iv``:
+# The compiled code gets the system as five arrays ``Q`` (the ``model`` of
+# dynamics/integrator.py), read-only:
+#
+# - ``floats``: the float scalars at the ``F_*`` offsets below (mesh damping, half
+#   backlash, phase grid, ramp, phase gain, mesh radii), then the inverse masses, the
+#   loads and the CSR values of K and C, each starting at the offset ``ints[I_*]``;
+# - ``ints``: the integer scalars at the ``I_*`` offsets (coordinates, contact and
+#   mesh model, phase and mesh coordinates, where each block of ``floats`` starts),
+#   then the CSR row pointers and column indices of K and C;
+# - ``splines``: ``(2, n_seg, degree + 1)``, the periodic splines of e(xi) (row 0)
+#   and k(xi) (row 1) on one phase grid (monomials of the local coordinate);
+# - ``fa_table``: ``(2, n_s, n_seg, degree + 1)``, the force-approach law of the
+#   nonlinear mesh model: F(xi, s_j) (row 0) and dF/ds (row 1) at the approach nodes
+#   s_j = j s_step, each a periodic spline in xi;
+# - ``kc_dense``: ``[K | C]``, dense and row-major, ``(n, 2 n)``.
+#
+# Passing a namedtuple of ~20 arrays costs a reference-count update per array per
+# call, which dominated the right-hand side (the non-inlined kernels below are also
+# compiled with ``_nrt=False``, which drops those updates altogether).
 
 #: Reassociation and FMA contraction only (vectorised sums); NaN/inf semantics kept so
 #: that a blow-up is still detected.
@@ -170,11 +184,11 @@ _HEAD = 16
 
 
 def pack(P: System) -> tuple[np.ndarray, ...]:
-    """The compiled-code form ``(fv, iv, sp, tab, kc)`` of a :data:`System`."""
+    """The compiled-code form ``(floats, ints, splines, fa_table, kc_dense)`` of a System."""
     n = P.n
-    fv = [np.zeros(_HEAD)]
-    iv = [np.zeros(_HEAD, np.int64)]
-    head_f, head_i = fv[0], iv[0]
+    floats = [np.zeros(_HEAD)]
+    ints = [np.zeros(_HEAD, np.int64)]
+    head_f, head_i = floats[0], ints[0]
     head_f[[F_CMESH, F_HB, F_X0, F_SSTEP, F_XI0, F_F0, F_ALPHA, F_PGAIN, F_MR0, F_MR1]] = [
         P.c_mesh,
         P.half_backlash,
@@ -198,16 +212,16 @@ def pack(P: System) -> tuple[np.ndarray, ...]:
     fo, io = _HEAD, _HEAD
     for key, arr in ((I_KP, P.kp), (I_KI, P.ki), (I_CP, P.cp), (I_CI, P.ci)):
         head_i[key] = io
-        iv.append(np.asarray(arr, np.int64))
+        ints.append(np.asarray(arr, np.int64))
         io += len(arr)
     for key, arr in ((I_MINV, P.minv), (I_LOAD, P.load), (I_KD, P.kd), (I_CD, P.cd)):
         head_i[key] = fo
-        fv.append(np.asarray(arr, float))
+        floats.append(np.asarray(arr, float))
         fo += len(arr)
     if P.ecoef.shape[0] != P.kcoef.shape[0]:
         raise ValueError("e(xi) and k(xi) must share one phase grid")
-    sp = np.ascontiguousarray(np.stack([P.ecoef, P.kcoef]))
-    tab = np.ascontiguousarray(np.stack([P.fnodes, P.dnodes]))
+    splines = np.ascontiguousarray(np.stack([P.ecoef, P.kcoef]))
+    fa_table = np.ascontiguousarray(np.stack([P.fnodes, P.dnodes]))
     # [K | C] as one dense, row-major (n, 2n) array: each row's force is then a
     # contiguous dot product that the compiler vectorises. (A padded sparse layout with
     # 4 entries per row does 1/8 of the multiplications but gathers through an index
@@ -219,8 +233,8 @@ def pack(P: System) -> tuple[np.ndarray, ...]:
             K[i, P.ki[jj]] += P.kd[jj]
         for jj in range(P.cp[i], P.cp[i + 1]):
             Cm[i, P.ci[jj]] += P.cd[jj]
-    kc = np.ascontiguousarray(np.hstack([K, Cm]))
-    return np.concatenate(fv), np.concatenate(iv), sp, tab, kc
+    kc_dense = np.ascontiguousarray(np.hstack([K, Cm]))
+    return np.concatenate(floats), np.concatenate(ints), splines, fa_table, kc_dense
 
 
 @njit(cache=True, inline="always")
@@ -289,52 +303,54 @@ def spline_slope(coef, x0, x):
 
 
 @njit(cache=True, inline="always")
-def n_free(iv):
+def n_free(ints):
     """Number of free coordinates (the state has twice as many entries)."""
-    return iv[I_N]
+    return ints[I_N]
 
 
 @njit(cache=True, inline="always")
-def half_backlash(fv):
-    return fv[F_HB]
+def half_backlash(floats):
+    return floats[F_HB]
 
 
 @njit(cache=True, inline="always")
-def contact_law(iv):
-    return iv[I_CONTACT]
+def contact_law(ints):
+    return ints[I_CONTACT]
 
 
 @njit(cache=True, inline="always")
-def mesh_dof(iv, m):
-    return iv[I_MI0 + m]
+def mesh_dof(ints, m):
+    return ints[I_MI0 + m]
 
 
 @njit(cache=True, inline="always")
-def phase_dof(iv):
-    return iv[I_PIDX]
+def phase_dof(ints):
+    return ints[I_PIDX]
 
 
 @njit(cache=True, inline="always")
-def mesh_g(fv, iv, sp, tab, kc, xi, s):
+def mesh_g(floats, ints, splines, fa_table, kc_dense, xi, s):
     """Contact force ``G(xi, s)`` of the drive flank, smoothly extended to ``s < 0``."""
-    x0 = fv[F_X0]
-    if iv[I_MODEL] == 0:
-        i, u = _seg(sp.shape[1], x0, xi)
-        return _poly3(sp, 1, i, u) * s
-    i, u = _seg(tab.shape[2], x0, xi)
-    h = fv[F_SSTEP]
-    ns = tab.shape[1]
+    x0 = floats[F_X0]
+    if ints[I_MODEL] == 0:
+        i, u = _seg(splines.shape[1], x0, xi)
+        return _poly3(splines, 1, i, u) * s
+    i, u = _seg(fa_table.shape[2], x0, xi)
+    h = floats[F_SSTEP]
+    ns = fa_table.shape[1]
     if s <= 0.0:
-        return _poly4(tab, 1, 0, i, u) * s
+        return _poly4(fa_table, 1, 0, i, u) * s
     w = s / h
     j = int(w)
     if j >= ns - 1:
-        return _poly4(tab, 0, ns - 1, i, u) + _poly4(tab, 1, ns - 1, i, u) * (s - (ns - 1) * h)
+        return _poly4(fa_table, 0, ns - 1, i, u) + _poly4(fa_table, 1, ns - 1, i, u) * (
+            s - (ns - 1) * h
+        )
     w -= j
-    f0 = _poly4(tab, 0, j, i, u)
-    f1 = _poly4(tab, 0, j + 1, i, u)
-    d0 = _poly4(tab, 1, j, i, u) * h
-    d1 = _poly4(tab, 1, j + 1, i, u) * h
+    f0 = _poly4(fa_table, 0, j, i, u)
+    f1 = _poly4(fa_table, 0, j + 1, i, u)
+    d0 = _poly4(fa_table, 1, j, i, u) * h
+    d1 = _poly4(fa_table, 1, j + 1, i, u) * h
     w2 = w * w
     w3 = w2 * w
     return (
@@ -346,88 +362,94 @@ def mesh_g(fv, iv, sp, tab, kc, xi, s):
 
 
 @njit(cache=True, inline="always")
-def mesh_phase(t, y, fv, iv, sp, tab, kc):
+def mesh_phase(t, y, floats, ints, splines, fa_table, kc_dense):
     """Mesh phase (cycles, not wrapped) from the rigid schedule and gear 11's vibration."""
-    return fv[F_XI0] + t * (fv[F_F0] + 0.5 * fv[F_ALPHA] * t) + fv[F_PGAIN] * y[iv[I_PIDX]]
+    return (
+        floats[F_XI0]
+        + t * (floats[F_F0] + 0.5 * floats[F_ALPHA] * t)
+        + floats[F_PGAIN] * y[ints[I_PIDX]]
+    )
 
 
 @njit(cache=True, inline="always")
-def mesh_eval(t, y, mode, fv, iv, sp, tab, kc):
+def mesh_eval(t, y, mode, floats, ints, splines, fa_table, kc_dense):
     """``(F, s, e, xi)``: mesh force in ``mode``, compression, excitation, phase."""
-    n = iv[I_N]
-    m0, m1 = iv[I_MI0], iv[I_MI1]
-    r0, r1 = fv[F_MR0], fv[F_MR1]
-    xi = mesh_phase(t, y, fv, iv, sp, tab, kc)
-    ie, ue = _seg(sp.shape[1], fv[F_X0], xi)
-    e = _poly3(sp, 0, ie, ue)
+    n = ints[I_N]
+    m0, m1 = ints[I_MI0], ints[I_MI1]
+    r0, r1 = floats[F_MR0], floats[F_MR1]
+    xi = mesh_phase(t, y, floats, ints, splines, fa_table, kc_dense)
+    ie, ue = _seg(splines.shape[1], floats[F_X0], xi)
+    e = _poly3(splines, 0, ie, ue)
     s = r0 * y[m0] + r1 * y[m1] - e
-    if mode == 0 and iv[I_CONTACT] != 0:
+    if mode == 0 and ints[I_CONTACT] != 0:
         return 0.0, s, e, xi
-    damper = fv[F_CMESH] * (r0 * y[n + m0] + r1 * y[n + m1])
-    if iv[I_CONTACT] == 0 or mode == 1:
+    damper = floats[F_CMESH] * (r0 * y[n + m0] + r1 * y[n + m1])
+    if ints[I_CONTACT] == 0 or mode == 1:
         sc, sign = s, 1.0
     else:
-        sc, sign = -s - 2.0 * fv[F_HB], -1.0
-    if iv[I_MODEL] == 0:
+        sc, sign = -s - 2.0 * floats[F_HB], -1.0
+    if ints[I_MODEL] == 0:
         # linear law: k(xi) shares the grid of e(xi), reuse its segment
-        G = _poly3(sp, 1, ie, ue) * sc
+        G = _poly3(splines, 1, ie, ue) * sc
     else:
-        G = mesh_g(fv, iv, sp, tab, kc, xi, sc)
+        G = mesh_g(floats, ints, splines, fa_table, kc_dense, xi, sc)
     return sign * G + damper, s, e, xi
 
 
 @njit(cache=True, inline="always")
-def compression_rate(t, y, dy, fv, iv, sp, tab, kc):
+def compression_rate(t, y, dy, floats, ints, splines, fa_table, kc_dense):
     """``ds/dt`` from the state and its derivative (for event bracketing)."""
-    n = iv[I_N]
-    xi = mesh_phase(t, y, fv, iv, sp, tab, kc)
-    aw = fv[F_MR0] * y[n + iv[I_MI0]] + fv[F_MR1] * y[n + iv[I_MI1]]
-    xid = fv[F_F0] + fv[F_ALPHA] * t + fv[F_PGAIN] * dy[iv[I_PIDX]]
-    n_sp, m = sp.shape[1], sp.shape[2]
-    i, u = _seg(n_sp, fv[F_X0], xi)
-    v = (m - 1) * sp[0, i, m - 1]
+    n = ints[I_N]
+    xi = mesh_phase(t, y, floats, ints, splines, fa_table, kc_dense)
+    aw = floats[F_MR0] * y[n + ints[I_MI0]] + floats[F_MR1] * y[n + ints[I_MI1]]
+    xid = floats[F_F0] + floats[F_ALPHA] * t + floats[F_PGAIN] * dy[ints[I_PIDX]]
+    n_sp, m = splines.shape[1], splines.shape[2]
+    i, u = _seg(n_sp, floats[F_X0], xi)
+    v = (m - 1) * splines[0, i, m - 1]
     for p in range(m - 2, 0, -1):
-        v = v * u + p * sp[0, i, p]
+        v = v * u + p * splines[0, i, p]
     return aw - n_sp * v * xid
 
 
 @njit(cache=True, fastmath=_FAST, inline="always")
-def _row_force(i, y, fv, iv, kc):
-    """``load_i - ([K | C] y)_i`` of row ``i`` (dense row-major ``kc``, see :func:`pack`)."""
+def _row_force(i, y, floats, ints, kc_dense):
+    """``load_i - ([K | C] y)_i`` of row ``i`` (dense row-major ``kc_dense``, see :func:`pack`)."""
     acc = 0.0
-    for j in range(kc.shape[1]):
-        acc += kc[i, j] * y[j]
-    return fv[iv[I_LOAD] + i] - acc
+    for j in range(kc_dense.shape[1]):
+        acc += kc_dense[i, j] * y[j]
+    return floats[ints[I_LOAD] + i] - acc
 
 
 @njit(cache=True, fastmath=_FAST, _nrt=False)
-def acceleration(y, i, F, fv, iv, sp, tab, kc):
+def acceleration(y, i, F, floats, ints, splines, fa_table, kc_dense):
     """Vibratory acceleration of free coordinate ``i`` given the mesh force ``F``."""
-    acc = _row_force(i, y, fv, iv, kc)
-    if i == iv[I_MI0]:
-        acc -= fv[F_MR0] * F
-    if i == iv[I_MI1]:
-        acc -= fv[F_MR1] * F
-    return acc * fv[iv[I_MINV] + i]
+    acc = _row_force(i, y, floats, ints, kc_dense)
+    if i == ints[I_MI0]:
+        acc -= floats[F_MR0] * F
+    if i == ints[I_MI1]:
+        acc -= floats[F_MR1] * F
+    return acc * floats[ints[I_MINV] + i]
 
 
 @njit(cache=True, fastmath=_FAST, _nrt=False)
-def rhs(t, y, mode, fv, iv, sp, tab, kc, dy):
+def rhs(t, y, mode, floats, ints, splines, fa_table, kc_dense, dy):
     """Write ``dy/dt`` into ``dy``; return the mesh force (N)."""
-    return rhs_row(t, y, mode, fv, iv, sp, tab, kc, dy.reshape((1, dy.shape[0])), 0)
+    return rhs_row(
+        t, y, mode, floats, ints, splines, fa_table, kc_dense, dy.reshape((1, dy.shape[0])), 0
+    )
 
 
 @njit(cache=True, fastmath=_FAST, _nrt=False)
-def rhs_row(t, y, mode, fv, iv, sp, tab, kc, out, r):
+def rhs_row(t, y, mode, floats, ints, splines, fa_table, kc_dense, out, r):
     """``dy/dt`` into row ``r`` of ``out`` (the integrator's stage array); the mesh force."""
-    n = iv[I_N]
-    F = mesh_eval(t, y, mode, fv, iv, sp, tab, kc)[0]
-    ominv = iv[I_MINV]
+    n = ints[I_N]
+    F = mesh_eval(t, y, mode, floats, ints, splines, fa_table, kc_dense)[0]
+    ominv = ints[I_MINV]
     for i in range(n):
-        out[r, n + i] = _row_force(i, y, fv, iv, kc) * fv[ominv + i]
-    m0, m1 = iv[I_MI0], iv[I_MI1]
-    out[r, n + m0] -= fv[F_MR0] * F * fv[ominv + m0]
-    out[r, n + m1] -= fv[F_MR1] * F * fv[ominv + m1]
+        out[r, n + i] = _row_force(i, y, floats, ints, kc_dense) * floats[ominv + i]
+    m0, m1 = ints[I_MI0], ints[I_MI1]
+    out[r, n + m0] -= floats[F_MR0] * F * floats[ominv + m0]
+    out[r, n + m1] -= floats[F_MR1] * F * floats[ominv + m1]
     for i in range(n):
         out[r, i] = y[n + i]
     return F
@@ -442,7 +464,7 @@ class NumpyRHS:
     Written to be reasonably fast in Python (one dense ``[K | C]`` product,
     the splines evaluated on Python floats), but independent of the compiled
     kernels: its own spline evaluation, and the contact state decided afresh
-    from ``s`` at every call (the spec's law literally, no event handling).
+    from ``s`` at every call (the law of docs/model.md literally, no event handling).
     """
 
     def __init__(self, system: System, law: MeshLaw, M: np.ndarray, K: np.ndarray, C: np.ndarray):

@@ -39,7 +39,7 @@ The compiled functions take their arrays in a few named groups:
   free coordinates and their rates, rad and rad/s) and its derivative, float64
   of length ``2 n``; ``st = [t, h, mode]`` carries time, suggested step and
   contact mode (1 drive contact, 0 separated, -1 back-side contact) across calls;
-- ``model = (fv, iv, sp, tab, kc)``: the packed rig of
+- ``model = (floats, ints, splines, fa_table, kc_dense)``: the packed rig of
   :func:`dynamics.equations.pack` (float and integer scalars with the matrices'
   sparse parts, the periodic splines of ``e`` and ``k``, the force-approach
   table and the dense row-major ``[K | C]``), read-only;
@@ -218,7 +218,7 @@ def _norm_scaled(x, y, atol, rtol):
 @njit(cache=True)
 def initial_step(t, y, f, mode, model, rtol, atol, h_max, y_ref):
     """Hairer's starting step estimate for an 8th-order method."""
-    fv, iv, sp, tab, kc = model
+    floats, ints, splines, fa_table, kc_dense = model
     ny = y.shape[0]
     u = y - y_ref
     d0 = _norm_scaled(u, u, atol, rtol)
@@ -230,7 +230,7 @@ def initial_step(t, y, f, mode, model, rtol, atol, h_max, y_ref):
     h0 = min(h0, h_max)
     y1 = y + h0 * f
     f1 = np.empty(ny)
-    rhs(t + h0, y1, mode, fv, iv, sp, tab, kc, f1)
+    rhs(t + h0, y1, mode, floats, ints, splines, fa_table, kc_dense, f1)
     d2 = _norm_scaled(f1 - f, u, atol, rtol) / h0
     if d1 <= 1e-15 and d2 <= 1e-15:
         h1 = max(1e-6, h0 * 1e-3)
@@ -245,7 +245,7 @@ def _dense_coefficients(t, y, y_new, f, f_new, h, mode, model, work):
 
     Evaluates the 3 extra stages (rows 13..15 of ``work.stages``).
     """
-    fv, iv, sp, tab, kc = model
+    floats, ints, splines, fa_table, kc_dense = model
     ny = y.shape[0]
     K, Fd, y_stage = work.stages, work.dense, work.y_dense_stage
     for s in range(_NS + 1, _NS + 4):
@@ -256,7 +256,7 @@ def _dense_coefficients(t, y, y_new, f, f_new, h, mode, model, work):
             if a != 0.0:
                 for i in range(ny):
                     y_stage[i] += a * K[j, i]
-        rhs_row(t + _C[s] * h, y_stage, mode, fv, iv, sp, tab, kc, K, s)
+        rhs_row(t + _C[s] * h, y_stage, mode, floats, ints, splines, fa_table, kc_dense, K, s)
     for i in range(ny):
         dy = y_new[i] - y[i]
         Fd[0, i] = dy
@@ -302,21 +302,21 @@ def _dense_state(Fd, y, x, out):
 @njit(cache=True, _nrt=False)
 def _switch_value(t, y, model, which):
     """Switching function: ``s`` (drive flank, ``which = 0``) or ``s + 2 b`` (back flank)."""
-    fv, iv, sp, tab, kc = model
-    s = mesh_eval(t, y, 0, fv, iv, sp, tab, kc)[1]
+    floats, ints, splines, fa_table, kc_dense = model
+    s = mesh_eval(t, y, 0, floats, ints, splines, fa_table, kc_dense)[1]
     if which == 0:
         return s
-    return s + 2.0 * half_backlash(fv)
+    return s + 2.0 * half_backlash(floats)
 
 
 @njit(cache=True, _nrt=False)
 def _g_dense(y, t0, h, x, model, work, which):
     """The switching function on the dense output at the step fraction ``x``."""
     # Only the mesh and phase coordinates are needed for the switching function.
-    iv = model[1]
-    n = n_free(iv)
+    ints = model[1]
+    n = n_free(ints)
     y_x = work.y_dense
-    for d in (mesh_dof(iv, 0), mesh_dof(iv, 1), phase_dof(iv)):
+    for d in (mesh_dof(ints, 0), mesh_dof(ints, 1), phase_dof(ints)):
         y_x[d] = _dense_component(work.dense, y, d, x)
         y_x[n + d] = 0.0
     return _switch_value(t0 + x * h, y_x, model, which)
@@ -343,8 +343,8 @@ def _find_event(t, y, y_new, f, f_new, h, mode, model, work):
     functions and rates at the step start (those of the previous step's end;
     ``valid = 0`` after an event); on return it holds them at the step end.
     """
-    fv, iv, sp, tab, kc = model
-    if contact_law(iv) == 0:
+    floats, ints, splines, fa_table, kc_dense = model
+    if contact_law(ints) == 0:
         return 2.0, mode
     gcache, gnext, needed = work.g_cache, work.g_next, work.needed
     best_x = 2.0
@@ -372,9 +372,9 @@ def _find_event(t, y, y_new, f, f_new, h, mode, model, work):
             g0, d0 = sign * gcache[1 + 2 * which], sign * gcache[2 + 2 * which]
         else:
             g0 = sign * _switch_value(t, y, model, which)
-            d0 = sign * compression_rate(t, y, f, fv, iv, sp, tab, kc)
+            d0 = sign * compression_rate(t, y, f, floats, ints, splines, fa_table, kc_dense)
         g1u = _switch_value(t + h, y_new, model, which)
-        d1u = compression_rate(t + h, y_new, f_new, fv, iv, sp, tab, kc)
+        d1u = compression_rate(t + h, y_new, f_new, floats, ints, splines, fa_table, kc_dense)
         gnext[2 * which] = g1u
         gnext[1 + 2 * which] = d1u
         g1, d1 = sign * g1u, sign * d1u
@@ -423,16 +423,16 @@ def _find_event(t, y, y_new, f, f_new, h, mode, model, work):
 @njit(cache=True, _nrt=False)
 def _sample(t, y, mode, model, out):
     """Write output sample ``out.cursor[0]`` of the state ``(t, y)``."""
-    fv, iv, sp, tab, kc = model
+    floats, ints, splines, fa_table, kc_dense = model
     k = out.cursor[0]
-    F, s, e, xi = mesh_eval(t, y, mode, fv, iv, sp, tab, kc)
+    F, s, e, xi = mesh_eval(t, y, mode, floats, ints, splines, fa_table, kc_dense)
     out.phase[k] = xi - math.floor(xi)
     out.approach[k] = s + e
     out.excitation[k] = e
     out.force[k] = F
-    out.state[k] = 1 if contact_law(iv) == 0 else mode
-    out.acc11[k] = acceleration(y, mesh_dof(iv, 0), F, fv, iv, sp, tab, kc)
-    out.acc12[k] = acceleration(y, mesh_dof(iv, 1), F, fv, iv, sp, tab, kc)
+    out.state[k] = 1 if contact_law(ints) == 0 else mode
+    out.acc11[k] = acceleration(y, mesh_dof(ints, 0), F, floats, ints, splines, fa_table, kc_dense)
+    out.acc12[k] = acceleration(y, mesh_dof(ints, 1), F, floats, ints, splines, fa_table, kc_dense)
     if out.states.shape[0] > 0:
         for i in range(y.shape[0]):
             out.states[k, i] = y[i]
@@ -441,7 +441,7 @@ def _sample(t, y, mode, model, out):
 @njit(cache=True, _nrt=False)
 def _advance(st, y, f, t_end, model, ctrl, out, work):
     """The step loop of :func:`integrate_chunk` on its work arrays."""
-    fv, iv, sp, tab, kc = model
+    floats, ints, splines, fa_table, kc_dense = model
     ny = y.shape[0]
     n_out = out.approach.shape[0]
     K = work.stages
@@ -490,7 +490,9 @@ def _advance(st, y, f, t_end, model, ctrl, out, work):
                 if a != 0.0:
                     for i in range(ny):
                         y_stage[i] += a * K[j, i]
-            rhs_row(t + _C[s] * h_try, y_stage, mode, fv, iv, sp, tab, kc, K, s)
+            rhs_row(
+                t + _C[s] * h_try, y_stage, mode, floats, ints, splines, fa_table, kc_dense, K, s
+            )
         for i in range(ny):
             y_new[i] = y[i]
         for j in range(_NS):
@@ -498,7 +500,7 @@ def _advance(st, y, f, t_end, model, ctrl, out, work):
             if b != 0.0:
                 for i in range(ny):
                     y_new[i] += b * K[j, i]
-        rhs_row(t + h_try, y_new, mode, fv, iv, sp, tab, kc, K, _NS)
+        rhs_row(t + h_try, y_new, mode, floats, ints, splines, fa_table, kc_dense, K, _NS)
         stats[2] += _NS
         # error estimate (5th and 3rd order combination, as in DOP853)
         for i in range(ny):
@@ -581,7 +583,7 @@ def _advance(st, y, f, t_end, model, ctrl, out, work):
                 y[i] = y_dense[i]
             t = t_valid
             mode = new_mode
-            rhs(t, y, mode, fv, iv, sp, tab, kc, f)
+            rhs(t, y, mode, floats, ints, splines, fa_table, kc_dense, f)
             stats[2] += 1
             k = stats[3]
             if k < out.event_time.shape[0]:
@@ -620,9 +622,9 @@ def integrate_chunk(st, y, f, t_end, model, ctrl, out):
     multiples of 4 KiB: with separate allocations the run time varied by up to
     1.5x from one run to the next (4K aliasing of the stage loads and stores).
     """
-    fv, iv, sp, tab, kc = model
+    floats, ints, splines, fa_table, kc_dense = model
     ny = y.shape[0]
-    nk = kc.size
+    nk = kc_dense.size
     sizes = (ny, ny, ny, ny, (_NS + 4) * ny, ny, ny, ny, ny, nk, 7 * ny, ny, ny, 16)
     total = 0
     for z in sizes:
@@ -637,7 +639,7 @@ def integrate_chunk(st, y, f, t_end, model, ctrl, out):
     fb = buf[offs[1] : offs[1] + ny]
     atb = buf[offs[2] : offs[2] + ny]
     yrb = buf[offs[3] : offs[3] + ny]
-    kcb = buf[offs[9] : offs[9] + nk].reshape(kc.shape)
+    kc_block = buf[offs[9] : offs[9] + nk].reshape(kc_dense.shape)
     small = buf[offs[13] : offs[13] + 16]
     flags = np.zeros(3, np.bool_)
     work = Work(
@@ -658,7 +660,7 @@ def integrate_chunk(st, y, f, t_end, model, ctrl, out):
     fb[:] = f
     atb[:] = ctrl.atol
     yrb[:] = ctrl.y_ref
-    kcb[:, :] = kc
+    kc_block[:, :] = kc_dense
     block_ctrl = Control(
         rtol=ctrl.rtol,
         atol=atb,
@@ -669,7 +671,9 @@ def integrate_chunk(st, y, f, t_end, model, ctrl, out):
         y_ref=yrb,
         need=ctrl.need,
     )
-    status = _advance(st, yb, fb, t_end, (fv, iv, sp, tab, kcb), block_ctrl, out, work)
+    status = _advance(
+        st, yb, fb, t_end, (floats, ints, splines, fa_table, kc_block), block_ctrl, out, work
+    )
     y[:] = yb
     f[:] = fb
     return status

@@ -269,30 +269,6 @@ def periodic_kv(
     return out
 
 
-def kv_windows(res: RunResult, periods: int) -> dict[str, np.ndarray]:
-    """K_V, contact loss and back-side impacts per window of ``periods`` mesh periods."""
-    F = res.solution.mesh_force_N
-    state = res.solution.contact_state
-    idx = np.floor(res.rigid_phase / periods).astype(np.int64)
-    starts = np.flatnonzero(np.diff(idx, prepend=idx[0] - 1))
-    # keep whole windows only (the last one is usually cut by the end of the run)
-    complete = idx[starts] < idx[-1] if idx[-1] > idx[0] else np.ones(len(starts), bool)
-    F0 = res.attrs["static_mesh_force_N"]
-    peak = np.maximum.reduceat(F, starts)
-    fmean = np.add.reduceat(res.mesh_frequency_Hz, starts) / np.diff(np.append(starts, len(F)))
-    separated = np.add.reduceat((state == 0).astype(float), starts)
-    loss = separated / np.diff(np.append(starts, len(F)))
-    entries = np.zeros(len(F))
-    entries[1:] = (state[1:] == -1) & (state[:-1] != -1)
-    impacts = np.add.reduceat(entries, starts).astype(np.int64)
-    return {
-        "mesh_frequency_Hz": fmean[complete],
-        "kv": peak[complete] / F0,
-        "contact_loss": loss[complete],
-        "back_side_impacts": impacts[complete],
-    }
-
-
 def steady_summary(res: RunResult) -> dict[str, Any]:
     """The steady-state figures of merit written to steady_{f}Hz.json."""
     sol = res.solution

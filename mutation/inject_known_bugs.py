@@ -45,8 +45,8 @@ BUGS = [
     (
         "mesh-phase ramp term alpha t^2",
         "dynamics/equations.py",
-        "return fv[F_XI0] + t * (fv[F_F0] + 0.5 * fv[F_ALPHA] * t)",
-        "return fv[F_XI0] + t * (fv[F_F0] + fv[F_ALPHA] * t)",
+        "return floats[F_XI0] + t * (floats[F_F0] + 0.5 * floats[F_ALPHA] * t)",
+        "return floats[F_XI0] + t * (floats[F_F0] + floats[F_ALPHA] * t)",
         "ramp",
     ),
     (

@@ -1,8 +1,7 @@
-"""Dynamic overload factor K_V and contact loss (docs/model.md, section 5).
+"""Contact loss and the K_V peak of a survey (docs/model.md, section 5).
 
-K_V = peak mesh force / static mesh force M / r_b, evaluated in consecutive
-windows of a few mesh periods so that a survey gives a curve against mesh
-frequency.
+The windowed K_V itself is :mod:`dynamics.kv`, shared by the integrator's runs and
+the report's re-read and synthetic signals.
 """
 
 from __future__ import annotations
@@ -10,65 +9,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-
-
-@dataclass
-class KvCurve:
-    """K_V per window of a run."""
-
-    mesh_frequency_Hz: np.ndarray
-    kv: np.ndarray
-    contact_loss: np.ndarray  # fraction of the window with the teeth separated
-    back_side_impacts: np.ndarray  # number of entries into back-side contact in the window
-
-
-def window_edges(time_s: np.ndarray, mesh_frequency_Hz: np.ndarray, periods: int) -> np.ndarray:
-    """Sample indices that split a run into windows of ``periods`` mesh periods each.
-
-    The mesh phase is integrated from the (possibly ramping) mesh frequency, so a
-    window always spans the same number of mesh periods.
-    """
-    if periods < 1:
-        raise ValueError(f"periods = {periods} must be >= 1")
-    phase = np.concatenate(
-        [[0.0], np.cumsum(0.5 * (mesh_frequency_Hz[1:] + mesh_frequency_Hz[:-1]) * np.diff(time_s))]
-    )
-    n_windows = int(phase[-1] / periods + 1e-9)  # round-off must not drop the last window
-    if n_windows < 1:
-        raise ValueError(
-            f"run of {phase[-1]:.2f} mesh periods is shorter than one window of {periods}"
-        )
-    return np.searchsorted(phase, periods * np.arange(n_windows + 1))
-
-
-def windowed_kv(
-    time_s: np.ndarray,
-    mesh_frequency_Hz: np.ndarray,
-    mesh_force_N: np.ndarray,
-    static_mesh_force_N: float,
-    periods: int = 10,
-    contact_state: np.ndarray | None = None,
-) -> KvCurve:
-    """K_V = max(mesh force) / static force in consecutive windows of ``periods`` mesh periods."""
-    if static_mesh_force_N <= 0:
-        raise ValueError(f"static mesh force {static_mesh_force_N} N must be > 0")
-    edges = window_edges(np.asarray(time_s), np.asarray(mesh_frequency_Hz), periods)
-    freq, kv, loss, impacts = [], [], [], []
-    state = None if contact_state is None else np.asarray(contact_state)
-    for a, b in zip(edges[:-1], edges[1:], strict=True):
-        if b <= a:
-            continue
-        freq.append(float(np.mean(mesh_frequency_Hz[a:b])))
-        kv.append(float(np.max(mesh_force_N[a:b]) / static_mesh_force_N))
-        if state is None:
-            loss.append(0.0)
-            impacts.append(0)
-        else:
-            s = state[a:b]
-            loss.append(float(np.mean(s == 0)))
-            prev = state[a - 1 : b - 1] if a > 0 else np.concatenate([[s[0]], s[:-1]])
-            impacts.append(int(np.sum((s == -1) & (prev != -1))))
-    return KvCurve(np.array(freq), np.array(kv), np.array(loss), np.array(impacts))
 
 
 @dataclass

@@ -7,6 +7,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.interpolate import CubicSpline
 
+from dynamics.kv import mesh_phase
+
 
 @dataclass
 class PoincareMap:
@@ -15,12 +17,6 @@ class PoincareMap:
     te_rate_um_per_s: np.ndarray
     te_span_um: float = 1.0  # peak-to-peak of the TE over the sampled part of the run
     rate_span_um_per_s: float = 1.0  # peak-to-peak of the TE rate there
-
-
-def mesh_phase(time_s: np.ndarray, mesh_frequency_Hz: np.ndarray) -> np.ndarray:
-    """Mesh phase in periods, integrated (trapezoid) from the mesh frequency."""
-    df = 0.5 * (mesh_frequency_Hz[1:] + mesh_frequency_Hz[:-1]) * np.diff(time_s)
-    return np.concatenate([[0.0], np.cumsum(df)])
 
 
 def poincare_section(

@@ -11,8 +11,9 @@ from pathlib import Path
 
 import numpy as np
 
+from dynamics.kv import mesh_phase, windowed_kv
 from formats import history as history_file
-from report.kv import separation_bands, separations, windowed_kv
+from report.kv import separation_bands, separations
 
 log = logging.getLogger("report")
 
@@ -53,7 +54,7 @@ def steady_kv(path: str, periods: int, skip_fraction: float) -> tuple[float, flo
     t = run.time_s
     keep = t >= t[0] + skip_fraction * (t[-1] - t[0])
     c = windowed_kv(
-        t[keep],
+        mesh_phase(t[keep], run.mesh_frequency_Hz[keep]),
         run.mesh_frequency_Hz[keep],
         run.mesh_force_N[keep],
         run.static_mesh_force_N,

@@ -13,12 +13,12 @@ from pathlib import Path
 import numpy as np
 from scipy import signal
 
+from dynamics.kv import mesh_phase, windowed_kv
 from formats import kv as kv_file
 from formats import steady as steady_file
 from formats.history import Run, write_run
 from formats.table import write as write_table
 from pipeline.atomic import write_json
-from report.kv import windowed_kv
 
 PUBLISHED_MODES_HZ = [
     0,
@@ -104,14 +104,14 @@ def make_run(
 
 def write_kv_csv(path: str | Path, run: Run, periods: int = 20) -> None:
     c = windowed_kv(
-        run.time_s,
+        mesh_phase(run.time_s, run.mesh_frequency_Hz),
         run.mesh_frequency_Hz,
         run.mesh_force_N,
         run.static_mesh_force_N,
         periods,
         run.contact_state,
     )
-    kv_file.write(path, {col: getattr(c, col) for col in kv_file.COLUMNS})
+    kv_file.write(path, c.columns())
 
 
 def gauge_shape(angle_deg: np.ndarray, pp_microstrain: float = 1022.0) -> np.ndarray:

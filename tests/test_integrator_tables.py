@@ -65,10 +65,10 @@ def test_compiled_spline_and_laws_equal_numpy(tables):
     assert np.allclose(got[1], sp(xi, 1), rtol=1e-10, atol=1e-6 * np.abs(sp(xi, 1)).max())
 
     @njit
-    def forces(fv, iv, sp_, tab, kc, x, s):
+    def forces(floats, ints, splines, fa_table, kc_dense, x, s):
         out = np.empty(x.shape[0])
         for i in range(x.shape[0]):
-            out[i] = mesh_g(fv, iv, sp_, tab, kc, x[i], s[i])
+            out[i] = mesh_g(floats, ints, splines, fa_table, kc_dense, x[i], s[i])
         return out
 
     for law in (linear_law(ltca, F0), nonlinear_law(fa, F0)):

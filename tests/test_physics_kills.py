@@ -320,7 +320,7 @@ def test_frf_is_welch_with_hann_and_half_overlap(nperseg):
 
 def test_kv_windows_count_contact_loss_and_back_side_entries_by_hand():
     """Windows of one mesh period (64 samples at 1 Hz, exact in binary), states set by hand."""
-    from report.kv import windowed_kv
+    from dynamics.kv import mesh_phase, windowed_kv
 
     t = np.arange(257) / 64.0
     fm = np.ones(t.size)
@@ -333,12 +333,12 @@ def test_kv_windows_count_contact_loss_and_back_side_entries_by_hand():
     state[124:132] = -1  # an entry in window 1 that lasts into window 2 (not a new one there)
     state[160:168] = 0  # window 2: 8 samples separated
     state[192:194] = -1  # an entry on the first sample of window 3
-    kv = windowed_kv(t, fm, F, 1000.0, periods=1, contact_state=state)
+    kv = windowed_kv(mesh_phase(t, fm), fm, F, 1000.0, periods=1, contact_state=state)
     assert kv.kv == pytest.approx([1.0, 1.5, 1.0, 1.0])
     assert kv.contact_loss == pytest.approx([0.0, 12 / 64, 8 / 64, 0.0])
     assert list(kv.back_side_impacts) == [0, 2, 0, 1]
     assert kv.mesh_frequency_Hz == pytest.approx([1.0] * 4)
-    none = windowed_kv(t, fm, F, 1000.0, periods=2)
+    none = windowed_kv(mesh_phase(t, fm), fm, F, 1000.0, periods=2)
     assert list(none.back_side_impacts) == [0, 0] and list(none.contact_loss) == [0.0, 0.0]
     assert none.kv == pytest.approx([1.5, 1.0])
 
@@ -431,23 +431,22 @@ def test_base_tangent_point_is_where_the_flank_normal_touches_the_base_circle(si
 
 def test_kv_windows_edge_cases():
     """A back-side entry inside the first window, windows without samples, too short a run."""
-    from report.kv import windowed_kv
+    from dynamics.kv import mesh_phase, windowed_kv
 
     t = np.arange(129) / 64.0
     fm = np.ones(t.size)
     F = np.full(t.size, 1000.0)
     state = np.ones(t.size, int)
     state[10:13] = -1  # one entry of three samples in window 0
-    kv = windowed_kv(t, fm, F, 1000.0, periods=1, contact_state=state)
+    kv = windowed_kv(mesh_phase(t, fm), fm, F, 1000.0, periods=1, contact_state=state)
     assert list(kv.back_side_impacts) == [1, 0]
     # sampled more coarsely than the windows: the windows without a sample are left out
-    coarse = windowed_kv(
-        np.array([0.0, 1.0, 2.0]), np.full(3, 2.5), np.array([1.0, 2.0, 3.0]), 1.0, periods=1
-    )
+    tc, fc = np.array([0.0, 1.0, 2.0]), np.full(3, 2.5)
+    coarse = windowed_kv(mesh_phase(tc, fc), fc, np.array([1.0, 2.0, 3.0]), 1.0, periods=1)
     assert coarse.kv.size == 2
     assert coarse.kv == pytest.approx([1.0, 2.0])
     with pytest.raises(ValueError, match=r"run of 0\.50 mesh periods is shorter than one window"):
-        windowed_kv(t[:33], fm[:33], F[:33], 1000.0, periods=1)
+        windowed_kv(mesh_phase(t[:33], fm[:33]), fm[:33], F[:33], 1000.0, periods=1)
 
 
 def test_peak_frequency_band_is_inclusive():

@@ -11,6 +11,7 @@ import pytest
 
 from dynamics import runs
 from dynamics.__main__ import main
+from dynamics.kv import windowed_kv
 from dynamics.meshtable import write_synthetic_tables
 from dynamics.rig import load_rig
 from formats import history as history_file
@@ -291,21 +292,12 @@ def test_kv_windows_peak_per_whole_window():
     state = np.ones(len(t), np.int8)
     state[620:640] = 0
     state[700:705] = -1
-    res = runs.RunResult(
-        None, _Sol(F, state), np.full(len(t), f0), phase, None, None, {"static_mesh_force_N": 100.0}
-    )
-    kv = runs.kv_windows(res, 2)
+    kv = windowed_kv(phase, np.full(len(t), f0), F, 100.0, 2, state).columns()
     assert len(kv["kv"]) == 4  # the 5th window is cut by the end of the run
     assert kv["kv"][2] == pytest.approx(3.0)
     assert kv["kv"][0] == pytest.approx(1.1, rel=1e-3)
     assert kv["contact_loss"][3] == pytest.approx(20 / 200)
     assert list(kv["back_side_impacts"]) == [0, 0, 0, 1]
-
-
-class _Sol:
-    def __init__(self, F, state):
-        self.mesh_force_N = F
-        self.contact_state = state
 
 
 # ----------------------------------------------------------------------------- bad input

@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 from scipy import signal
 
+from dynamics.kv import mesh_phase, windowed_kv
 from report.frf import h1_estimate, identified_modes, identify_poles
-from report.kv import peak_frequency, separation_bands, separations, windowed_kv
+from report.kv import peak_frequency, separation_bands, separations
 from report.poincare import distinct_points, poincare_section
 from report.waterfall import waterfall
 
@@ -72,7 +73,7 @@ def test_kv_of_a_synthetic_force_with_a_known_peak():
     # one isolated peak of 1.8 x static inside window 12 (20 periods = 4 ms per window)
     k = int(0.05 * fs)
     force[k] = 1.8 * f_static
-    c = windowed_kv(t, fm, force, f_static, periods=20)
+    c = windowed_kv(mesh_phase(t, fm), fm, force, f_static, periods=20)
     assert len(c.kv) == 25
     assert np.argmax(c.kv) == 12
     assert c.kv.max() == pytest.approx(1.8, rel=1e-12)
@@ -85,7 +86,7 @@ def test_kv_windows_follow_a_ramping_mesh_frequency():
     fs = 50_000.0
     t = np.arange(int(1.0 * fs)) / fs
     fm = 1000.0 + 1000.0 * t  # 1000 -> 2000 Hz: 1500 periods in 1 s
-    c = windowed_kv(t, fm, np.ones_like(t), 1.0, periods=10)
+    c = windowed_kv(mesh_phase(t, fm), fm, np.ones_like(t), 1.0, periods=10)
     assert len(c.kv) == 149  # the phase integral stops just short of 1500 periods
     assert c.mesh_frequency_Hz[0] == pytest.approx(1000 + 1000 * 0.005, rel=0.01)
 
@@ -104,7 +105,7 @@ def test_contact_loss_intervals_and_back_side_impacts():
     bands = separation_bands(seps, gap_Hz=20.0)
     assert len(bands) == 2
     assert bands[1][3] == 1
-    c = windowed_kv(t, fm, np.ones_like(t), 1.0, periods=100, contact_state=state)
+    c = windowed_kv(mesh_phase(t, fm), fm, np.ones_like(t), 1.0, periods=100, contact_state=state)
     assert c.back_side_impacts.sum() == 1
     assert c.contact_loss.max() > 0
 
