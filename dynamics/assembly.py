@@ -79,7 +79,13 @@ from scipy.optimize import brentq
 from dynamics.equations import System, make_system
 from dynamics.meshtable import MeshLaw
 from dynamics.rig import Rig, assemble, equivalent_mass, loop_ratios
-from dynamics.statics import bordered_static, branch_rigid_mode, mean_force_approach, static_state
+from dynamics.statics import (
+    bordered_static,
+    branch_rigid_mode,
+    mean_force_approach,
+    rest_contact_mode,
+    static_state,
+)
 
 
 @dataclass
@@ -277,8 +283,7 @@ def rig_model(
         dq = np.linalg.solve(K + k_mean * np.outer(v, v), inertia_load)
         q0 = q_mean + dq
         y0 = np.concatenate([q0, np.zeros(n)])
-        s0 = float(v @ q0 - law.excitation(system.pgain * q0[d11]))
-        mode0 = 1 if s0 >= 0 else (-1 if s0 <= -2 * half_backlash_m else 0)
+        mode0 = rest_contact_mode(system, law, q0)
     return RigModel(
         system=system,
         law=law,

@@ -19,6 +19,7 @@ import numpy as np
 from dynamics.integrator import Solution, integrate
 from dynamics.meshtable import LINEAR_KERNEL
 from dynamics.setup import Setup, prepare
+from dynamics.statics import rest_contact_mode
 from formats import history as history_file
 from formats import kv as kv_file
 from pipeline.config import ConfigError
@@ -61,8 +62,7 @@ def _run(
         # Shift gear 12 so the initial approach changes by the offset (Poincare studies).
         d12 = int(P.mi[1])
         y0[d12] += initial_offset_m / P.mr[1]
-        s0 = float(P.mr @ y0[P.mi] - m.law.excitation(P.pgain * y0[P.pidx]))
-        mode0 = 1 if s0 >= 0 else (-1 if s0 <= -2 * P.half_backlash else 0)
+        mode0 = rest_contact_mode(P, m.law, y0[: P.n])
     sol = integrate(
         P,
         y0,

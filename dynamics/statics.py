@@ -74,6 +74,17 @@ def mean_force_approach(law: MeshLaw, n_phase: int = 512) -> float:
     return brentq(excess, lo, hi, xtol=1e-15, rtol=1e-13)
 
 
+def rest_contact_mode(system: System, law: MeshLaw, q: np.ndarray) -> int:
+    """Contact mode of the rig at rest at angles ``q`` (the free coordinates, rad).
+
+    From the drive-flank compression ``s = a - e(xi)`` at ``t = 0``: 1 drive contact
+    (``s >= 0``), -1 back-side contact (``s <= -2 b``), 0 flanks apart.
+    """
+    P = system
+    s = float(P.mr @ q[P.mi] - law.excitation(P.xi0 + P.pgain * q[P.pidx]))
+    return 1 if s >= 0 else (-1 if s <= -2 * P.half_backlash else 0)
+
+
 def static_state(system: System, K: np.ndarray, v: np.ndarray, law: MeshLaw):
     """Static equilibrium at ``t = 0`` (zero velocities) and its contact mode.
 

@@ -23,6 +23,7 @@ from dynamics.assembly import rig_model
 from dynamics.equations import NumpyRHS
 from dynamics.meshtable import LtcaTable, linear_law
 from dynamics.rig import assemble, load_rig, rig_from_dict
+from dynamics.statics import rest_contact_mode
 from tests.conftest import ROOT
 
 RIG = ROOT / "data" / "rig_table4.yaml"
@@ -219,6 +220,24 @@ def test_start_contact_mode_follows_the_gap(rig):
     assert s0 < -1e-6
     assert model(rig, "torque", law=law, b=-s0 / 1.5).mode0 == 0
     assert model(rig, "torque", law=law, b=-s0 / 3.0).mode0 == -1
+
+
+def test_rest_contact_mode_thresholds(rig):
+    """The start mode switches at s = 0 (drive flank) and s = -2 b (back flank)."""
+    b = 40e-6
+    m = model(rig, "torque", b=b)
+    P, law = m.system, m.law
+    q0 = m.y0[: P.n]
+    d12, r12 = int(P.mi[1]), float(P.mr[1])
+    s0 = float(v_free(m) @ q0 - law.excitation(P.pgain * q0[P.pidx]))
+
+    def mode_at(s: float) -> int:
+        q = q0.copy()
+        q[d12] += (s - s0) / r12
+        return rest_contact_mode(P, law, q)
+
+    eps = 1e-10
+    assert [mode_at(x) for x in (eps, -eps, -2 * b + eps, -2 * b - eps)] == [1, 0, 0, -1]
 
 
 def test_preload_sizes_of_each_servo_law(rig):
