@@ -239,16 +239,16 @@ def initial_step(t, y, f, mode, model, rtol, atol, h_max, y_ref):
     return min(100 * h0, h1, h_max)
 
 
-@njit(cache=True, _nrt=False)
-def _dense_coefficients(t, y, y_new, f, f_new, h, mode, model, work):
-    """The 7 dense-output rows of the step ``(t, y) -> (t + h, y_new)`` into ``work.dense``.
+@njit(cache=True, inline="always")
+def _stages(t, y, h, first, end, mode, model, K, y_stage):
+    """Stages ``first .. end - 1`` of the tableau into the rows of ``K``.
 
-    Evaluates the 3 extra stages (rows 13..15 of ``work.stages``).
+    Row ``s``: ``f(t + c_s h, y + h sum_j a_sj K[j])``, the stage sums row by row
+    (contiguous, vectorisable); rows below ``first`` must hold their stages already.
     """
     floats, ints, splines, fa_table, kc_dense = model
     ny = y.shape[0]
-    K, Fd, y_stage = work.stages, work.dense, work.y_dense_stage
-    for s in range(_NS + 1, _NS + 4):
+    for s in range(first, end):
         for i in range(ny):
             y_stage[i] = y[i]
         for j in range(s):
@@ -257,6 +257,17 @@ def _dense_coefficients(t, y, y_new, f, f_new, h, mode, model, work):
                 for i in range(ny):
                     y_stage[i] += a * K[j, i]
         rhs_row(t + _C[s] * h, y_stage, mode, floats, ints, splines, fa_table, kc_dense, K, s)
+
+
+@njit(cache=True, _nrt=False)
+def _dense_coefficients(t, y, y_new, f, f_new, h, mode, model, work):
+    """The 7 dense-output rows of the step ``(t, y) -> (t + h, y_new)`` into ``work.dense``.
+
+    Evaluates the 3 extra stages (rows 13..15 of ``work.stages``).
+    """
+    ny = y.shape[0]
+    K, Fd = work.stages, work.dense
+    _stages(t, y, h, _NS + 1, _NS + 4, mode, model, K, work.y_dense_stage)
     for i in range(ny):
         dy = y_new[i] - y[i]
         Fd[0, i] = dy
@@ -482,17 +493,7 @@ def _advance(st, y, f, t_end, model, ctrl, out, work):
         # --- one step attempt (stage sums row by row: contiguous, vectorisable)
         for i in range(ny):
             K[0, i] = f[i]
-        for s in range(1, _NS):
-            for i in range(ny):
-                y_stage[i] = y[i]
-            for j in range(s):
-                a = h_try * _A[s, j]
-                if a != 0.0:
-                    for i in range(ny):
-                        y_stage[i] += a * K[j, i]
-            rhs_row(
-                t + _C[s] * h_try, y_stage, mode, floats, ints, splines, fa_table, kc_dense, K, s
-            )
+        _stages(t, y, h_try, 1, _NS, mode, model, K, y_stage)
         for i in range(ny):
             y_new[i] = y[i]
         for j in range(_NS):
