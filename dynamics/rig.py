@@ -28,7 +28,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
+
+from pipeline.config import ConfigError, parse_yaml, read_text
 
 #: Connection kinds and the factor that converts the file's stiffness to SI.
 STIFFNESS_TO_SI = {"shaft": 1.0e6, "mesh": 1.0e6}  # MN m/rad -> N m/rad, MN/m -> N/m
@@ -384,20 +385,9 @@ def load_rig(path: str | Path) -> Rig:
     """
     path = Path(path)
     try:
-        data = yaml.safe_load(path.read_text())
-    except FileNotFoundError:
-        raise RigError(f"rig file not found: {path}") from None
-    except IsADirectoryError:
-        raise RigError(f"{path}: is a directory, not a rig file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise RigError(f"{path}: cannot read the rig file as text: {exc}") from None
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        at = f", line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
-        what = " ".join(
-            str(x) for x in (getattr(exc, "context", None), getattr(exc, "problem", None)) if x
-        )
-        raise RigError(f"{path}{at}: not valid YAML: {what or exc}") from None
+        data = parse_yaml(read_text(path, "rig file"), str(path))
+    except ConfigError as exc:
+        raise RigError(str(exc)) from None
     rig = rig_from_dict(data, source=str(path))
     check_closed_loop(rig, str(path))
     return rig
