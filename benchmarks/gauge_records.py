@@ -25,7 +25,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from formats.table import read as read_table  # noqa: E402
+from formats import gauges as gauges_file  # noqa: E402
 from formats.table import write as write_table  # noqa: E402
 from report.tsa import replay_record  # noqa: E402
 
@@ -41,8 +41,8 @@ def main() -> int:
     ap.add_argument("--speed-s", type=float, default=1.0)
     a = ap.parse_args()
     res = Path(a.results)
-    fe = read_table(res / "fem" / "gauges_150Nm.csv", ("gear_angle_deg",))
-    cols = sorted(c for c in fe if c.startswith("gauge_"))
+    fe = gauges_file.read(res / "fem" / gauges_file.name(150))
+    cols = sorted(gauges_file.gauge_columns(fe))
     truth = {c: float(np.ptp(fe[c])) for c in cols}
     tmp = res / "benchmarks" / "gauge_records"
     tmp.mkdir(parents=True, exist_ok=True)
@@ -55,7 +55,7 @@ def main() -> int:
             table = {}
             for i, c in enumerate(cols):
                 t, x = replay_record(
-                    fe["gear_angle_deg"],
+                    fe[gauges_file.ANGLE],
                     fe[c],
                     f,
                     dur,

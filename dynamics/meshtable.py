@@ -55,6 +55,7 @@ from pathlib import Path
 import numpy as np
 from scipy.interpolate import CubicSpline, PchipInterpolator, PPoly, make_interp_spline
 
+from formats import force_approach as force_approach_file
 from formats import ltca as ltca_file
 
 #: Columns of results/fem/ltca_{torque}Nm.csv that the dynamics stage needs.
@@ -68,8 +69,6 @@ LTCA_STIFFNESS = ("k_secant_N_per_m", "k_tangent_N_per_m")
 LTCA_OPTIONAL = ("e0_um",)
 #: A table may close the period with a last row at mesh_phase 1 that repeats row 1.
 PERIOD_CLOSE_RTOL = 1e-6
-#: Columns of results/fem/force_approach.csv.
-FORCE_APPROACH_COLUMNS = ("mesh_phase", "mesh_force_N", "approach_um")
 #: A phase step larger than this multiple of the median step is a gap in the table.
 GAP_FACTOR = 1.6
 MIN_PHASES = 8
@@ -458,9 +457,9 @@ def load_ltca(path: str | Path) -> LtcaTable:
 
 
 def load_force_approach(path: str | Path) -> ForceApproachTable:
-    """Read and validate ``results/fem/force_approach.csv`` (long format)."""
+    """Read and validate ``results/fem/force_approach.csv`` (:mod:`formats.force_approach`)."""
     path = Path(path)
-    data = _read_csv(path, FORCE_APPROACH_COLUMNS)
+    data = _read_csv(path, force_approach_file.COLUMNS)
     phase_all = np.round(data["mesh_phase"], 12)
     phases = np.unique(phase_all)
     check_phase_grid(phases, str(path))
@@ -697,15 +696,9 @@ def write_synthetic_tables(
                     1,
                 ]
             )
-    fa = directory / "force_approach.csv"
-    with fa.open("w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(["mesh_phase", "mesh_force_N", "approach_um"])
-        for i in range(n_phase):
-            for j in range(n_loads):
-                w.writerow(
-                    [_num(float(phase[i])), _num(float(loads[j])), _num(float(a[i, j] * 1e6))]
-                )
+    fa = directory / force_approach_file.NAME
+    rows = [(phase[i], loads[j], a[i, j] * 1e6) for i in range(n_phase) for j in range(n_loads)]
+    force_approach_file.write(fa, rows, exact=True)
     return ltca, fa
 
 

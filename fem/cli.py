@@ -168,38 +168,38 @@ def cmd_gather(a) -> None:
 
 
 def cmd_gauges(a) -> None:
-    from fem.sweep import gauge_signal, gauge_table
-    from pipeline.atomic import write_text
+    from fem.sweep import gauge_signal
+    from formats import gauges as gauges_file
 
     fem = parse_params(a.params, "fem", "gauges")
     pair = _pair(a.pair)
     res = _load_npz(a.ltca)
     ang, sig = gauge_signal(res, pair.a.teeth, fem["gauges"]["count"])
-    write_text(a.out, gauge_table(ang, sig))
+    gauges_file.write(a.out, ang, sig * 1e6)
 
 
 def cmd_force_approach(a) -> None:
     from fem.store import load_model
     from fem.sweep import force_approach, phases
-    from pipeline.atomic import write_text
+    from formats import force_approach as force_approach_file
 
     fem = parse_params(a.params, "fem", "force-approach")
     pair = _pair(a.pair)
     model = load_model(a.model, pair, _settings(fem))
     fa = fem["force_approach"]
     loads = np.linspace(0, fa["max_factor"] * fem["nominal_torque_Nm"], fa["n_loads"])
-    write_text(a.out, force_approach(model, phases(fem["positions_per_period"]), loads))
+    rows = force_approach(model, phases(fem["positions_per_period"]), loads)
+    force_approach_file.write(a.out, rows)
 
 
 def cmd_summary(a) -> None:
     from fem.summary import make_summary
-    from pipeline.atomic import write_json
+    from formats import fem_summary as fem_summary_file
 
     fem = parse_params(a.params, "fem", "summary")
     pair = _pair(a.pair)
-    write_json(
-        a.out, make_summary(fem, pair, a.ltca, a.gauges, a.model, a.calibration, a.unloaded_te)
-    )
+    summary = make_summary(fem, pair, a.ltca, a.gauges, a.model, a.calibration, a.unloaded_te)
+    fem_summary_file.write(a.out, summary)
 
 
 def cmd_calibrate(a) -> None:

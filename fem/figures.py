@@ -10,6 +10,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from formats import gauges as gauges_file  # noqa: E402
 from pipeline.atomic import savefig  # noqa: E402
 
 
@@ -118,8 +119,8 @@ def all_figures(fem, pair, model_path, ltca, gauges, out_dir, reference=None):
     plt.close(fig)
     # gauges over a full turn at the nominal torque
     gi = next((i for i, r in enumerate(res) if float(r["torque_Nm"]) == nominal), 0)
-    g = np.genfromtxt(gauges[gi], delimiter=",", names=True)
-    cols = [c for c in g.dtype.names if c.startswith("gauge_")]
+    g = gauges_file.read(gauges[gi])
+    cols = gauges_file.gauge_columns(g)
     fig, axes = plt.subplots(1, 2, figsize=(12, 4), gridspec_kw={"width_ratios": [3, 2]})
     pp = float(np.max(g[cols[0]]) - np.min(g[cols[0]]))
     meas = fem["gauges"]["measured_pp_microstrain"]
@@ -128,13 +129,14 @@ def all_figures(fem, pair, model_path, ltca, gauges, out_dir, reference=None):
     active = np.nonzero(np.any(sig != 0, axis=1))[0]
     for ax in axes:
         for c in cols:
-            ax.plot(g["gear_angle_deg"], g[c], lw=1, label=c)
+            ax.plot(g[gauges_file.ANGLE], g[c], lw=1, label=c)
         ax.axhspan(lo, lo + meas, color="orange", alpha=0.15, label=f"measured pp {meas:g}")
         ax.set_xlabel("gear a angle over one turn (deg)")
         ax.set_ylabel("hoop strain (microstrain)")
         ax.grid(alpha=0.3)
     if active.size:
-        axes[1].set_xlim(g["gear_angle_deg"][active[0]] - 3, g["gear_angle_deg"][active[-1]] + 3)
+        angle = g[gauges_file.ANGLE]
+        axes[1].set_xlim(angle[active[0]] - 3, angle[active[-1]] + 3)
     axes[1].set_title("passage through the mesh")
     axes[0].set_title(
         f"Gauges at {float(res[gi]['torque_Nm']):g} N m: FE pp {pp:.0f} vs "

@@ -1,4 +1,4 @@
-"""summary.json of the fem stage."""
+"""summary.json of the fem stage (its format: :mod:`formats.fem_summary`)."""
 
 from __future__ import annotations
 
@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from fem.sweep import stiffness_stats
+from formats import gauges as gauges_file
 from formats.labels import number
 from pipeline.cli import load_npz
 
@@ -27,8 +28,8 @@ def make_summary(
         res = load_npz(lp)
         label = number(res["torque_Nm"])
         st = stiffness_stats(res, rb)
-        g = np.genfromtxt(gp, delimiter=",", names=True)
-        cols = [c for c in g.dtype.names if c.startswith("gauge_")]
+        g = gauges_file.read(gp)
+        cols = gauges_file.gauge_columns(g)
         pp = [float(np.max(g[c]) - np.min(g[c])) for c in cols]
         st["gauge_pp_microstrain"] = float(np.mean(pp))
         st["gauge_pp_each_microstrain"] = pp

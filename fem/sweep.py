@@ -193,23 +193,14 @@ def gauge_signal(res: dict, teeth: int, count: int) -> tuple[np.ndarray, np.ndar
     return np.asarray(angles), np.asarray(sig)
 
 
-def gauge_table(angles: np.ndarray, sig: np.ndarray) -> str:
-    buf = io.StringIO()
-    buf.write(
-        "gear_angle_deg," + ",".join(f"gauge_{i}_microstrain" for i in range(sig.shape[1])) + "\n"
-    )
-    for a, row in zip(angles, sig, strict=True):
-        buf.write(f"{a:.8g}," + ",".join(f"{v * 1e6:.4f}" for v in row) + "\n")
-    return buf.getvalue()
-
-
 def force_approach(
     model: GearModel, xis: np.ndarray, torques: np.ndarray, progress: bool = True
-) -> str:
-    """CSV text of force_approach.csv: mesh_phase, mesh_force_N, approach_um."""
+) -> list[tuple[float, float, float]]:
+    """Rows ``(mesh_phase, mesh_force_N, approach_um)`` of force_approach.csv
+    (:mod:`formats.force_approach`) at phases ``xis`` and torques ``torques`` (N m; 0
+    gives the unloaded approach e0)."""
     rb = model.rb
-    buf = io.StringIO()
-    buf.write("mesh_phase,mesh_force_N,approach_um\n")
+    rows = []
     for xi in tqdm(xis, desc="force-approach", disable=not progress):
         prob = setup_position(model, float(xi))
         active = None
@@ -220,8 +211,8 @@ def force_approach(
                 r = solve_position(model, prob, float(M), active)
                 active = r.sol.active
                 q = r.q
-            buf.write(f"{xi:.10g},{M / rb:.6f},{rb * q * 1e6:.6f}\n")
-    return buf.getvalue()
+            rows.append((xi, M / rb, rb * q * 1e6))
+    return rows
 
 
 def pitch_point_phase(pair) -> float:

@@ -16,6 +16,9 @@ editing one reruns exactly the commands that import it (pipeline/params.py).
 - :mod:`formats.table`: CSV tables with a header row (the common reader and writer)
 - :mod:`formats.pair`: ``geometry/pair.json``
 - :mod:`formats.ltca`: ``fem/ltca_{T}Nm.csv`` file names
+- :mod:`formats.force_approach`: ``fem/force_approach.csv``
+- :mod:`formats.gauges`: ``fem/gauges_{T}Nm.csv``
+- :mod:`formats.fem_summary`: ``fem/summary.json``
 - :mod:`formats.kv`: ``dynamics/kv_{case}.csv``
 - :mod:`formats.steady`: ``dynamics/steady_[{case}_]{f}Hz.json`` file names
 """

@@ -57,7 +57,7 @@ def read(
         except ValueError:
             cols[name] = np.array(values)
         if name in numeric:
-            bad = [i for i, v in enumerate(values) if not _is_number(v)]
+            bad = [i for i, v in enumerate(values) if not is_number(v)]
             if bad:
                 i = bad[0]
                 raise ContractError(
@@ -67,7 +67,8 @@ def read(
     return cols
 
 
-def _is_number(text: str) -> bool:
+def is_number(text: str) -> bool:
+    """Whether ``text`` is a finite number."""
     try:
         return np.isfinite(float(text))
     except ValueError:

@@ -114,6 +114,10 @@ def cmd_kv(args) -> int:
 
     p = _params(args)
     check_arg(args.torque_Nm, "dynamics.torque_Nm", "--torque-Nm")
+    if args.pair and not args.rig:
+        raise SystemExit(
+            "error: --pair (the ISO 6336 overlay) needs --rig (the test-gear inertias)"
+        )
     curves = {k: read_kv(v) for k, v in _labelled(args.kv).items()}
     bands, band_rows = survey.contact_bands(_labelled(args.survey), p["contact_loss_merge_Hz"])
     steady, srows = survey.steady_table(
@@ -294,11 +298,11 @@ def cmd_sensitivity(args) -> int:
 
 
 def cmd_gauges(args) -> int:
+    from formats import fem_summary as fem_summary_file
     from formats.pair import teeth_a
     from pipeline.atomic import write_json
     from report import figures
     from report.gauges import compare_gauges
-    from report.io import read_json
 
     p = _params(args)["gauges"]
     if bool(args.measured_speed) != bool(args.measured_reference):
@@ -334,7 +338,7 @@ def cmd_gauges(args) -> int:
     _save(fig, args.out_fig)
     out = c.summary
     if args.fem_summary:
-        out["fem_summary"] = read_json(args.fem_summary).get("torques", {})
+        out["fem_summary"] = fem_summary_file.read(args.fem_summary)["torques"]
     write_json(args.out_json, out)
     return 0
 
@@ -392,8 +396,13 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--survey", nargs="*", help="LABEL=survey_{case}.h5 (contact-loss bands)")
     q.add_argument("--steady", nargs="*", help="steady_{f}Hz.h5 files")
     q.add_argument("--pair", default=None, help="results/geometry/pair.json (ISO 6336 overlay)")
-    q.add_argument("--rig", default=None, help="rig YAML (test-gear inertias for ISO 6336)")
-    q.add_argument("--torque-Nm", type=float, default=150.0, help="torque of the ISO rating")
+    q.add_argument("--rig", default=None, help="rig YAML (test-gear inertias, with --pair)")
+    q.add_argument(
+        "--torque-Nm",
+        type=float,
+        required=True,
+        help="torque of the ISO rating (dynamics.torque_Nm)",
+    )
     q.add_argument("--out-iso", default=None, help="JSON of the ISO 6336 results")
     q.add_argument("--title", default=None)
     q.add_argument("--out-fig", required=True)

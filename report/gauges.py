@@ -487,14 +487,15 @@ def compare_gauges(
     (used when ``measured_speed`` is given) are gauge records at speed and at a low
     reference speed, averaged in the order domain (:func:`measured_gauges`).
     """
+    from formats import gauges as gauges_file
     from formats import history as history_file
-    from formats import table
+    from formats.table import ContractError
 
-    fem = table.read(fem_gauges, ("gear_angle_deg",))
-    col = p["gauge_column"] or sorted(c for c in fem if c.startswith("gauge_"))[0]
+    fem = gauges_file.read(fem_gauges)
+    col = p["gauge_column"] or sorted(gauges_file.gauge_columns(fem))[0]
     if col not in fem:
-        raise table.ContractError(f"{fem_gauges}: no column {col!r}")
-    angle, g = fem["gear_angle_deg"], fem[col]
+        raise ContractError(f"{fem_gauges}: no column {col!r}")
+    angle, g = fem[gauges_file.ANGLE], fem[col]
     order = np.argsort(angle)
     angle, g = angle[order], g[order]
     run = history_file.read(steady, ("time_s", "mesh_frequency_Hz", "mesh_force_N"))

@@ -1,6 +1,7 @@
-"""The JSON summaries the report reads (fem/summary.json, gauges.json, case_comparison.json).
+"""The JSON summaries the report writes and reads again (gauges.json, case_comparison.json).
 
-The result files with a fixed format (HDF5 runs, K_V and modal tables, pair.json) have
+The result files with a fixed format (HDF5 runs, K_V and modal tables, pair.json, the FE
+gauge tables and summary) have
 their readers in :mod:`formats`; each raises :class:`ContractError` naming the file and
 what is missing, so that a change in an upstream format fails loudly instead of
 producing a wrong figure.

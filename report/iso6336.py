@@ -252,14 +252,13 @@ def iso1328_deviations_um(grade: int, module_mm: float, d_mm: float) -> dict[str
 
 
 def single_dof_resonance_Hz(
-    pair, k_N_per_m: float, inertia_a_kg_m2: float = 0.0063, inertia_b_kg_m2: float = 0.0063
+    pair, k_N_per_m: float, inertia_a_kg_m2: float, inertia_b_kg_m2: float
 ) -> float:
     """Natural frequency of the test pair alone on a mesh spring ``k`` (Hz).
 
-    ``f = sqrt(k / m_red) / (2 pi)`` with ``m_red = 1 / (rb_a^2/J_a + rb_b^2/J_b)``;
-    the default inertias are the rig's test gears (elements 11 and 12 of
-    ``data/rig_table4.yaml``). In mesh-frequency terms it is the ISO resonance
-    ``n_E1 z1 / 60``.
+    ``f = sqrt(k / m_red) / (2 pi)`` with ``m_red = 1 / (rb_a^2/J_a + rb_b^2/J_b)``,
+    ``J`` the test gears' inertias (elements 11 and 12 of the rig file). In
+    mesh-frequency terms it is the ISO resonance ``n_E1 z1 / 60``.
     """
     m_red = 1.0 / (
         pair.a.base_radius_m**2 / inertia_a_kg_m2 + pair.b.base_radius_m**2 / inertia_b_kg_m2
@@ -353,22 +352,20 @@ def report_overlay(
 ) -> tuple[np.ndarray, np.ndarray, float]:
     """``(f_Hz, K_V, resonance mesh frequency)`` for the report's K_V figure.
 
-    ``params`` (the ``analysis.iso6336`` section): ``accuracy_grade`` (ISO 1328-1),
-    ``running_in_um`` (``y_p = y_f``); optional ``torque_Nm`` (default 150, the
-    published survey torque) and ``rig_file`` (inertias of elements 11 and 12,
-    default ``data/rig_table4.yaml``; 0.0063 kg m^2 each if absent).
+    ``params``: the ``analysis.iso6336`` section (``accuracy_grade``, ISO 1328-1;
+    ``running_in_um``, ``y_p = y_f``) with the rating torque ``torque_Nm`` (N m, the
+    dynamics' torque) and the ``rig_file`` (the rig YAML: inertias of elements 11 and 12).
     """
     from geometry.gear import pair_from_json
 
     pair = pair_from_json(pair_path)
-    rig = Path(params.get("rig_file", "data/rig_table4.yaml"))
-    ja, jb = _rig_inertias(rig) if rig.exists() else (0.0063, 0.0063)
+    ja, jb = _rig_inertias(params["rig_file"])
     dev = iso1328_deviations_um(
-        int(params.get("accuracy_grade", 5)), pair.a.module_m * 1e3, 2 * pair.a.pitch_radius_m * 1e3
+        int(params["accuracy_grade"]), pair.a.module_m * 1e3, 2 * pair.a.pitch_radius_m * 1e3
     )
-    y = float(params.get("running_in_um", 0.0))
+    y = float(params["running_in_um"])
     res = evaluate_pair(
-        pair, float(params.get("torque_Nm", 150.0)), ja, jb, dev["f_pb"], dev["f_f_alpha"], y, y
+        pair, float(params["torque_Nm"]), ja, jb, dev["f_pb"], dev["f_f_alpha"], y, y
     )
     f = np.asarray(f_Hz, dtype=float)
     return (

@@ -7,13 +7,11 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-#: Single-DOF resonance of the test pair quoted by the paper (ISO 6336 mesh stiffness, rig
+from formats import fem_summary as fem_summary_file
 from formats import modal as modal_file
 from formats.kv import read as read_kv
 from formats.kv import read_periodic as read_periodic_table
 from formats.labels import number
-
-#: Single-DOF resonance of the test pair quoted by the paper (ISO 6336 mesh stiffness, rig
 from formats.table import read as read_table
 from report.io import read_json
 
@@ -209,7 +207,7 @@ def build_summary(
         "| quantity | predicted | reference | source of reference | rel. difference |",
         "|---|---|---|---|---|",
     ]
-    fem = read_json(fem_summary).get("torques", {}) if fem_summary else {}
+    fem = fem_summary_file.read(fem_summary)["torques"] if fem_summary else {}
     t150 = fem.get(number(pub["mesh_stiffness_computed"]["torque_Nm"]), {})
     k_ref = pub["mesh_stiffness_computed"]["midrange_MN_per_m"]
     k_pred = t150.get("k_midrange_MN_per_m")

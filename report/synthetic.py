@@ -13,6 +13,8 @@ from pathlib import Path
 import numpy as np
 from scipy import signal
 
+from formats import fem_summary as fem_summary_file
+from formats import gauges as gauges_file
 from formats import kv as kv_file
 from formats import steady as steady_file
 from formats.history import Run, write_run
@@ -144,13 +146,10 @@ def write_tree(out: str | Path, survey_duration_s: float = 1.0, fs_Hz: float = 5
     out = Path(out)
     write_json(out / "geometry" / "pair.json", _pair_json())
     ang = np.arange(-180.0, 180.0, 0.25)
-    write_table(
-        out / "fem" / "gauges_150Nm.csv",
-        {f"gauge_{i}_microstrain": gauge_shape(ang + 360 / 56 * i) for i in range(3)}
-        | {"gear_angle_deg": ang},
-    )
-    write_json(
-        out / "fem" / "summary.json",
+    gauges = np.column_stack([gauge_shape(ang + 360 / 56 * i) for i in range(3)])
+    gauges_file.write(out / "fem" / gauges_file.name(150), ang, gauges)
+    fem_summary_file.write(
+        out / "fem" / fem_summary_file.NAME,
         {
             "torques": {
                 "150": {
@@ -159,7 +158,11 @@ def write_tree(out: str | Path, survey_duration_s: float = 1.0, fs_Hz: float = 5
                     "k_max_MN_per_m": 35.0,
                     "k_mean_MN_per_m": 31.2,
                     "lste_pp_um": 2.0,
+                    "lste_mean_um": 5.0,
                     "gauge_pp_microstrain": 1022.0,
+                    "gauge_max_microstrain": 1002.0,
+                    "gauge_min_microstrain": -20.0,
+                    "max_contact_pressure_MPa": 900.0,
                 }
             },
             "measured": {},

@@ -14,6 +14,7 @@
 import shlex
 import sys
 
+from formats import gauges as gauges_file
 from formats import labels as _labels
 from formats import ltca as ltca_file
 from formats import steady as steady_file

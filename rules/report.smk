@@ -307,7 +307,7 @@ def _rp_gauges_runtime(wc, input):
 rule analysis_gauges:
     input:
         code=code("report.cli:gauges"),
-        fem=f"{RESULTS}/fem/gauges_{num(_rp_G_TORQUE)}Nm.csv",
+        fem=f"{RESULTS}/fem/{gauges_file.name(_rp_G_TORQUE)}",
         summary=_rp_FEM_SUMMARY,
         steady=_rp_endurance_steady,
         pair=_rp_PAIR,

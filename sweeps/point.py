@@ -21,10 +21,15 @@ import time
 from pathlib import Path
 from typing import Any
 
+from formats import fem_summary as fem_summary_file
+from formats import force_approach as force_approach_file
+from formats import gauges as gauges_file
+from formats import ltca as ltca_file
 from formats import steady as steady_file
 from formats.labels import number
 
-#: Metrics of the FE summary copied to the summary table (fem summary.json keys).
+#: Metrics of the FE summary copied to the summary table (of
+#: :data:`formats.fem_summary.TORQUE_FIGURES`).
 FE_METRICS = (
     "k_midrange_MN_per_m",
     "k_min_MN_per_m",
@@ -85,23 +90,23 @@ def run_point(
     ltca_npz, gauges = [], []
     for t in torques:
         chunk = str(f / "chunks" / f"ltca_{t}Nm_0of1.npz")
-        npz = str(f / f"ltca_{t}Nm.npz")
-        gcsv = str(f / f"gauges_{t}Nm.csv")
+        npz = str(f / ltca_file.name(float(t), ".npz"))
+        gcsv = str(f / gauges_file.name(float(t)))
         one = ["--chunk", "0", "--chunks", "1"]
         _run(fem_cmd("sweep", "--model", model, "--torque", t, *one, "--out", chunk), label)
-        csv_out = ["--out-csv", str(f / f"ltca_{t}Nm.csv"), "--out-npz", npz]
+        csv_out = ["--out-csv", str(f / ltca_file.name(float(t))), "--out-npz", npz]
         _run(fem_cmd("gather", "--chunks", chunk, *csv_out), label)
         _run(fem_cmd("gauges", "--ltca", npz, "--out", gcsv), label)
         ltca_npz.append(npz)
         gauges.append(gcsv)
-    summary_path = f / "summary.json"
+    summary_path = f / fem_summary_file.NAME
     tables = ["--ltca", *ltca_npz, "--gauges", *gauges, "--unloaded-te", str(g / "unloaded_te.csv")]
     _run(fem_cmd("summary", "--model", model, *tables, "--out", str(summary_path)), label)
-    fe = json.loads(summary_path.read_text())
+    fe = fem_summary_file.read(summary_path)
     first = fe["torques"][torques[0]]
     result: dict[str, Any] = {"torque_Nm": float(fem["torques_Nm"][0])}
     for key in FE_METRICS:
-        result[key] = first.get(key)
+        result[key] = first[key]
     steady: dict[str, Any] = {}
     if with_dynamics:
         steady = _run_dynamics(config, out, pair, model, torques, label, [python, "-m"])
@@ -119,9 +124,9 @@ def _run_dynamics(config, out: Path, pair: str, model: str, torques: list[str], 
     tables: list[str] = []
     t_dyn = number(dyn["torque_Nm"])
     if dyn["mesh_model"] == "linear" and t_dyn in torques:
-        tables += ["--ltca", str(f_dir / f"ltca_{t_dyn}Nm.csv")]
+        tables += ["--ltca", str(f_dir / ltca_file.name(dyn["torque_Nm"]))]
     else:  # nonlinear law, or a dynamics torque without its own LTCA table
-        fa = str(f_dir / "force_approach.csv")
+        fa = str(f_dir / force_approach_file.NAME)
         _run(py + ["fem", "force-approach", "--params", json.dumps(fem, sort_keys=True),
                    "--pair", pair, "--model", model, "--out", fa], label)  # fmt: skip
         tables += ["--force-approach", fa]

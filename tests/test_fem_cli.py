@@ -9,6 +9,9 @@ import numpy as np
 import pytest
 
 from fem import cli
+from formats import fem_summary as fem_summary_file
+from formats import force_approach as force_approach_file
+from formats import gauges as gauges_file
 from formats import ltca as ltca_file
 from geometry.gear import pair_from_params
 from geometry.outputs import write_all
@@ -75,7 +78,8 @@ def run(tmp_path_factory):
             "--out-npz",
             str(d / f"ltca_{t}Nm.npz"),
         )
-        call("gauges", "--ltca", str(d / f"ltca_{t}Nm.npz"), "--out", str(d / f"gauges_{t}Nm.csv"))
+        gauges_out = str(d / gauges_file.name(float(t)))
+        call("gauges", "--ltca", str(d / f"ltca_{t}Nm.npz"), "--out", gauges_out)
     # one chunk for comparison
     call(
         "sweep",
@@ -90,7 +94,7 @@ def run(tmp_path_factory):
         "--out",
         str(d / "whole.npz"),
     )
-    call("force-approach", "--model", model, "--out", str(d / "force_approach.csv"))
+    call("force-approach", "--model", model, "--out", str(d / force_approach_file.NAME))
     call(
         "calibrate",
         "--model",
@@ -103,7 +107,7 @@ def run(tmp_path_factory):
         str(d / "calibration.png"),
     )
     ltca = [str(d / f"ltca_{t}Nm.npz") for t in ("150", "300")]
-    gauges = [str(d / f"gauges_{t}Nm.csv") for t in ("150", "300")]
+    gauges = [str(d / gauges_file.name(t)) for t in (150, 300)]
     call(
         "summary",
         "--model",
@@ -115,7 +119,7 @@ def run(tmp_path_factory):
         "--calibration",
         str(d / "calibration.json"),
         "--out",
-        str(d / "summary.json"),
+        str(d / fem_summary_file.NAME),
     )
     call(
         "figures",
@@ -154,29 +158,19 @@ def test_chunks_equal_one_job(run):
 
 
 def test_gauges_force_approach_summary(run):
-    assert header(run / "gauges_150Nm.csv") == ["gear_angle_deg"] + [
-        f"gauge_{i}_microstrain" for i in range(3)
-    ]
-    g = np.genfromtxt(run / "gauges_150Nm.csv", delimiter=",", names=True)
-    assert g.size == 56 * 16
-    assert g["gear_angle_deg"].min() >= 0 and g["gear_angle_deg"].max() < 360
-    assert header(run / "force_approach.csv") == ["mesh_phase", "mesh_force_N", "approach_um"]
-    fa = np.genfromtxt(run / "force_approach.csv", delimiter=",", names=True)
+    path = run / gauges_file.name(150)
+    assert header(path) == [gauges_file.ANGLE] + [gauges_file.column(i) for i in range(3)]
+    g = gauges_file.read(path)
+    assert g[gauges_file.ANGLE].size == 56 * 16
+    assert g[gauges_file.ANGLE].min() >= 0 and g[gauges_file.ANGLE].max() < 360
+    assert header(run / force_approach_file.NAME) == list(force_approach_file.COLUMNS)
+    fa = np.genfromtxt(run / force_approach_file.NAME, delimiter=",", names=True)
     assert fa["mesh_force_N"].max() == pytest.approx(3 * 150 / 0.06445661, rel=1e-6)
     zero = fa[fa["mesh_force_N"] == 0]
     te = np.genfromtxt(run / "ltca_150Nm.csv", delimiter=",", names=True)
     assert zero["approach_um"] == pytest.approx(te["e0_um"], abs=1e-6)
-    s = json.loads((run / "summary.json").read_text())
-    for t in ("150", "300"):
-        for k in (
-            "k_midrange_MN_per_m",
-            "k_min_MN_per_m",
-            "k_max_MN_per_m",
-            "k_mean_MN_per_m",
-            "lste_pp_um",
-            "gauge_pp_microstrain",
-        ):
-            assert np.isfinite(s["torques"][t][k])
+    s = fem_summary_file.read(run / fem_summary_file.NAME)  # every figure finite
+    assert sorted(s["torques"]) == ["150", "300"]
     assert s["measured"]["gauge_pp_microstrain"] == 1017
     assert "gauge_pp_relative_difference" in s["measured"]
     # load doubles: the gauge peak-to-peak roughly doubles too

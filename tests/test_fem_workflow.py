@@ -14,6 +14,7 @@ import json
 import pytest
 import yaml
 
+from formats import fem_summary as fem_summary_file
 from tests.conftest import ROOT
 from tests.workflow_utils import copy_project, planned_jobs, snakemake
 
@@ -46,7 +47,7 @@ def test_non_identical_pair_runs_to_modal_without_calibration(tmp_path):
     assert "fem_calibrate" not in jobs
     assert {"geometry_build", "fem_condense", "fem_summary", "dynamics_modal"} <= set(jobs)
     snakemake(work, "--cores", "2", *TARGETS, timeout=1200)
-    s = json.loads((work / "results/fem/summary.json").read_text())
+    s = fem_summary_file.read(work / "results" / "fem" / fem_summary_file.NAME)
     assert "calibration" not in s
     assert s["measured"]["k_midrange_MN_per_m_published"] is None
     assert "k_midrange_relative_difference" not in s["measured"]

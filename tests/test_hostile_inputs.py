@@ -27,6 +27,7 @@ import yaml
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from formats import force_approach as force_approach_file
 from formats import kv as kv_file
 from pipeline import config as cfg
 from tests.conftest import ROOT, fresh_path, hostile_settings
@@ -159,7 +160,7 @@ def _ltca_rows(n: int = 16) -> list[list[str]]:
 
 
 def _fa_rows(n: int = 10, loads: int = 4) -> list[list[str]]:
-    rows = [["mesh_phase", "mesh_force_N", "approach_um"]]
+    rows = [list(force_approach_file.COLUMNS)]
     for i in range(n):
         for j in range(loads):
             f = 2000.0 * j

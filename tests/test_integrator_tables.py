@@ -19,6 +19,7 @@ from dynamics.meshtable import (
     synthetic_law_arrays,
     write_synthetic_tables,
 )
+from formats import force_approach as force_approach_file
 from tests.conftest import F0
 
 
@@ -142,11 +143,8 @@ def test_phase_grid_checks(phase, message):
 
 
 def test_force_approach_non_monotone_is_refused(tmp_path):
-    p = tmp_path / "force_approach.csv"
-    rows = ["mesh_phase,mesh_force_N,approach_um"]
-    for i in range(16):
-        for f, a in [(0, 1.0), (100, 5.0), (200, 4.0)]:
-            rows.append(f"{i / 16},{f},{a}")
-    p.write_text("\n".join(rows) + "\n")
+    p = tmp_path / force_approach_file.NAME
+    loads = [(0, 1.0), (100, 5.0), (200, 4.0)]
+    force_approach_file.write(p, [(i / 16, f, a) for i in range(16) for f, a in loads])
     with pytest.raises(MeshTableError, match="approach_um must increase"):
         load_force_approach(p)

@@ -8,6 +8,9 @@ import pytest
 
 from geometry import pair_from_params
 from report import iso6336 as iso
+from tests.conftest import ROOT
+
+RIG = ROOT / "data" / "rig_table4.yaml"
 
 REL = 1e-4  # the hand numbers below carry 6 significant digits
 
@@ -47,11 +50,13 @@ def test_resonance_by_hand(result):
     # as a mesh frequency: 1596.9 x 56 / 60 = 1490.4 Hz
     assert res.resonance_mesh_frequency_Hz == pytest.approx(1490.4, rel=REL)
     # The SDOF resonance of the pair on k = c_gamma_alpha b is the same frequency.
-    f = iso.single_dof_resonance_Hz(pair, res.c_gamma_alpha_N_per_m)
+    f = iso.single_dof_resonance_Hz(pair, res.c_gamma_alpha_N_per_m, 0.0063, 0.0063)
     assert f == pytest.approx(res.resonance_mesh_frequency_Hz, rel=1e-9)
     # ... and on the paper's 30.8 MN/m: sqrt(30.8e6 / 0.758187 kg) / 2 pi = 1014.40 Hz, where
     # m_red = 1 / (2 x 0.0644566^2 / 0.0063) = 0.0063 / 0.0083093 = 0.758187 kg.
-    assert iso.single_dof_resonance_Hz(pair, 30.8e6) == pytest.approx(1014.40, rel=REL)
+    assert iso.single_dof_resonance_Hz(pair, 30.8e6, 0.0063, 0.0063) == pytest.approx(
+        1014.40, rel=REL
+    )
 
 
 def test_dynamic_factor_ranges_by_hand(result):
@@ -123,9 +128,9 @@ def test_report_overlay(tmp_path):
     for gear in ("gear_a", "gear_b"):
         params[gear]["relief"]["v_max_um"] = 20.0
     write_json(tmp_path / "pair.json", pair_summary(build_pair(params)))
-    f, kv, f_res = iso.report_overlay(
-        tmp_path / "pair.json", {"accuracy_grade": 5}, [500.0, 1490.0, 6000.0]
-    )
+    p = dict(section_defaults("analysis")["iso6336"], torque_Nm=150.0, rig_file=RIG)
+    assert p["accuracy_grade"] == 5 and p["running_in_um"] == 0.0  # the hand-worked case
+    f, kv, f_res = iso.report_overlay(tmp_path / "pair.json", p, [500.0, 1490.0, 6000.0])
     assert f_res == pytest.approx(1490.4, rel=1e-3)
     assert kv[0] == pytest.approx(1 + 500 / f_res * 0.220969, rel=1e-3)
     assert kv[1] == pytest.approx(1.591524, rel=1e-3)

@@ -116,7 +116,7 @@ def test_fem_summary_recomputed_from_the_ltca_csv(tmp_path):
     ``k = M / (r_b^2 q)`` needs the base radius; the pitch radius gives 25 instead of 31 MN/m.
     """
     from fem.summary import make_summary
-    from fem.sweep import gauge_table
+    from formats import gauges as gauges_file
     from geometry.gear import pair_from_params
 
     csv = np.genfromtxt(FE_LTCA, delimiter=",", names=True)
@@ -131,8 +131,8 @@ def test_fem_summary_recomputed_from_the_ltca_csv(tmp_path):
     np.savez(ltca, **res)
     ang = np.linspace(0.0, 360.0, 9)[:-1]
     sig = np.column_stack([np.sin(np.radians(ang)), np.cos(np.radians(ang))]) * 500e-6
-    gauges = tmp_path / "gauges_150Nm.csv"
-    gauges.write_text(gauge_table(ang, sig))
+    gauges = tmp_path / gauges_file.name(150)
+    gauges_file.write(gauges, ang, sig * 1e6)
     model = tmp_path / "model.npz"
     np.savez(model, meta=np.array(json.dumps({"timings": {"mesh_s": 1.0}})))
     fem = section_defaults("fem")
@@ -487,16 +487,36 @@ def test_iso_blank_factor_limits():
     assert iso.blank_factor(1.5, 1.0) == pytest.approx(hi, rel=1e-12)
 
 
-def test_iso_overlay_default_accuracy_grade_is_5(tmp_path):
+def test_iso_overlay_reads_every_input_from_its_params(tmp_path):
+    """The grade, the running-in, the torque and the rig each change the overlay; none has
+    a fallback of its own (the schema holds the defaults, the rule passes the rest)."""
+    import yaml
+
     from geometry.gear import build_pair, pair_summary
     from pipeline.atomic import write_json
     from report import iso6336 as iso
 
     params = {k: v for k, v in section_defaults("geometry").items() if k != "figure"}
     write_json(tmp_path / "pair.json", pair_summary(build_pair(params)))
+    rig = ROOT / "data" / "rig_table4.yaml"
+    base = {"accuracy_grade": 5, "running_in_um": 0.0, "torque_Nm": 150.0, "rig_file": rig}
     f = [500.0, 1490.0, 6000.0]
-    _, kv5, r5 = iso.report_overlay(tmp_path / "pair.json", {"accuracy_grade": 5}, f)
-    _, kv6, _ = iso.report_overlay(tmp_path / "pair.json", {"accuracy_grade": 6}, f)
-    _, kvd, rd = iso.report_overlay(tmp_path / "pair.json", {}, f)
-    assert np.array_equal(kvd, kv5) and rd == r5
-    assert not np.allclose(kv6, kv5)
+    _, kv0, r0 = iso.report_overlay(tmp_path / "pair.json", base, f)
+    light = tmp_path / "rig.yaml"  # the test gears at half their inertia
+    data = yaml.safe_load(rig.read_text())
+    for e in data["elements"]:
+        if int(e["id"]) in (11, 12):
+            e["inertia"] = 0.5 * float(e["inertia"])
+    light.write_text(yaml.safe_dump(data))
+    for key, value in (
+        ("accuracy_grade", 6),
+        ("running_in_um", 3.0),
+        ("torque_Nm", 300.0),
+        ("rig_file", light),
+    ):
+        _, kv, r = iso.report_overlay(tmp_path / "pair.json", base | {key: value}, f)
+        assert not np.allclose(kv, kv0) or r != r0, key
+        with pytest.raises(KeyError, match=key):
+            iso.report_overlay(
+                tmp_path / "pair.json", {k: v for k, v in base.items() if k != key}, f
+            )

@@ -10,6 +10,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from formats import fem_summary as fem_summary_file
+from formats import gauges as gauges_file
 from report.gauges import (
     MeasuredFileError,
     dynamic_gauge_signal,
@@ -115,6 +117,8 @@ def test_cli_on_a_synthetic_results_tree(tmp_path):
         f"linear={d / 'survey_linear.h5'}",
         "--steady",
         str(d / "steady_6533.3Hz.h5"),
+        "--torque-Nm",
+        "150",
         "--out-fig",
         str(out / "kv.png"),
         "--out-steady",
@@ -142,7 +146,7 @@ def test_cli_on_a_synthetic_results_tree(tmp_path):
     _run(
         "gauges",
         "--fem-gauges",
-        str(res / "fem" / "gauges_150Nm.csv"),
+        str(res / "fem" / gauges_file.name(150)),
         "--steady",
         str(d / "steady_6533.3Hz.h5"),
         "--out-json",
@@ -160,7 +164,7 @@ def test_cli_on_a_synthetic_results_tree(tmp_path):
         "--modal",
         str(d / "modal.csv"),
         "--fem-summary",
-        str(res / "fem" / "summary.json"),
+        str(res / "fem" / fem_summary_file.NAME),
         "--gauges",
         str(out / "g.json"),
         "--kv",
@@ -190,7 +194,7 @@ def test_cli_reports_a_malformed_user_file(tmp_path):
             "report",
             "gauges",
             "--fem-gauges",
-            str(res / "fem" / "gauges_150Nm.csv"),
+            str(res / "fem" / gauges_file.name(150)),
             "--steady",
             str(res / "dynamics" / "steady_6533.3Hz.h5"),
             "--measured-speed",
@@ -220,7 +224,7 @@ def test_cli_with_user_gauge_files_extracts_the_measured_kv(tmp_path):
     _run(
         "gauges",
         "--fem-gauges",
-        str(res / "fem" / "gauges_150Nm.csv"),
+        str(res / "fem" / gauges_file.name(150)),
         "--steady",
         str(res / "dynamics" / "steady_6533.3Hz.h5"),
         "--pair",

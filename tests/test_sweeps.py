@@ -12,6 +12,7 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from formats import fem_summary as fem_summary_file
 from pipeline import config as cfg
 from sweeps import design as sd
 from sweeps.collect import PointFileError, read_point, summary_rows, write_summary_csv
@@ -344,7 +345,7 @@ def test_two_point_design_end_to_end_then_one_new_value_plans_one_job(tmp_path):
         ltca = list(csv.DictReader((pdir / "fem/ltca_150Nm.csv").open()))
         assert len(ltca) == 8
         # the table holds the stage's own numbers
-        fe = json.loads((pdir / "fem/summary.json").read_text())["torques"]["150"]
+        fe = fem_summary_file.read(pdir / "fem" / fem_summary_file.NAME)["torques"]["150"]
         assert float(row["k_midrange_MN_per_m"]) == pytest.approx(fe["k_midrange_MN_per_m"])
         assert float(row["lste_pp_um"]) == pytest.approx(fe["lste_pp_um"])
         assert 20 < float(row["k_midrange_MN_per_m"]) < 60
