@@ -63,7 +63,7 @@ def check_against_geometry(section: dict[str, Any], pair) -> None:
                 f"{g.root_radius_m * 1e3:.4f} mm of gear {g.name}; must be <= {limit:.4f} mm "
                 f"(two coarse elements, fem.mesh.h_coarse_mm = {hf!r}, across the rim)"
             )
-    if section.get("body", "whole") != "sector":
+    if section["body"] != "sector":
         return
     n = int(pair.params["sector_teeth"])
     need = math.ceil(pair.transverse_contact_ratio) + 2

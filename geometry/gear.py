@@ -318,7 +318,7 @@ def build_pair(params: dict[str, Any]) -> GearPair:
     za, zb = int(ga["teeth"]), int(gb["teeth"])
     xa, xb = float(ga["profile_shift_coef"]), float(gb["profile_shift_coef"])
     a0 = zero_backlash_center_distance(m, alpha, za, zb, xa, xb)
-    cd = params.get("center_distance_mm")
+    cd = params["center_distance_mm"]
     center = a0 if cd is None else cd * 1e-3
     rb_sum = m * (za + zb) / 2 * math.cos(alpha)
     if center <= rb_sum:
@@ -354,7 +354,7 @@ def build_pair(params: dict[str, Any]) -> GearPair:
 
     def relief_of(g, gear):
         rel = g["relief"]
-        start = rel.get("start_roll_angle_deg")
+        start = rel["start_roll_angle_deg"]
         start_rad = math.tan(alpha_w) if start is None else math.radians(start)
         return Relief(rel["shape"], rel["v_max_um"] * 1e-6, start_rad, gear.tip_roll_rad)
 

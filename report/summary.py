@@ -279,7 +279,7 @@ def build_summary(
             ref = kv_ref["K_V"] if abs(float(f) - kv_ref["mesh_frequency_Hz"]) < 5 else None
             lines.append(
                 f"| ISO 6336-1 Method B K_V at {float(f):.0f} Hz (grade "
-                f"{iso_d['params'].get('accuracy_grade')}) | {k:.3f} | {_num(ref, '.3f')} | "
+                f"{iso_d['params']['accuracy_grade']}) | {k:.3f} | {_num(ref, '.3f')} | "
                 f"{'measured (rig)' if ref else '-'} | {_rel(k, ref)} |"
             )
     elif iso:

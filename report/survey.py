@@ -80,8 +80,8 @@ def steady_table(
         steady.append((f, kv, f"{f:.0f} Hz"))
         rows["mesh_frequency_Hz"].append(f)
         rows["kv"].append(kv)
-        rows["mesh_model"].append(attrs.get("mesh_model", ""))
-        rows["mesh_damping_ratio"].append(attrs.get("mesh_damping_ratio", ""))
+        rows["mesh_model"].append(attrs["mesh_model"])  # attributes formats.history checks
+        rows["mesh_damping_ratio"].append(attrs["mesh_damping_ratio"])
     return steady, rows
 
 
