@@ -58,15 +58,6 @@ from scipy.interpolate import CubicSpline, PchipInterpolator, PPoly, make_interp
 from formats import force_approach as force_approach_file
 from formats import ltca as ltca_file
 
-#: Columns of results/fem/ltca_{torque}Nm.csv that the dynamics stage needs.
-LTCA_COLUMNS = ("mesh_phase", "lste_um", "e0_um", "k_tangent_N_per_m")
-#: The least an LTCA table from outside the FE stage must have (docs/mesh-tables.md):
-#: the phase, the loaded static TE and one of the two stiffnesses.
-LTCA_MINIMAL = ("mesh_phase", "lste_um")
-#: Stiffness columns, at least one of them required.
-LTCA_STIFFNESS = ("k_secant_N_per_m", "k_tangent_N_per_m")
-#: Optional columns read when present.
-LTCA_OPTIONAL = ("e0_um",)
 #: A table may close the period with a last row at mesh_phase 1 that repeats row 1.
 PERIOD_CLOSE_RTOL = 1e-6
 #: A phase step larger than this multiple of the median step is a gap in the table.
@@ -384,7 +375,7 @@ def check_phase_grid(phase: np.ndarray, where: str) -> None:
         )
 
 
-def read_ltca_table(path: str | Path, required: tuple[str, ...] = LTCA_MINIMAL) -> LtcaTable:
+def read_ltca_table(path: str | Path, required: tuple[str, ...] = ltca_file.MINIMAL) -> LtcaTable:
     """Read and validate an LTCA table: the one reader of every mesh-table consumer.
 
     Parameters
@@ -398,7 +389,7 @@ def read_ltca_table(path: str | Path, required: tuple[str, ...] = LTCA_MINIMAL) 
         optionally ``e0_um`` (unloaded TE). Other columns are ignored.
     required
         Columns that must be present besides one stiffness column; the FE stage's
-        own tables are read with :data:`LTCA_COLUMNS`.
+        own tables are read with :data:`formats.ltca.DYNAMICS_COLUMNS`.
 
     Returns
     -------
@@ -411,12 +402,13 @@ def read_ltca_table(path: str | Path, required: tuple[str, ...] = LTCA_MINIMAL) 
         Naming the file, the column and the data row at fault.
     """
     path = Path(path)
-    names = tuple(dict.fromkeys((*LTCA_MINIMAL, *required)))
-    optional = tuple(c for c in (*LTCA_STIFFNESS, *LTCA_OPTIONAL) if c not in names)
+    names = tuple(dict.fromkeys((*ltca_file.MINIMAL, *required)))
+    optional = tuple(c for c in (*ltca_file.STIFFNESS, *ltca_file.OPTIONAL) if c not in names)
     data = _read_csv(path, names, optional)
-    if not any(c in data for c in LTCA_STIFFNESS):
+    if not any(c in data for c in ltca_file.STIFFNESS):
         raise MeshTableError(
-            f"{path}: needs a stiffness column, {LTCA_STIFFNESS[0]!r} or {LTCA_STIFFNESS[1]!r}"
+            f"{path}: needs a stiffness column, "
+            f"{ltca_file.STIFFNESS[0]!r} or {ltca_file.STIFFNESS[1]!r}"
         )
     phase = data["mesh_phase"]
     if len(phase) > 1 and phase[-1] == 1.0 and phase[0] == 0.0:
@@ -435,7 +427,7 @@ def read_ltca_table(path: str | Path, required: tuple[str, ...] = LTCA_MINIMAL) 
         data = {c: v[:-1] for c, v in data.items()}
         phase = data["mesh_phase"]
     check_phase_grid(phase, str(path))
-    for c in LTCA_STIFFNESS:
+    for c in ltca_file.STIFFNESS:
         k = data.get(c)
         if k is not None and np.any(k <= 0):
             i = int(np.flatnonzero(k <= 0)[0])
@@ -453,7 +445,7 @@ def read_ltca_table(path: str | Path, required: tuple[str, ...] = LTCA_MINIMAL) 
 
 def load_ltca(path: str | Path) -> LtcaTable:
     """Read and validate the FE stage's ``results/fem/ltca_{torque}Nm.csv`` (all columns)."""
-    return read_ltca_table(path, LTCA_COLUMNS)
+    return read_ltca_table(path, ltca_file.DYNAMICS_COLUMNS)
 
 
 def load_force_approach(path: str | Path) -> ForceApproachTable:
@@ -674,16 +666,7 @@ def write_synthetic_tables(
     ltca = directory / ltca_file.name(torque_Nm)
     with ltca.open("w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow(
-            [
-                "mesh_phase",
-                "lste_um",
-                "e0_um",
-                "k_secant_N_per_m",
-                "k_tangent_N_per_m",
-                "pairs_in_contact",
-            ]
-        )
+        w.writerow(ltca_file.MODEL_COLUMNS)
         for i in range(n_phase):
             lste = a_f0[i, 0]
             w.writerow(

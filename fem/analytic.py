@@ -65,6 +65,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from formats import ltca as ltca_file
 from geometry.gear import Gear, GearPair
 from geometry.kinematics import contact_state
 from geometry.profile import flank_normals, flank_points, tip_corner_roll
@@ -464,14 +465,7 @@ def preview(
 
 def cycle_table(cyc: MeshCycle) -> str:
     """CSV text of the analytic mesh cycle (units in the column names)."""
-    cols = [
-        "mesh_phase",
-        "lste_um",
-        "e0_um",
-        "k_secant_N_per_m",
-        "k_tangent_N_per_m",
-        "pairs_in_contact",
-    ] + [f"load_share_pair_{int(j)}" for j in cyc.pairs]
+    cols = [*ltca_file.MODEL_COLUMNS, *(ltca_file.load_share_column(j) for j in cyc.pairs)]
     lines = [",".join(cols)]
     for i in range(cyc.xi.size):
         row = [

@@ -130,7 +130,7 @@ def ltca_table(res: dict, rb: float) -> str:
     ksec = M / (rb**2 * q)
     pairs = [int(j) for j in res["pairs"]]
     cols = list(ltca_file.COLUMNS)
-    cols += [f"load_share_pair_{j}" for j in pairs]
+    cols += [ltca_file.load_share_column(j) for j in pairs]
     buf = io.StringIO()
     buf.write(",".join(cols) + "\n")
     for i in range(q.size):
