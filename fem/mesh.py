@@ -192,12 +192,13 @@ def gauge_centre(pair: GearPair, gear: str, gauge: dict[str, Any]) -> np.ndarray
 
     ``gauge`` keys: ``tooth`` (k), and either ``tangent_angle_deg`` (the left-fillet
     point whose tangent makes that angle with the tooth centre line, the FE
-    stage's convention; 30 = ISO 6336-3 critical section) or ``angle_deg`` (polar
+    stage's convention, ``fem.gauges.tangent_angle_deg``; 30 is the ISO 6336-3
+    critical section) or ``angle_deg`` (polar
     angle of the point from the tooth centre line, positive towards the right
     flank); ``side`` (``"left"`` default, for ``tangent_angle_deg``).
     """
     g = pair.gear(gear)
-    k = int(gauge.get("tooth", 0))
+    k = int(gauge["tooth"])
     if "angle_deg" in gauge:
         theta = math.radians(float(gauge["angle_deg"]))
         side = "right" if theta > 0 else "left"
@@ -217,7 +218,7 @@ def gauge_centre(pair: GearPair, gear: str, gauge: dict[str, Any]) -> np.ndarray
         else:
             c = rf * np.array([math.sin(abs(theta)), math.cos(abs(theta))])
     else:
-        tang = float(gauge.get("tangent_angle_deg", 30.0))
+        tang = float(gauge["tangent_angle_deg"])
         side = gauge.get("side", "left")
         xy, _ = fillet_points(g, 4000, "right")  # from the form circle down to the root
         t = np.gradient(xy, axis=0)
@@ -251,10 +252,15 @@ def _cut_gauges(pieces: list[_Piece], pair, gear, gauges: Sequence[dict[str, Any
     cuts = []
     for i, gdef in enumerate(gauges):
         name = gdef.get("name", f"gauge_{i}")
-        length = float(gdef.get("length_m", 1e-3))
+        missing = [key for key in ("tooth", "length_m") if key not in gdef]
+        if "angle_deg" not in gdef and "tangent_angle_deg" not in gdef:
+            missing.append("tangent_angle_deg (or angle_deg)")
+        if missing:
+            raise MeshInputError(f"gauge {name}: missing {', '.join(missing)}")
+        length = float(gdef["length_m"])
         if not length > 0:
             raise MeshInputError(f"gauge {name}: length_m = {length!r} is not allowed: must be > 0")
-        k = gdef.get("tooth", 0)
+        k = gdef["tooth"]
         if k not in sector_teeth_indices(
             len({p.name for p in pieces if p.name.startswith("tip_")})
         ):

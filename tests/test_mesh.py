@@ -115,12 +115,13 @@ def test_gauge_on_left_fillet_of_its_tooth(pair, meshes):
         ({"bore_radius_m": 0.07}, r"bore_radius_m = 0\.07 .*root radius"),
         ({"gear": "c"}, r"gear = 'c'"),
         (
-            {"gauges": [{"tooth": 0, "tangent_angle_deg": 89.0}]},
+            {"gauges": [{"tooth": 0, "tangent_angle_deg": 89.0, "length_m": 1e-3}]},
             r"tangent_angle_deg = 89\.0 is not on the fillet",
         ),
-        ({"gauges": [{"tooth": 3}]}, r"tooth = 3 is not a tooth of the body"),
-        ({"gauges": [{"tooth": 0, "length_m": 0.0}]}, r"length_m = 0\.0 is not allowed"),
-        ({"gauges": [{"tooth": 0, "length_m": 12e-3}]}, r"reaches onto tip_"),
+        ({"gauges": [{**GAUGES[1], "tooth": 3}]}, r"tooth = 3 is not a tooth of the body"),
+        ({"gauges": [{"tooth": 0}]}, r"gauge gauge_0: missing length_m, tangent_angle_deg"),
+        ({"gauges": [{**GAUGES[1], "length_m": 0.0}]}, r"length_m = 0\.0 is not allowed"),
+        ({"gauges": [{**GAUGES[1], "length_m": 12e-3}]}, r"reaches onto tip_"),
     ],
 )
 def test_bad_input_raises_before_meshing(pair, kwargs, pattern, monkeypatch):
