@@ -12,7 +12,17 @@ import numpy as np
 
 from fem.store import load_model
 from fem.sweep import phases, run_positions, stiffness_stats
-from pipeline.atomic import savefig, write_json, write_text
+from pipeline.atomic import write_json, write_text
+
+#: Columns of calibration.csv: the swept relief and the FE stiffness figures at each.
+COLUMNS = (
+    "v_max_um",
+    "k_midrange_MN_per_m",
+    "k_min_MN_per_m",
+    "k_max_MN_per_m",
+    "k_mean_MN_per_m",
+    "lste_pp_um",
+)
 
 
 def midrange_for(fem, pair_path, model_path, v_max_um, make_pair, make_settings) -> dict:
@@ -39,7 +49,11 @@ def interpolate_target(v: np.ndarray, k: np.ndarray, target: float) -> float:
     )
 
 
-def calibrate(fem, pair_path, model_path, out_csv, out_json, out_png, make_pair, make_settings):
+def calibrate(fem, pair_path, model_path, out_csv, out_json, make_pair, make_settings) -> dict:
+    """Sweep ``fem.calibration.v_max_um``, write the curve (CSV) and the interpolated v_max (JSON).
+
+    The figure of the curve is :func:`fem.figures.calibration_figure`, its own job.
+    """
     cal = fem["calibration"]
     target = cal["target_k_midrange_MN_per_m"]
     if target is None:
@@ -53,9 +67,7 @@ def calibrate(fem, pair_path, model_path, out_csv, out_json, out_png, make_pair,
     rows = [midrange_for(fem, pair_path, model_path, x, make_pair, make_settings) for x in v]
     k = np.array([r["k_midrange_MN_per_m"] for r in rows])
     buf = io.StringIO()
-    buf.write(
-        "v_max_um,k_midrange_MN_per_m,k_min_MN_per_m,k_max_MN_per_m,k_mean_MN_per_m,lste_pp_um\n"
-    )
+    buf.write(",".join(COLUMNS) + "\n")
     for x, r in zip(v, rows, strict=True):
         buf.write(
             f"{x:.6g},{r['k_midrange_MN_per_m']:.6f},{r['k_min_MN_per_m']:.6f},"
@@ -75,27 +87,4 @@ def calibrate(fem, pair_path, model_path, out_csv, out_json, out_png, make_pair,
         "note": "set geometry.gear_a/gear_b.relief.v_max_um to v_max_um",
     }
     write_json(out_json, result)
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(6, 4))
-    ax.plot(v, k, "o-", label="FE secant midrange")
-    ax.axhline(target, color="k", ls="--", lw=1, label=f"target {target} MN/m")
-    ax.plot(
-        [v_star],
-        [check["k_midrange_MN_per_m"]],
-        "r*",
-        ms=12,
-        label=f"v_max = {v_star:.1f} um ({rel * 100:+.2f} %)",
-    )
-    ax.set_xlabel("tip relief v_max (um)")
-    ax.set_ylabel("midrange secant stiffness (MN/m)")
-    ax.set_title(f"Tip-relief calibration at {fem['nominal_torque_Nm']:g} N m")
-    ax.grid(alpha=0.3)
-    ax.legend()
-    fig.tight_layout()
-    savefig(fig, out_png, dpi=fem["figures"]["dpi"])
-    plt.close(fig)
     return result

@@ -50,10 +50,10 @@ PARAMS = {
             "@fem.cli:settings",
             "fem.calibration",
             "fem.contact.tangent_rel_step",
-            "fem.figures.dpi",
             "fem.nominal_torque_Nm",
         ],
     },
+    "calibration-figure": {"run": "cmd_calibration_figure", "keys": ["fem.figures.dpi"]},
     "figures": {
         "run": "cmd_figures",
         "keys": [
@@ -206,7 +206,14 @@ def cmd_calibrate(a) -> None:
     from fem.calibration import calibrate
 
     fem = parse_params(a.params, "fem", "calibrate")
-    calibrate(fem, a.pair, a.model, a.out_csv, a.out_json, a.out_png, _pair, _settings)
+    calibrate(fem, a.pair, a.model, a.out_csv, a.out_json, _pair, _settings)
+
+
+def cmd_calibration_figure(a) -> None:
+    from fem.figures import calibration_figure
+
+    fem = parse_params(a.params, "fem", "calibration-figure")
+    calibration_figure(a.curve, a.result, a.out_png, fem["figures"]["dpi"])
 
 
 def cmd_figures(a) -> None:
@@ -292,7 +299,13 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--model", required=True)
     s.add_argument("--out-csv", required=True)
     s.add_argument("--out-json", required=True)
+    help_ = "figure of the tip-relief calibration (from calibrate's CSV and JSON)"
+    s = sub.add_parser("calibration-figure", help=help_, description=help_)
+    add_params_argument(s, "fem")
+    s.add_argument("--curve", required=True, help="calibration.csv")
+    s.add_argument("--result", required=True, help="calibration.json")
     s.add_argument("--out-png", required=True)
+    s.set_defaults(func=cmd_calibration_figure)
     s = add(
         "figures", cmd_figures, "figures: meshes, pressures, stiffness/TE, load sharing, gauges"
     )

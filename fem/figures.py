@@ -146,3 +146,34 @@ def all_figures(fem, pair, model_path, ltca, gauges, out_dir, reference=None):
     fig.tight_layout()
     savefig(fig, out / "fem_gauges.png", dpi=dpi)
     plt.close(fig)
+
+
+def calibration_figure(curve_csv, result_json, out_png, dpi: int) -> None:
+    """The tip-relief calibration: FE midrange stiffness against v_max and the target."""
+    import json
+
+    from fem.calibration import COLUMNS
+    from formats.table import read
+
+    c = read(curve_csv, required=COLUMNS[:2], numeric=COLUMNS[:2])
+    r = json.loads(Path(result_json).read_text())
+    target, v_star = r["target_k_midrange_MN_per_m"], r["v_max_um"]
+    rel = r["relative_difference"]
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.plot(c["v_max_um"], c["k_midrange_MN_per_m"], "o-", label="FE secant midrange")
+    ax.axhline(target, color="k", ls="--", lw=1, label=f"target {target} MN/m")
+    ax.plot(
+        [v_star],
+        [r["k_midrange_at_v_max_MN_per_m"]],
+        "r*",
+        ms=12,
+        label=f"v_max = {v_star:.1f} um ({rel * 100:+.2f} %)",
+    )
+    ax.set_xlabel("tip relief v_max (um)")
+    ax.set_ylabel("midrange secant stiffness (MN/m)")
+    ax.set_title(f"Tip-relief calibration at {r['torque_Nm']:g} N m")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    savefig(fig, out_png, dpi=dpi)
+    plt.close(fig)

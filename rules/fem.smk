@@ -143,11 +143,6 @@ rule fem_calibrate:
     output:
         csv="results/fem/calibration.csv",
         json="results/fem/calibration.json",
-        png=report(
-            "results/fem/calibration.png",
-            category="FE contact",
-            caption="../report/captions/fem_calibration.rst",
-        ),
     params:
         p=cfg_params("fem.cli:calibrate", "fem"),
     threads: 1
@@ -158,7 +153,31 @@ rule fem_calibrate:
         "results/logs/fem/calibrate.log",
     shell:
         "{PY:q} -m fem calibrate --params {params.p:q} --pair {input.pair:q} --model {input.model:q} "
-        "--out-csv {output.csv:q} --out-json {output.json:q} --out-png {output.png:q} > {log:q} 2>&1"
+        "--out-csv {output.csv:q} --out-json {output.json:q} > {log:q} 2>&1"
+
+
+rule fem_calibration_figure:
+    input:
+        curve="results/fem/calibration.csv",
+        result="results/fem/calibration.json",
+        code=code("fem.cli:calibration-figure"),
+    output:
+        png=report(
+            "results/fem/calibration.png",
+            category="FE contact",
+            caption="../report/captions/fem_calibration.rst",
+        ),
+    params:
+        p=cfg_params("fem.cli:calibration-figure", "fem"),
+    threads: 1
+    resources:
+        mem_mb=500,
+        runtime=5,
+    log:
+        "results/logs/fem/calibration_figure.log",
+    shell:
+        "{PY:q} -m fem calibration-figure --params {params.p:q} --curve {input.curve:q} "
+        "--result {input.result:q} --out-png {output.png:q} > {log:q} 2>&1"
 
 
 rule fem_summary:
@@ -247,6 +266,7 @@ ALL_TARGETS += [
     "results/fem/force_approach.csv",
     "results/fem/stiffness_reference.json",
     *FEM_CALIBRATION,
+    *(["results/fem/calibration.png"] if FEM_CALIBRATE else []),
     *expand("results/fem/ltca_{torque}Nm.csv", torque=FEM_TORQUES),
     *[f"results/fem/figures/{name}.png" for name in FEM_FIGURES],
 ]

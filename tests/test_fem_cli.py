@@ -103,9 +103,10 @@ def run(tmp_path_factory):
         str(d / "calibration.csv"),
         "--out-json",
         str(d / "calibration.json"),
-        "--out-png",
-        str(d / "calibration.png"),
     )
+    cal = ["--curve", str(d / "calibration.csv"), "--result", str(d / "calibration.json")]
+    png = ["--out-png", str(d / "calibration.png")]
+    assert cli.main(["calibration-figure", "--params", p, *cal, *png]) == 0
     ltca = [str(d / f"ltca_{t}Nm.npz") for t in ("150", "300")]
     gauges = [str(d / gauges_file.name(t)) for t in (150, 300)]
     call(
@@ -178,5 +179,6 @@ def test_gauges_force_approach_summary(run):
     assert 1.7 < r < 2.2
     for name in ("fem_meshes", "fem_pressure", "fem_stiffness_te", "fem_load_share", "fem_gauges"):
         assert (run / "figures" / f"{name}.png").stat().st_size > 1000
+    assert (run / "calibration.png").stat().st_size > 1000  # the figure job, from the tables
     cal = json.loads((run / "calibration.json").read_text())
     assert 20 <= cal["v_max_um"] <= 120 and cal["within_5_percent"]
