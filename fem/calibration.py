@@ -6,23 +6,11 @@ the sweep reuses the same condensed model (``compliance.npz``).
 
 from __future__ import annotations
 
-import io
-
 import numpy as np
 
 from fem.store import load_model
 from fem.sweep import phases, run_positions, stiffness_stats
-from pipeline.atomic import write_json, write_text
-
-#: Columns of calibration.csv: the swept relief and the FE stiffness figures at each.
-COLUMNS = (
-    "v_max_um",
-    "k_midrange_MN_per_m",
-    "k_min_MN_per_m",
-    "k_max_MN_per_m",
-    "k_mean_MN_per_m",
-    "lste_pp_um",
-)
+from formats import calibration as calibration_file
 
 
 def midrange_for(fem, pair_path, model_path, v_max_um, make_pair, make_settings) -> dict:
@@ -66,14 +54,7 @@ def calibrate(fem, pair_path, model_path, out_csv, out_json, make_pair, make_set
     v = np.array(sorted(cal["v_max_um"]), float)
     rows = [midrange_for(fem, pair_path, model_path, x, make_pair, make_settings) for x in v]
     k = np.array([r["k_midrange_MN_per_m"] for r in rows])
-    buf = io.StringIO()
-    buf.write(",".join(COLUMNS) + "\n")
-    for x, r in zip(v, rows, strict=True):
-        buf.write(
-            f"{x:.6g},{r['k_midrange_MN_per_m']:.6f},{r['k_min_MN_per_m']:.6f},"
-            f"{r['k_max_MN_per_m']:.6f},{r['k_mean_MN_per_m']:.6f},{r['lste_pp_um']:.6f}\n"
-        )
-    write_text(out_csv, buf.getvalue())
+    calibration_file.write_curve(out_csv, v, rows)
     v_star = interpolate_target(v, k, target)
     check = midrange_for(fem, pair_path, model_path, v_star, make_pair, make_settings)
     rel = check["k_midrange_MN_per_m"] / target - 1
@@ -86,5 +67,5 @@ def calibrate(fem, pair_path, model_path, out_csv, out_json, make_pair, make_set
         "torque_Nm": fem["nominal_torque_Nm"],
         "note": "set geometry.gear_a/gear_b.relief.v_max_um to v_max_um",
     }
-    write_json(out_json, result)
+    calibration_file.write_result(out_json, result)
     return result

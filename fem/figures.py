@@ -150,13 +150,10 @@ def all_figures(fem, pair, model_path, ltca, gauges, out_dir, reference=None):
 
 def calibration_figure(curve_csv, result_json, out_png, dpi: int) -> None:
     """The tip-relief calibration: FE midrange stiffness against v_max and the target."""
-    import json
+    from formats import calibration as calibration_file
 
-    from fem.calibration import COLUMNS
-    from formats.table import read
-
-    c = read(curve_csv, required=COLUMNS[:2], numeric=COLUMNS[:2])
-    r = json.loads(Path(result_json).read_text())
+    c = calibration_file.read_curve(curve_csv)
+    r = calibration_file.read_result(result_json)
     target, v_star = r["target_k_midrange_MN_per_m"], r["v_max_um"]
     rel = r["relative_difference"]
     fig, ax = plt.subplots(figsize=(6, 4))

@@ -19,6 +19,7 @@ editing one reruns exactly the commands that import it (pipeline/params.py).
 - :mod:`formats.force_approach`: ``fem/force_approach.csv``
 - :mod:`formats.gauges`: ``fem/gauges_{T}Nm.csv``
 - :mod:`formats.fem_summary`: ``fem/summary.json``
+- :mod:`formats.calibration`: ``fem/calibration.csv`` and ``fem/calibration.json``
 - :mod:`formats.kv`: ``dynamics/kv_{case}.csv``
 - :mod:`formats.steady`: ``dynamics/steady_[{case}_]{f}Hz.json`` file names
 """

@@ -182,3 +182,13 @@ def test_gauges_force_approach_summary(run):
     assert (run / "calibration.png").stat().st_size > 1000  # the figure job, from the tables
     cal = json.loads((run / "calibration.json").read_text())
     assert 20 <= cal["v_max_um"] <= 120 and cal["within_5_percent"]
+
+
+def test_calibration_sweep_and_its_figure_are_separate_jobs():
+    """A figure edit reruns the calibration figure, not the FE sweep behind it."""
+    from pipeline.params import code
+
+    assert "fem/figures.py" not in code("fem.cli:calibrate")
+    assert "fem/calibration.py" in code("fem.cli:calibrate")
+    figure = code("fem.cli:calibration-figure")
+    assert "fem/figures.py" in figure and "fem/sweep.py" not in figure

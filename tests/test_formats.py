@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from dynamics.meshtable import MeshTableError, load_force_approach
+from formats import calibration as calibration_file
 from formats import fem_summary as fem_summary_file
 from formats import force_approach as force_approach_file
 from formats import gauges as gauges_file
@@ -103,3 +104,20 @@ def test_fem_summary_bad_file_is_refused_naming_it(tmp_path):
     path.write_text('{"torques": {"150": ')
     with pytest.raises(ContractError, match="not a readable FE summary"):
         fem_summary_file.read(path)
+
+
+def test_calibration_round_trip_and_bad_result(tmp_path):
+    v = np.array([40.0, 60.0, 80.0])
+    rows = [{c: 50.0 - 0.1 * x + j for j, c in enumerate(calibration_file.COLUMNS[1:])} for x in v]
+    curve = tmp_path / calibration_file.CSV_NAME
+    calibration_file.write_curve(curve, v, rows)
+    got = calibration_file.read_curve(curve)
+    assert got["v_max_um"] == pytest.approx(v)
+    assert got["k_midrange_MN_per_m"] == pytest.approx([r["k_midrange_MN_per_m"] for r in rows])
+    result = dict.fromkeys(calibration_file.RESULT_KEYS, 1.0)
+    path = tmp_path / calibration_file.JSON_NAME
+    calibration_file.write_result(path, result)
+    assert calibration_file.read_result(path) == result
+    path.write_text('{"v_max_um": NaN}')
+    with pytest.raises(ContractError, match="missing or non-finite v_max_um, target_k"):
+        calibration_file.read_result(path)
