@@ -1,7 +1,8 @@
 # Gear test-rig workflow: geometry -> FE contact -> rig dynamics -> report.
 #
 # Run `snakemake --cores 2` (or `make run`). Each stage's rules live in
-# rules/<stage>.smk, their shared helpers in rules/common.smk. Each rule passes
+# rules/<stage>.smk, their helpers (paths, config values, input and params
+# functions) by stage in rules/common.smk, included first. Each rule passes
 # exactly the config keys its command reads (`params:`) and lists exactly the
 # project modules its command imports (`input: code=`), both from the command's
 # declaration (pipeline/params.py), so a change reruns only what reads it

@@ -20,6 +20,7 @@ COMMAND_MODULES = {
         "survey",
         "steady",
         "periodic",
+        "poincare-run",
         "kv-figure",
     )
 }

@@ -3,6 +3,7 @@
 Each handler reads its inputs, calls the stage's modules and writes its outputs:
 
 - ``survey``, ``steady``, ``periodic``: :mod:`dynamics.runs` (set up by :mod:`dynamics.setup`)
+- ``poincare-run``: a ``steady`` run with the Poincare settings (:mod:`dynamics.poincare`)
 - ``kv-figure``: :func:`dynamics.figures.kv_figure`
 - ``modal``, ``modal-table``, ``modal-frf``: :mod:`dynamics.modal`
 - ``campbell``: :mod:`dynamics.campbell`
@@ -53,6 +54,26 @@ PARAMS = {
             "dynamics.survey.mesh_frequency_end_Hz",
             "dynamics.periodic",
         ],
+    },
+    # the steady run's keys, but those the Poincare settings replace; it runs the steady
+    # command's handler
+    "poincare-run": {
+        "run": "_cmd_poincare_run",
+        "keys": [
+            "analysis.poincare.mesh_model",
+            "analysis.poincare.peak_search_min_Hz",
+            "analysis.poincare.peak_search_max_Hz",
+            "analysis.poincare.record_s",
+            "analysis.poincare.rtol",
+            "analysis.poincare.samples_per_period",
+            "analysis.poincare.transient_s",
+            "@dynamics.cli:steady",
+            "-dynamics.mesh_damping_ratio",
+            "-dynamics.mesh_model",
+            "-dynamics.steady.sample_rate_Hz",
+            "-dynamics.steady.rtol",
+        ],
+        "runs": ["dynamics.cli:steady"],
     },
     "kv-figure": {"run": "_cmd_kv_figure", "keys": []},
     "modal": {"run": "_cmd_modal", "keys": ["dynamics.rig_file"]},
@@ -184,6 +205,27 @@ def _cmd_steady(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_poincare_run(args: argparse.Namespace) -> int:
+    """The steady run of one Poincare map: its mesh frequency resolved, then ``steady``."""
+    import json
+
+    from dynamics.poincare import mesh_frequency, run_params
+    from pipeline.params import parse
+
+    if args.frequency == "peak" and not args.kv:
+        raise SystemExit("error: --frequency peak needs --kv (the survey's kv_linear.csv)")
+    poincare = parse(args.analysis_params, "dynamics.cli:poincare-run", "analysis")["poincare"]
+    f_Hz = mesh_frequency(args.frequency, args.kv, poincare)
+    if args.frequency == "peak":
+        print(f"strongest survey peak of {args.kv}: {f_Hz:.2f} Hz", file=sys.stderr)
+    dynamics = run_params(_params(args), poincare, args.zeta, f_Hz)
+    # the steady command's arguments; its --params (this section) is checked again there
+    steady = argparse.Namespace(**vars(args))
+    steady.command, steady.params = "steady", json.dumps(dynamics)
+    steady.frequency_Hz, steady.initial_offset_um, steady.case = f_Hz, args.x0, "poincare"
+    return _cmd_steady(steady)
+
+
 def _cmd_kv_figure(args: argparse.Namespace) -> int:
     from dynamics.figures import kv_figure
 
@@ -217,7 +259,7 @@ def _cmd_periodic(args: argparse.Namespace) -> int:
 
 
 def _register_runs(subparsers: argparse._SubParsersAction) -> None:
-    """Add the ``survey``, ``steady``, ``periodic`` and ``kv-figure`` subcommands."""
+    """Add the run subcommands (survey, steady, periodic, poincare-run) and ``kv-figure``."""
     p = subparsers.add_parser(
         "survey",
         help="speed-ramp vibration survey -> survey_{case}.h5 and kv_{case}.csv",
@@ -263,6 +305,23 @@ def _register_runs(subparsers: argparse._SubParsersAction) -> None:
         help="mesh law: linear or paper (both linear in the compression; checked by the run)",
     )
     h.set_defaults(func=_cmd_periodic)
+
+    c = subparsers.add_parser(
+        "poincare-run",
+        help="the steady run of a Poincare map -> its JSON and HDF5",
+        description="A steady run at one mesh frequency (or the strongest K_V peak of --kv) "
+        "with the analysis.poincare settings: mesh model, tolerance, transient and record, "
+        "samples_per_period samples per mesh period; --zeta sets the test-mesh damping.",
+    )
+    _add_inputs(c)
+    c.add_argument("--analysis-params", default=None, help="the analysis section (JSON or @FILE)")
+    c.add_argument("--frequency", required=True, help="mesh frequency in Hz, or 'peak'")
+    c.add_argument("--kv", default=None, help="kv_linear.csv (for --frequency peak)")
+    c.add_argument("--zeta", type=float, required=True, help="test-mesh damping ratio")
+    c.add_argument("--x0", type=float, default=0.0, help="initial TE offset, um")
+    c.add_argument("--out-json", required=True, help="output summary JSON")
+    c.add_argument("--out-h5", required=True, help="output time history HDF5")
+    c.set_defaults(func=_cmd_poincare_run)
 
     r = subparsers.add_parser("kv-figure", help="figure of K_V against mesh frequency")
     r.add_argument("--kv", nargs="+", required=True, help="kv_{case}.csv files")

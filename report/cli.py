@@ -37,25 +37,6 @@ PARAMS = {
         "run": "cmd_poincare",
         "keys": ["analysis.poincare.distinct_tol", "analysis.poincare.skip_fraction"],
     },
-    # the steady run's keys, but those the Poincare settings replace
-    "poincare-run": {
-        "run": "cmd_poincare_run",
-        "keys": [
-            "analysis.poincare.mesh_model",
-            "analysis.poincare.peak_search_min_Hz",
-            "analysis.poincare.peak_search_max_Hz",
-            "analysis.poincare.record_s",
-            "analysis.poincare.rtol",
-            "analysis.poincare.samples_per_period",
-            "analysis.poincare.transient_s",
-            "@dynamics.cli:steady",
-            "-dynamics.mesh_damping_ratio",
-            "-dynamics.mesh_model",
-            "-dynamics.steady.sample_rate_Hz",
-            "-dynamics.steady.rtol",
-        ],
-        "runs": ["dynamics.cli:steady"],
-    },
     "waterfall": {"run": "cmd_waterfall", "keys": ["analysis.waterfall"]},
     "sensitivity": {"run": "cmd_sensitivity", "keys": []},
     # the measured files' paths are inputs of the rule (--measured-speed, -reference)
@@ -212,38 +193,6 @@ def cmd_poincare(args) -> int:
 
         write_json(args.out_json, sec.summary)
     return 0
-
-
-def cmd_poincare_run(args) -> int:
-    """Resolve the mesh frequency ('peak' = strongest K_V peak) and run the steady run."""
-    import json
-    import subprocess
-
-    from formats.kv import read as read_kv
-    from pipeline.params import parse
-    from report.kv import peak_frequency
-    from report.poincare import steady_params
-
-    a = _params(args)["poincare"]
-    if args.frequency == "peak":
-        if not args.kv:
-            raise SystemExit("error: --frequency peak needs --kv kv_linear.csv")
-        f = peak_frequency(read_kv(args.kv), a["peak_search_min_Hz"], a["peak_search_max_Hz"])
-        log.info("strongest survey peak of %s: %.2f Hz", args.kv, f)
-    else:
-        f = float(args.frequency)
-    dyn = parse(args.dynamics_params, "report.cli:poincare-run", "dynamics")
-    dyn = steady_params(dyn, a, args.zeta, f)
-    cmd = [sys.executable, "-m", "dynamics", "steady", "--params", json.dumps(dyn),
-           "--geometry", args.geometry, "--rig", args.rig, "--frequency-Hz", repr(f),
-           "--initial-offset-um", repr(float(args.x0)), "--case", "poincare",
-           "--out-json", args.out_json, "--out-h5", args.out_h5, "--no-progress"]  # fmt: skip
-    if args.ltca:
-        cmd += ["--ltca", args.ltca]
-    if args.force_approach:
-        cmd += ["--force-approach", args.force_approach]
-    log.info("running %s", " ".join(cmd[:4]))
-    return subprocess.run(cmd).returncode
 
 
 # ----------------------------------------------------------------------------- waterfall
@@ -434,21 +383,6 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--out-csv", default=None)
     q.add_argument("--out-json", default=None, help="map summary (distinct points, spread)")
     q.set_defaults(func=cmd_poincare)
-
-    q = sub.add_parser("poincare-run", help="steady run for a Poincare map (calls dynamics)")
-    add_params_argument(q, "analysis")
-    q.add_argument("--dynamics-params", default=None, help="the dynamics section (JSON)")
-    q.add_argument("--frequency", required=True, help="mesh frequency in Hz, or 'peak'")
-    q.add_argument("--kv", default=None, help="kv_linear.csv (for --frequency peak)")
-    q.add_argument("--zeta", type=float, required=True, help="test-mesh damping ratio")
-    q.add_argument("--x0", type=float, default=0.0, help="initial TE offset, um")
-    q.add_argument("--geometry", required=True)
-    q.add_argument("--rig", required=True)
-    q.add_argument("--ltca", default=None)
-    q.add_argument("--force-approach", default=None)
-    q.add_argument("--out-h5", required=True)
-    q.add_argument("--out-json", required=True)
-    q.set_defaults(func=cmd_poincare_run)
 
     q = sub.add_parser("waterfall", help="waterfall of the angular acceleration over a survey")
     add_params_argument(q, "analysis")

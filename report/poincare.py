@@ -108,20 +108,3 @@ def run_section(
         "te_span_um": pm.te_span_um,
     }
     return RunSection(pm, n, f, title, summary)
-
-
-def steady_params(dynamics: dict, poincare: dict, zeta: float, f_Hz: float) -> dict:
-    """The dynamics section of a Poincare run: the steady run's, with the Poincare settings.
-
-    The sample rate is ``samples_per_period`` x the mesh frequency so that the
-    once-per-period samples fall on the output grid (no interpolation error in the map).
-    """
-    dyn = dict(dynamics, steady=dict(dynamics["steady"]))
-    dyn["mesh_damping_ratio"] = float(zeta)
-    dyn["mesh_model"] = poincare["mesh_model"]
-    dyn["steady"]["sample_rate_Hz"] = poincare["samples_per_period"] * f_Hz
-    dyn["steady"]["rtol"] = poincare["rtol"]
-    for key in ("transient_s", "record_s"):
-        if poincare[key] is not None:
-            dyn["steady"][key] = poincare[key]
-    return dyn

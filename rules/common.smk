@@ -1,4 +1,7 @@
-# Helpers shared by every rules/<stage>.smk (included first by the Snakefile).
+# The helpers of every rules/<stage>.smk (included first by the Snakefile): the config
+# providers, then one section per stage with the paths, the values read from the config
+# and the input, params and resources functions of that stage's rules, and at the end the
+# final outputs (ALL_TARGETS). The stage files hold only their rules.
 #
 # Config values reach a rule only through these providers, built from the declaration
 # of the command the rule runs (PARAMS in that command's module, see pipeline/params.py):
@@ -11,6 +14,8 @@
 # Every path in a shell command is quoted ({PY:q}, {input.x:q}, ...): the project may
 # live in a folder whose name has spaces.
 
+import json
+import os
 import shlex
 import sys
 
@@ -19,11 +24,11 @@ from formats import labels as _labels
 from formats import ltca as ltca_file
 from formats import steady as steady_file
 from pipeline import params as _params
+from pipeline.config import ConfigError
+from sweeps import design as sweeps_design
 
 PY = sys.executable
 RESULTS = "results"
-#: Final outputs; each rules/<stage>.smk appends its own.
-ALL_TARGETS = []
 
 
 def cfg_params(cid, section, adjust=None, **override):
@@ -72,3 +77,590 @@ def optional(flag, paths):
 def labelled(labels, paths):
     """``label=path`` arguments, shell-quoted."""
     return " ".join(shlex.quote(f"{lab}={p}") for lab, p in zip(labels, paths))
+
+
+# ==================================================================== geometry
+# rules/geometry.smk: geometry_build writes the pair, geometry_figure its figure.
+
+GEOM = f"{RESULTS}/geometry"
+GEOMETRY_OUTPUTS = {
+    "pair": f"{GEOM}/pair.json",
+    "profile_a": f"{GEOM}/profile_a.csv",
+    "profile_b": f"{GEOM}/profile_b.csv",
+    "unloaded_te": f"{GEOM}/unloaded_te.csv",
+    "tooth_a": f"{GEOM}/tooth_a.wkt",
+    "tooth_b": f"{GEOM}/tooth_b.wkt",
+    "sector_a": f"{GEOM}/sector_a.wkt",
+    "sector_b": f"{GEOM}/sector_b.wkt",
+}
+#: pair.json: tooth counts and backlash for every later stage
+PAIR_JSON = GEOMETRY_OUTPUTS["pair"]
+GEOMETRY_TARGETS = list(GEOMETRY_OUTPUTS.values()) + [f"{GEOM}/tooth_pair.png"]
+
+
+# ==================================================================== FE contact
+# rules/fem.smk: condense -> sweep chunks per torque -> gather -> gauges -> summary, plus
+# the force-approach law, the tip-relief calibration and the figures.
+
+FEM_PAIR = PAIR_JSON
+FEM_TORQUES = [
+    num(t)
+    for t in dag_key(
+        "fem.torques_Nm", "fem_sweep_chunk", "fem_gather", "fem_gauges", "fem_summary", "fem_figures"
+    )
+]
+FEM_CHUNKS = int(dag_key("fem.position_chunks", "fem_sweep_chunk", "fem_gather"))
+# the tip-relief calibration runs only when a target stiffness is set (null = off)
+FEM_CALIBRATE = (
+    dag_key("fem.calibration.target_k_midrange_MN_per_m", "fem_calibrate", "fem_summary")
+    is not None
+)
+FEM_CALIBRATION = ["results/fem/calibration.json"] if FEM_CALIBRATE else []
+FEM_FIGURES = ["fem_meshes", "fem_pressure", "fem_stiffness_te", "fem_load_share", "fem_gauges"]
+FEM_TARGETS = [
+    "results/fem/summary.json",
+    "results/fem/force_approach.csv",
+    "results/fem/stiffness_reference.json",
+    *FEM_CALIBRATION,
+    *expand("results/fem/ltca_{torque}Nm.csv", torque=FEM_TORQUES),
+    *[f"results/fem/figures/{name}.png" for name in FEM_FIGURES],
+]
+
+
+wildcard_constraints:
+    torque=r"[0-9]+(\.[0-9]+)?",
+    chunk=r"[0-9]+",
+    nchunks=r"[0-9]+",
+
+
+# ==================================================================== dynamics: tables, cases
+# rules/dynamics.smk: one survey per case (dynamics.cases, each a mesh model), one steady
+# run per steady mesh frequency and case, the harmonic-balance curves, the sensitivity
+# surveys, the Poincare runs and the comparison of the cases.
+
+DYN_DIR = f"{RESULTS}/dynamics"
+#: the mesh laws on the LTCA table (the nonlinear law is F(xi, a), the force-approach table)
+DYN_LINEAR_LAWS = ("linear", "paper")
+#: the parameters of the sensitivity surveys (analysis.sensitivity.<param>: their values)
+SENS_PARAMS = ("mesh_damping_ratio", "te_amplitude_scale", "torque_Nm")
+
+
+def dyn_table_rules(linear):
+    """The rules with a job on a linear-law table (``linear``) or on the force-approach law.
+
+    Computed from the current cases: a config key that changes one of these tables' paths
+    reruns exactly them (rules without such a job are not listed).
+    """
+    uses = (lambda m: m in DYN_LINEAR_LAWS) if linear else (lambda m: m not in DYN_LINEAR_LAWS)
+    dyn, analysis = config["dynamics"], config["analysis"]
+    cases, model = dyn["cases"], dyn["mesh_model"]
+    sens = [c for c in analysis["sensitivity"]["cases"] if c != analysis["sensitivity"]["mesh_model"]]
+    rules = ["analysis_sensitivity_survey", "analysis_poincare_run"]  # both tables
+    rules += ["dynamics_periodic"] if linear else []
+    rules += ["dynamics_survey"] if any(map(uses, cases)) else []
+    rules += ["dynamics_steady"] if uses(model) else []
+    rules += ["dynamics_steady_case"] if any(map(uses, cases)) else []
+    # the non-own sensitivity cases take the force-approach law too (preload sensitivity)
+    rules += ["dynamics_sensitivity_case"] if (not linear and sens) or any(map(uses, sens)) else []
+    pc = [c for c in cases if c != analysis["poincare"]["mesh_model"]]
+    rules += ["dynamics_poincare_case_run"] if any(map(uses, pc)) else []
+    return rules
+
+
+def dyn_preload(cases, case_of=None, adjust=None):
+    """``cfg_params`` arguments passing each job only its own preload.
+
+    The paper law runs under dynamics.paper_preload, the other laws under dynamics.preload
+    (dynamics/setup.py, case_preload). The command reads both keys; each job gets its own
+    law's value in both (the other is unused there), so a new paper preload reruns the paper
+    jobs only. ``cases``: the mesh models of the rule's jobs; ``case_of(wc)``: a job's.
+    """
+    cases = set(cases)
+    if "paper" not in cases:
+        return {"adjust": adjust, "paper_preload": cfg_key("dynamics.preload")}
+    if cases == {"paper"}:
+        return {"adjust": adjust, "preload": cfg_key("dynamics.paper_preload")}
+
+    def one(wc, data):
+        if adjust is not None:
+            adjust(wc, data)
+        if case_of(wc) == "paper":
+            data["preload"] = data["paper_preload"]
+        else:
+            data["paper_preload"] = data["preload"]
+
+    return {"adjust": one}
+
+
+DYN_LTCA_RULES = dyn_table_rules(True)
+DYN_FA_RULES = dyn_table_rules(False)
+# dynamics.mesh_tables: tables from outside replace the FE stage's (which then does not run
+# for the dynamics); force_approach null with an outside ltca table = no force-approach law.
+DYN_OUTSIDE_FA = dag_key("dynamics.mesh_tables.force_approach", *DYN_FA_RULES)
+DYN_OUTSIDE_LTCA = dag_key(
+    "dynamics.mesh_tables.ltca", *DYN_LTCA_RULES, *(DYN_FA_RULES if not DYN_OUTSIDE_FA else [])
+)
+if DYN_OUTSIDE_LTCA:
+    DYN_LTCA = DYN_OUTSIDE_LTCA
+else:
+    # the linear laws' FE table is at dynamics.torque_Nm: a new torque runs the FE there
+    DYN_TORQUE = dag_key("dynamics.torque_Nm", "fem_sweep_chunk", "fem_gather", *DYN_LTCA_RULES)
+    DYN_LTCA = f"{RESULTS}/fem/{ltca_file.name(DYN_TORQUE)}"
+#: the force-approach table (none with an outside ltca table and no outside force-approach one)
+DYN_FA = DYN_OUTSIDE_FA if DYN_OUTSIDE_LTCA else (DYN_OUTSIDE_FA or f"{RESULTS}/fem/force_approach.csv")
+DYN_RIG = dag_key(
+    "dynamics.rig_file",
+    "dynamics_survey",
+    "dynamics_steady",
+    "dynamics_steady_case",
+    "dynamics_periodic",
+    "dynamics_modal",
+    "dynamics_modal_frf",
+    "analysis_sensitivity_survey",
+    "dynamics_sensitivity_case",
+    "analysis_poincare_run",
+    "dynamics_poincare_case_run",
+    "analysis_kv",
+)
+DYN_CASES = dag_key(
+    "dynamics.cases",
+    "dynamics_survey",
+    "dynamics_steady_case",
+    "dynamics_kv_figure",
+    "dynamics_case_comparison",
+    "dynamics_poincare_case_run",
+    "dynamics_poincare_case_map",
+    "analysis_kv",
+    "analysis_frf",
+    "analysis_waterfall",
+    "report_summary",
+)
+# a case other than dynamics.mesh_model runs at every steady speed (steady_{case}_{f}Hz.json)
+DYN_MODEL = dag_key(
+    "dynamics.mesh_model", "dynamics_steady", "dynamics_steady_case", "dynamics_case_comparison"
+)
+# (analysis_gauges and the case comparison read the steady run nearest the endurance speed:
+# only a new nearest speed reruns them, so they are not listed)
+DYN_STEADY_FREQS = [
+    num(f)
+    for f in dag_key(
+        "dynamics.steady.mesh_frequencies_Hz",
+        "dynamics_steady",
+        "dynamics_kv_figure",
+        "analysis_kv",
+        *(["dynamics_steady_case"] if any(c != DYN_MODEL for c in DYN_CASES) else []),
+    )
+]
+#: the steady speed nearest the published endurance speed (6533 Hz mesh frequency)
+DYN_ENDURANCE_FREQ = min(DYN_STEADY_FREQS, key=lambda f: abs(float(f) - 6533.3))
+# the laws linear in the compression have a harmonic-balance curve (linear always: the
+# report's; paper when it is a case)
+DYN_PERIODIC_CASES = ["linear"] + [c for c in DYN_CASES if c == "paper"]
+DYN_QUASI_STATIC_FREQ = num(
+    dag_key("dynamics.quasi_static_Hz", "dynamics_steady_case", "dynamics_case_comparison")
+)
+
+
+wildcard_constraints:
+    dyncase=r"linear|nonlinear|paper",
+    dynfreq=r"[0-9]+(\.[0-9]+)?",
+
+
+def dyn_tables(mesh_model):
+    """Tables a mesh model needs (linear, paper: the LTCA table at torque_Nm; nonlinear: F(xi, a))."""
+    return {"ltca": DYN_LTCA} if mesh_model in DYN_LINEAR_LAWS else {"fa": DYN_FA}
+
+
+def dyn_table_args(input):
+    """``--ltca`` / ``--force-approach`` arguments of the tables in a job's ``input``."""
+    args = []
+    if "ltca" in input.keys():
+        args.append(optional("--ltca", [input.ltca]))
+    if "fa" in input.keys():
+        args.append(optional("--force-approach", [input.fa]))
+    return " ".join(args)
+
+
+def dyn_steady_json(case, f):
+    """A case's steady run at ``f``: the mesh_model's is steady_{f}Hz.json (the report's)."""
+    return f"{DYN_DIR}/{steady_file.name(f, None if case == DYN_MODEL else case)}"
+
+
+def steady_h5(f):
+    """The mesh model's steady time history at ``f`` (steady_{f}Hz.h5)."""
+    return f"{DYN_DIR}/{steady_file.name(float(f), suffix='.h5')}"
+
+
+# ==================================================================== dynamics: sensitivity
+# One survey per value of each analysis.sensitivity parameter: the dynamics section with
+# that parameter set, the sensitivity's ramp. A value equal to the dynamics section's own
+# is the same survey for every parameter: it runs once, as baseline_0. The report's
+# figures' case (analysis.sensitivity.mesh_model) is analysis_sensitivity_survey
+# (sensitivity/kv_*.csv); the other cases of analysis.sensitivity.cases are
+# dynamics_sensitivity_case (sensitivity/{case}/kv_*.csv), for the case comparison.
+
+SENS_CASES = (
+    list(dag_key("analysis.sensitivity.cases", "dynamics_sensitivity_case", "dynamics_case_comparison"))
+    if dag_key("analysis.sensitivity.enabled", "dynamics_sensitivity_case", "dynamics_case_comparison")
+    else []
+)
+SENS_OWN_CASE = dag_key(
+    "analysis.sensitivity.mesh_model",
+    *(["dynamics_sensitivity_case"] if SENS_CASES else []),
+    *(["dynamics_case_comparison"] if SENS_CASES else []),
+)
+# a new value of a parameter is a new survey of every case (the comparison reads them)
+SENS_VALUES = {
+    p: dag_key(
+        f"analysis.sensitivity.{p}",
+        *(["dynamics_sensitivity_case"] if set(SENS_CASES) - {SENS_OWN_CASE} else []),
+        *(["dynamics_case_comparison"] if SENS_CASES else []),
+    )
+    for p in SENS_PARAMS
+}
+# the parameters with a figure in the report
+SENS_REPORT_RULES = ("analysis_sensitivity_survey", "analysis_sensitivity_figure", "report_summary")
+SENS_FIGURE_PARAMS = (
+    [p for p in SENS_PARAMS if dag_key(f"analysis.sensitivity.{p}", *SENS_REPORT_RULES)]
+    if dag_key("analysis.sensitivity.enabled", *SENS_REPORT_RULES)
+    else []
+)
+# a value equal to the dynamics section's own is the baseline survey
+SENS_BASELINE = {
+    p: dag_key(f"dynamics.{p}", "analysis_sensitivity_survey", "analysis_sensitivity_figure")
+    for p in SENS_PARAMS
+}
+
+
+def sens_case_kv(case, param):
+    """The K_V tables of a case's surveys over the values of ``param`` (baseline_0 for its own)."""
+    base = config["dynamics"][param]
+    own = case == SENS_OWN_CASE
+    folder = f"{DYN_DIR}/sensitivity" + ("" if own else f"/{case}")
+    out = []
+    for v in SENS_VALUES[param]:
+        if base is not None and float(v) == float(base):
+            out.append(f"{folder}/kv_baseline_0.csv")
+        else:
+            out.append(f"{folder}/kv_{param}_{num(v)}.csv")
+    return out
+
+
+def sens_figure_kv(wc):
+    """analysis_sensitivity_figure's inputs: the report case's K_V tables of ``wc.param``."""
+    base = SENS_BASELINE[wc.param]
+    return [
+        f"{DYN_DIR}/sensitivity/kv_baseline_0.csv"
+        if base is not None and float(v) == float(base)
+        else f"{DYN_DIR}/sensitivity/kv_{wc.param}_{num(v)}.csv"
+        for v in config["analysis"]["sensitivity"][wc.param]
+    ]
+
+
+def sens_survey_value(wc, data):
+    """analysis_sensitivity_survey: the job's parameter value in its dynamics section."""
+    if wc.param != "baseline":
+        data[wc.param] = float(wc.value)
+
+
+def sens_case_value(wc, data):
+    """dynamics_sensitivity_case: the job's parameter value in its dynamics section."""
+    if wc.sparam != "baseline":
+        data[wc.sparam] = float(wc.svalue)
+
+
+def sens_case_table_args(input):
+    """The case's table, and the force-approach law for the other torques (preload sensitivity)."""
+    return " ".join(
+        [optional("--ltca", [input.ltca]) if "ltca" in input.keys() else ""]
+        + [optional("--force-approach", dict.fromkeys(list(input.fa_all)))]
+    )
+
+
+# ==================================================================== dynamics: Poincare runs
+# One steady run (dynamics poincare-run) and one map (report poincare) per mesh frequency,
+# damping ratio and initial TE: the report's (analysis.poincare.mesh_model) in
+# results/analysis/poincare/, every other case of dynamics.cases in .../poincare/{case}/.
+
+POINCARE_DIR = f"{RESULTS}/analysis/poincare"
+POINCARE_RULES = ("analysis_poincare_run", "analysis_poincare_map", "report_summary")
+POINCARE_CASE_RULES = ("dynamics_poincare_case_run", "dynamics_poincare_case_map")
+POINCARE_MODEL = dag_key("analysis.poincare.mesh_model", "analysis_poincare_run", *POINCARE_CASE_RULES)
+POINCARE_CASES = [c for c in DYN_CASES if c != POINCARE_MODEL]
+POINCARE_GRID_RULES = (*POINCARE_RULES, *POINCARE_CASE_RULES)  # the grid: all jobs of both
+POINCARE_FREQS = (["peak"] if dag_key("analysis.poincare.include_peak", *POINCARE_GRID_RULES) else []) + [
+    num(f) for f in dag_key("analysis.poincare.mesh_frequencies_Hz", *POINCARE_GRID_RULES)
+]
+POINCARE_ZETAS = [num(z) for z in dag_key("analysis.poincare.mesh_damping_ratios", *POINCARE_GRID_RULES)]
+POINCARE_X0S = [num(x) for x in dag_key("analysis.poincare.initial_dte_um", *POINCARE_GRID_RULES)]
+#: the report's maps, then the other cases'
+POINCARE_MAPS = [
+    f"{POINCARE_DIR}/poincare_{f}Hz_zeta{z}_x{x}um.png"
+    for f in POINCARE_FREQS
+    for z in POINCARE_ZETAS
+    for x in POINCARE_X0S
+]
+POINCARE_CASE_MAPS = [
+    f"{POINCARE_DIR}/{c}/poincare_{f}Hz_zeta{z}_x{x}um.png"
+    for c in POINCARE_CASES
+    for f in POINCARE_FREQS
+    for z in POINCARE_ZETAS
+    for x in POINCARE_X0S
+]
+
+
+def poincare_kv(wc):
+    """The automatic peak needs the linear survey's K_V table; a fixed frequency nothing."""
+    return [f"{DYN_DIR}/kv_linear.csv"] if wc.freq == "peak" else []
+
+
+def poincare_case_kv(wc):
+    """The automatic peak of another case is that case's survey's K_V peak."""
+    return [f"{DYN_DIR}/kv_{wc.dyncase}.csv"] if wc.pfreq == "peak" else []
+
+
+# ==================================================================== dynamics: case comparison
+
+
+def comparison_inputs(wc=None):
+    """Each case's K_V table, steady runs (endurance, quasi-static) and sensitivity surveys."""
+    d = {
+        "kv": [f"{DYN_DIR}/kv_{c}.csv" for c in DYN_CASES],
+        "endurance": [dyn_steady_json(c, DYN_ENDURANCE_FREQ) for c in DYN_CASES],
+        "quasi": [f"{DYN_DIR}/steady_{c}_{DYN_QUASI_STATIC_FREQ}Hz.json" for c in DYN_CASES],
+        "modal": f"{DYN_DIR}/modal.csv",
+        "published": "data/published_results.yaml",
+    }
+    for c in SENS_CASES:
+        for param in SENS_PARAMS:
+            if SENS_VALUES[param]:
+                d[f"sens_{c}_{param}"] = sens_case_kv(c, param)
+    return d
+
+
+def comparison_sens_args(input):
+    """``--sensitivity CASE PARAM VALUE=kv.csv ...`` for each case and parameter."""
+    args = []
+    for c in SENS_CASES:
+        for param in SENS_PARAMS:
+            key = f"sens_{c}_{param}"
+            if key in input.keys():
+                pairs = labelled([num(v) for v in SENS_VALUES[param]], input[key])
+                args.append(f"--sensitivity {c} {param} {pairs}")
+    return " ".join(args)
+
+
+# each case's preload as a label: the paper law's is dynamics.paper_preload (only the keys
+# of the cases compared are params)
+COMPARISON_PRELOAD_ARGS = " ".join(
+    f"{c}={{params.paper_preload}}" if c == "paper" else f"{c}={{params.preload}}"
+    for c in DYN_CASES
+)
+COMPARISON_PRELOAD_PARAMS = {
+    name: cfg_value("dynamics.cli:compare", f"dynamics.{name}")
+    for name, used in (
+        ("preload", any(c != "paper" for c in DYN_CASES)),
+        ("paper_preload", "paper" in DYN_CASES),
+    )
+    if used
+}
+
+DYNAMICS_TARGETS = (
+    expand(f"{DYN_DIR}/survey_{{c}}.h5", c=DYN_CASES)
+    + expand(f"{DYN_DIR}/steady_{{f}}Hz.json", f=DYN_STEADY_FREQS)
+    + [dyn_steady_json(c, f) for c in DYN_CASES for f in DYN_STEADY_FREQS]
+    + [f"{DYN_DIR}/kv_survey.png"]
+    + expand(f"{DYN_DIR}/kv_periodic_{{c}}.csv", c=DYN_PERIODIC_CASES)
+    + [f"{DYN_DIR}/case_comparison.json"]
+    + POINCARE_CASE_MAPS
+)
+
+
+# ==================================================================== dynamics: modal analysis
+# rules/modal.smk: the rig's modes (with the FE tables' stiffness range as extra cases),
+# the Campbell diagram and the linear FRF.
+
+MODAL_CSV = f"{DYN_DIR}/modal.csv"
+MODAL_USES_FE = dag_key("dynamics.modal.use_fe_tables", "dynamics_modal", "dynamics_campbell")
+# null (the default): every torque the FE stage tabulates.
+MODAL_TORQUES = dag_key("dynamics.modal.fe_torques_Nm", "dynamics_modal") if MODAL_USES_FE else []
+if MODAL_USES_FE and MODAL_TORQUES is None:
+    MODAL_TORQUES = dag_key("fem.torques_Nm", "dynamics_modal")
+MODAL_OUTSIDE_LTCA = dag_key("dynamics.mesh_tables.ltca", "dynamics_modal") if MODAL_USES_FE else None
+
+
+def modal_check_torques():
+    """Stop if dynamics.modal.fe_torques_Nm names a torque the FE stage has no table of."""
+    fem_torques = {num(t) for t in config["fem"]["torques_Nm"]}
+    missing = [t for t in MODAL_TORQUES if num(t) not in fem_torques]
+    if missing:
+        raise SystemExit(
+            f"config.yaml: dynamics.modal.fe_torques_Nm has {missing}, not in fem.torques_Nm = "
+            f"{config['fem']['torques_Nm']}: the FE stage writes no ltca table for them "
+            "(add them there, or set dynamics.modal.use_fe_tables: false)"
+        )
+
+
+if MODAL_USES_FE:
+    modal_check_torques()
+
+
+def modal_fe_tables(wildcards):
+    """The FE mesh tables whose min/midrange/max stiffness become extra modal cases."""
+    if not MODAL_USES_FE:
+        return []
+    if MODAL_OUTSIDE_LTCA:
+        # a table from outside replaces the FE stage's for the whole dynamics stage
+        return [MODAL_OUTSIDE_LTCA]
+    return [f"{RESULTS}/fem/ltca_{num(t)}Nm.csv" for t in MODAL_TORQUES]
+
+
+def modal_pair(wildcards):
+    """With the FE tables on, the geometry exists anyway; else dynamics.modal.teeth is used."""
+    return [PAIR_JSON] if MODAL_USES_FE else []
+
+
+MODAL_TARGETS = [
+    MODAL_CSV,
+    f"{DYN_DIR}/mode_shapes.csv",
+    f"{DYN_DIR}/modal_summary.json",
+    f"{DYN_DIR}/modal_shapes.png",
+    f"{DYN_DIR}/modal_stiffness_sweep.png",
+    f"{DYN_DIR}/campbell_crossings.csv",
+    f"{DYN_DIR}/modal_campbell.png",
+    f"{DYN_DIR}/modal_frf.csv",
+    f"{DYN_DIR}/modal_frf.png",
+]
+
+
+# ==================================================================== analysis and report
+# rules/report.smk: figures in results/analysis/, the summary in results/summary.md.
+
+ANALYSIS_DIR = f"{RESULTS}/analysis"
+FEM_SUMMARY_JSON = f"{RESULTS}/fem/summary.json"
+
+
+def endurance_steady_h5(wc=None):
+    """Steady run closest to the published endurance speed (6533 Hz) for the gauge prediction."""
+    return steady_h5(DYN_ENDURANCE_FREQ)
+
+
+# the FE gauge table at that torque (a torque fem.torques_Nm lacks runs the FE there)
+GAUGES_TORQUE = dag_key(
+    "analysis.gauges.torque_Nm", "analysis_gauges", "fem_sweep_chunk", "fem_gather", "fem_gauges"
+)
+#: the measured records (speed, reference), when both are given
+GAUGES_MEASURED = [
+    dag_key(f"analysis.gauges.{k}", "analysis_gauges")
+    for k in ("measured_speed_csv", "measured_reference_csv")
+]
+GAUGES_MEASURED_ARGS = (
+    optional("--measured-speed", GAUGES_MEASURED[:1])
+    + " "
+    + optional("--measured-reference", GAUGES_MEASURED[1:])
+    if all(GAUGES_MEASURED)
+    else ""
+)
+
+
+def gauges_mem_mb(wc, input):
+    """The job peaks at ~2x the records' CSV size above its base (README): declared with 2x."""
+    return 1000 + int(4.0 * sum(os.path.getsize(f) for f in input.user) / 1e6)
+
+
+def gauges_runtime(wc, input):
+    """~1 s per MB of records (3.4 min for 209 MB on a loaded node), declared with 5x (min)."""
+    return 5 + int(5.0 * sum(os.path.getsize(f) for f in input.user) / 1e6 / 60.0)
+
+
+SUMMARY_PUBLISHED = dag_key("report.published_file", "report_summary")
+# the FE table at the stiffness reference's (nominal) torque, if swept
+SUMMARY_FE_LTCA = [
+    f"{RESULTS}/fem/ltca_{num(t)}Nm.csv"
+    for t in dag_key("fem.torques_Nm", "report_summary")
+    if float(t) == float(dag_key("fem.nominal_torque_Nm", "report_summary"))
+][:1]
+
+REPORT_TARGETS = (
+    [
+        f"{ANALYSIS_DIR}/kv/kv_survey.png",
+        f"{ANALYSIS_DIR}/gauges/gauges.png",
+        f"{RESULTS}/summary.md",
+    ]
+    + expand(f"{ANALYSIS_DIR}/frf/stabilization_{{case}}.png", case=DYN_CASES)
+    + expand(f"{ANALYSIS_DIR}/waterfall/waterfall_{{case}}.png", case=DYN_CASES)
+    + POINCARE_MAPS
+    + [f"{ANALYSIS_DIR}/sensitivity/{p}.png" for p in SENS_FIGURE_PARAMS]
+)
+
+
+# ==================================================================== design sweeps
+# rules/sweeps.smk: every design of config `sweeps.designs` is expanded at parse time; each
+# point's merged config is validated (schema, stage checks, FE-vs-geometry checks) before
+# any job runs. Point ids come from the override values, so adding one value to a grid
+# plans one new point job (and the collect job).
+
+dag_key("sweeps.designs", "sweeps_point", "sweeps_collect")
+try:
+    SWEEPS = sweeps_design.plan(config)
+except ConfigError as _err:
+    raise SystemExit(f"config.yaml: {_err}")
+
+
+wildcard_constraints:
+    sweep_design=r"[A-Za-z0-9][A-Za-z0-9_-]*",
+    sweep_point=r"[A-Za-z0-9][A-Za-z0-9._=-]*",
+
+
+def sweep_point(wc):
+    """The planned point of a job (its merged config and overrides)."""
+    try:
+        return SWEEPS[wc.sweep_design].points[wc.sweep_point]
+    except KeyError:
+        raise ValueError(f"no sweep point {wc.sweep_design}/{wc.sweep_point} in config.yaml")
+
+
+def sweep_point_inputs(wc):
+    """The point command's code, and the point's rig file when the design runs the dynamics."""
+    point = sweep_point(wc)
+    inputs = {"code": code("sweeps.cli:point")}
+    if SWEEPS[wc.sweep_design].dynamics:
+        inputs["rig"] = point.config["dynamics"]["rig_file"]
+    return inputs
+
+
+def sweep_point_params(wc):
+    """The config sections the point job uses, as JSON."""
+    return json.dumps(
+        sweeps_design.job_sections(sweep_point(wc).config, SWEEPS[wc.sweep_design].dynamics)
+    )
+
+
+def sweep_runtime(wc):
+    """Minutes: the sum of the declared runtimes of the stage rules the point runs.
+
+    geometry_build 10, fem_condense 20, per torque fem_sweep_chunk 15 + gather 5 + gauges 5,
+    fem_summary 5; with dynamics fem_force_approach 15 and dynamics_steady 20 per frequency.
+    (A coarse 2-point test design takes ~15 s per point; the default FE settings dominate.)
+    """
+    point = sweep_point(wc)
+    minutes = 10 + 20 + 25 * len(point.config["fem"]["torques_Nm"]) + 5
+    if SWEEPS[wc.sweep_design].dynamics:
+        minutes += 15 + 20 * len(point.config["dynamics"]["steady"]["mesh_frequencies_Hz"])
+    return minutes
+
+
+SWEEPS_TARGETS = [f"{RESULTS}/sweeps/{name}/summary.csv" for name in SWEEPS] + [
+    f"{RESULTS}/sweeps/{name}/summary.png" for name in SWEEPS
+]
+
+
+# ==================================================================== final outputs
+ALL_TARGETS = (
+    GEOMETRY_TARGETS
+    + FEM_TARGETS
+    + DYNAMICS_TARGETS
+    + MODAL_TARGETS
+    + REPORT_TARGETS
+    + SWEEPS_TARGETS
+)

@@ -1,29 +1,8 @@
-# Rules of the fem stage. Append final outputs to ALL_TARGETS.
+# Rules of the fem stage. Paths, config values and helpers: rules/common.smk.
 #
 # condense (mesh + one factorisation per body) -> sweep chunks per torque ->
 # gather per torque -> gauges per torque -> summary; plus force-approach law,
 # tip-relief calibration and figures, all reusing results/fem/compliance.npz.
-
-FEM_PAIR = "results/geometry/pair.json"
-FEM_TORQUES = [
-    num(t)
-    for t in dag_key(
-        "fem.torques_Nm", "fem_sweep_chunk", "fem_gather", "fem_gauges", "fem_summary", "fem_figures"
-    )
-]
-FEM_CHUNKS = int(dag_key("fem.position_chunks", "fem_sweep_chunk", "fem_gather"))
-# the tip-relief calibration runs only when a target stiffness is set (null = off)
-FEM_CALIBRATE = (
-    dag_key("fem.calibration.target_k_midrange_MN_per_m", "fem_calibrate", "fem_summary")
-    is not None
-)
-FEM_CALIBRATION = ["results/fem/calibration.json"] if FEM_CALIBRATE else []
-
-
-wildcard_constraints:
-    torque=r"[0-9]+(\.[0-9]+)?",
-    chunk=r"[0-9]+",
-    nchunks=r"[0-9]+",
 
 
 rule fem_condense:
@@ -208,9 +187,6 @@ rule fem_stiffness_reference:
         "--out-csv {output.csv:q} --out-json {output.json:q} > {log:q} 2>&1"
 
 
-FEM_FIGURES = ["fem_meshes", "fem_pressure", "fem_stiffness_te", "fem_load_share", "fem_gauges"]
-
-
 rule fem_figures:
     input:
         pair=FEM_PAIR,
@@ -240,13 +216,3 @@ rule fem_figures:
         "{PY:q} -m fem figures --params {params.p:q} --pair {input.pair:q} --model {input.model:q} "
         "--ltca {input.ltca:q} --gauges {input.gauges:q} --reference {input.reference:q} "
         "--out-dir results/fem/figures > {log:q} 2>&1"
-
-
-ALL_TARGETS += [
-    "results/fem/summary.json",
-    "results/fem/force_approach.csv",
-    "results/fem/stiffness_reference.json",
-    *FEM_CALIBRATION,
-    *expand("results/fem/ltca_{torque}Nm.csv", torque=FEM_TORQUES),
-    *[f"results/fem/figures/{name}.png" for name in FEM_FIGURES],
-]

@@ -1,20 +1,8 @@
-# Rules of the geometry stage. Append final outputs to ALL_TARGETS.
+# Rules of the geometry stage. Paths and helpers: rules/common.smk.
 #
 # geometry_build writes the pair (pair.json, profiles, unloaded TE, polygons);
 # geometry_figure reads only the `figure` subsection, so a figure-only change reruns the
 # figure and nothing else.
-
-GEOM = f"{RESULTS}/geometry"
-GEOMETRY_OUTPUTS = {
-    "pair": f"{GEOM}/pair.json",
-    "profile_a": f"{GEOM}/profile_a.csv",
-    "profile_b": f"{GEOM}/profile_b.csv",
-    "unloaded_te": f"{GEOM}/unloaded_te.csv",
-    "tooth_a": f"{GEOM}/tooth_a.wkt",
-    "tooth_b": f"{GEOM}/tooth_b.wkt",
-    "sector_a": f"{GEOM}/sector_a.wkt",
-    "sector_b": f"{GEOM}/sector_b.wkt",
-}
 
 
 rule geometry_build:
@@ -60,6 +48,3 @@ rule geometry_figure:
     shell:
         "{PY:q} -m geometry figure --params {params.p:q} --pair {input.pair:q} --out {output:q}"
         " > {log:q} 2>&1"
-
-
-ALL_TARGETS.extend(list(GEOMETRY_OUTPUTS.values()) + [f"{GEOM}/tooth_pair.png"])
