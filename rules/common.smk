@@ -154,7 +154,8 @@ def dyn_table_rules(linear):
     uses = (lambda m: m in DYN_LINEAR_LAWS) if linear else (lambda m: m not in DYN_LINEAR_LAWS)
     dyn, analysis = config["dynamics"], config["analysis"]
     cases, model = dyn["cases"], dyn["mesh_model"]
-    sens = [c for c in analysis["sensitivity"]["cases"] if c != analysis["sensitivity"]["mesh_model"]]
+    sens_cfg = analysis["sensitivity"]
+    sens = [c for c in sens_cfg["cases"] if c != sens_cfg["mesh_model"]]
     rules = ["analysis_sensitivity_survey", "analysis_poincare_run"]  # both tables
     rules += ["dynamics_periodic"] if linear else []
     rules += ["dynamics_survey"] if any(map(uses, cases)) else []
@@ -207,7 +208,9 @@ else:
     DYN_TORQUE = dag_key("dynamics.torque_Nm", "fem_sweep_chunk", "fem_gather", *DYN_LTCA_RULES)
     DYN_LTCA = f"{RESULTS}/fem/{ltca_file.name(DYN_TORQUE)}"
 #: the force-approach table (none with an outside ltca table and no outside force-approach one)
-DYN_FA = DYN_OUTSIDE_FA if DYN_OUTSIDE_LTCA else (DYN_OUTSIDE_FA or f"{RESULTS}/fem/force_approach.csv")
+DYN_FA = (
+    DYN_OUTSIDE_FA if DYN_OUTSIDE_LTCA else (DYN_OUTSIDE_FA or f"{RESULTS}/fem/force_approach.csv")
+)
 DYN_RIG = dag_key(
     "dynamics.rig_file",
     "dynamics_survey",
@@ -267,7 +270,7 @@ wildcard_constraints:
 
 
 def dyn_tables(mesh_model):
-    """Tables a mesh model needs (linear, paper: the LTCA table at torque_Nm; nonlinear: F(xi, a))."""
+    """Tables a mesh model needs (linear, paper: the LTCA table at torque_Nm; nonlinear: F(xi,a))."""
     return {"ltca": DYN_LTCA} if mesh_model in DYN_LINEAR_LAWS else {"fa": DYN_FA}
 
 
@@ -385,13 +388,19 @@ def sens_case_table_args(input):
 POINCARE_DIR = f"{RESULTS}/analysis/poincare"
 POINCARE_RULES = ("analysis_poincare_run", "analysis_poincare_map", "report_summary")
 POINCARE_CASE_RULES = ("dynamics_poincare_case_run", "dynamics_poincare_case_map")
-POINCARE_MODEL = dag_key("analysis.poincare.mesh_model", "analysis_poincare_run", *POINCARE_CASE_RULES)
+POINCARE_MODEL = dag_key(
+    "analysis.poincare.mesh_model", "analysis_poincare_run", *POINCARE_CASE_RULES
+)
 POINCARE_CASES = [c for c in DYN_CASES if c != POINCARE_MODEL]
-POINCARE_GRID_RULES = (*POINCARE_RULES, *POINCARE_CASE_RULES)  # the grid: all jobs of both
-POINCARE_FREQS = (["peak"] if dag_key("analysis.poincare.include_peak", *POINCARE_GRID_RULES) else []) + [
-    num(f) for f in dag_key("analysis.poincare.mesh_frequencies_Hz", *POINCARE_GRID_RULES)
+# the grid of maps, the same for the report's case and the others: its keys change the
+# jobs of both
+POINCARE_GRID_RULES = (*POINCARE_RULES, *POINCARE_CASE_RULES)
+POINCARE_FREQS = (
+    ["peak"] if dag_key("analysis.poincare.include_peak", *POINCARE_GRID_RULES) else []
+) + [num(f) for f in dag_key("analysis.poincare.mesh_frequencies_Hz", *POINCARE_GRID_RULES)]
+POINCARE_ZETAS = [
+    num(z) for z in dag_key("analysis.poincare.mesh_damping_ratios", *POINCARE_GRID_RULES)
 ]
-POINCARE_ZETAS = [num(z) for z in dag_key("analysis.poincare.mesh_damping_ratios", *POINCARE_GRID_RULES)]
 POINCARE_X0S = [num(x) for x in dag_key("analysis.poincare.initial_dte_um", *POINCARE_GRID_RULES)]
 #: the report's maps, then the other cases'
 POINCARE_MAPS = [
@@ -486,7 +495,9 @@ MODAL_USES_FE = dag_key("dynamics.modal.use_fe_tables", "dynamics_modal", "dynam
 MODAL_TORQUES = dag_key("dynamics.modal.fe_torques_Nm", "dynamics_modal") if MODAL_USES_FE else []
 if MODAL_USES_FE and MODAL_TORQUES is None:
     MODAL_TORQUES = dag_key("fem.torques_Nm", "dynamics_modal")
-MODAL_OUTSIDE_LTCA = dag_key("dynamics.mesh_tables.ltca", "dynamics_modal") if MODAL_USES_FE else None
+MODAL_OUTSIDE_LTCA = (
+    dag_key("dynamics.mesh_tables.ltca", "dynamics_modal") if MODAL_USES_FE else None
+)
 
 
 def modal_check_torques():

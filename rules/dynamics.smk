@@ -229,7 +229,8 @@ rule analysis_poincare_run:
     log:
         f"{RESULTS}/logs/analysis/poincare_run_{{freq}}Hz_zeta{{zeta}}_x{{x0}}um.log",
     shell:
-        "{PY:q} -m dynamics poincare-run --params {params.p:q} --analysis-params {params.analysis:q}"
+        "{PY:q} -m dynamics poincare-run --params {params.p:q}"
+        " --analysis-params {params.analysis:q}"
         " --frequency {wildcards.freq} {params.kv} --zeta {wildcards.zeta} --x0 {wildcards.x0}"
         " --geometry {input.pair:q} --rig {input.rig:q} --ltca {input.ltca:q} {params.fa}"
         " --no-progress --out-h5 {output.h5:q} --out-json {output.json:q} > {log:q} 2>&1"
@@ -269,7 +270,8 @@ rule dynamics_poincare_case_run:
     log:
         f"{RESULTS}/logs/analysis/poincare_run_{{dyncase}}_{{pfreq}}Hz_zeta{{pzeta}}_x{{px0}}um.log",
     shell:
-        "{PY:q} -m dynamics poincare-run --params {params.p:q} --analysis-params {params.analysis:q}"
+        "{PY:q} -m dynamics poincare-run --params {params.p:q}"
+        " --analysis-params {params.analysis:q}"
         " --frequency {wildcards.pfreq} {params.kv} --zeta {wildcards.pzeta} --x0 {wildcards.px0}"
         " --geometry {input.geometry:q} --rig {input.rig:q} {params.tables} --no-progress"
         " --out-h5 {output.h5:q} --out-json {output.json:q} > {log:q} 2>&1"

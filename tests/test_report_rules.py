@@ -101,8 +101,8 @@ def test_poincare_and_sensitivity_jobs_call_the_integrator(tmp_path):
         (tmp_path / name).symlink_to(ROOT / name)
     (tmp_path / "Snakefile").write_text(SNAKEFILE)
     # the FE tables first: the synthetic surveys written after them are up to date (the
-    # integrator rules of rules/dynamics.smk, included for the sensitivity surveys, do not
-    # redo them)
+    # integrator rules of rules/dynamics.smk, included for the sensitivity surveys and the
+    # Poincare runs, do not redo them)
     meshtable.write_synthetic_tables(tmp_path / "results" / "fem")
     write_tree(tmp_path / "results", survey_duration_s=0.5)
     cfg = {
