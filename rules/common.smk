@@ -27,6 +27,7 @@ from pipeline import params as _params
 from pipeline.config import ConfigError
 from sweeps import design as sweeps_design
 
+# ==================================================================== config providers, shell
 PY = sys.executable
 RESULTS = "results"
 
@@ -102,7 +103,7 @@ GEOMETRY_TARGETS = list(GEOMETRY_OUTPUTS.values()) + [f"{GEOM}/tooth_pair.png"]
 # rules/fem.smk: condense -> sweep chunks per torque -> gather -> gauges -> summary, plus
 # the force-approach law, the tip-relief calibration and the figures.
 
-FEM_PAIR = PAIR_JSON
+FEM_PAIR = PAIR_JSON  # (the fem rules' name of it)
 FEM_TORQUES = [
     num(t)
     for t in dag_key(
