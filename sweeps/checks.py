@@ -2,7 +2,7 @@
 
 Only what needs no other section: unique design names, non-empty designs,
 distinct grid values, a valid ``figure_x``. Each point's merged config is
-validated by :func:`sweeps.design.plan`, which rules/sweeps.smk calls with the
+validated by :func:`sweeps.design.plan`, which rules/common.smk calls with the
 whole config before any job runs.
 """
 
