@@ -11,8 +11,11 @@ Modules
   :mod:`dynamics.statics`: its static states.
 - :mod:`dynamics.integrator`: the compiled DOP853 integrator with contact events.
 - :mod:`dynamics.setup`: a run's inputs read and checked, its law and model;
-  :mod:`dynamics.runs`: surveys, steady runs, harmonic-balance K_V curve, K_V windows;
-  :mod:`dynamics.harmonic`: the periodic steady state.
+  :mod:`dynamics.runs`: surveys, steady runs, harmonic-balance K_V curve;
+  :mod:`dynamics.harmonic`: the periodic steady state; :mod:`dynamics.poincare`: the
+  settings and the speed of a Poincare run.
+- :mod:`dynamics.kv`: K_V, contact loss and back-side entries per window of mesh
+  periods, and the peak of a K_V table.
 - :mod:`dynamics.compare`: the mesh-model cases side by side.
 - :mod:`dynamics.figures`: every figure of the stage (matplotlib only there).
 - :mod:`dynamics.cli`: the command line (``python -m dynamics <subcommand>``).

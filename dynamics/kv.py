@@ -115,3 +115,16 @@ def windowed_kv(
         loss,
         impacts,
     )
+
+
+def peak_frequency(
+    kv_table: dict[str, np.ndarray], f_min_Hz: float = 0.0, f_max_Hz: float = np.inf
+) -> float:
+    """Mesh frequency of the strongest K_V peak of a survey table within [f_min, f_max]."""
+    f = np.asarray(kv_table["mesh_frequency_Hz"])
+    kv = np.asarray(kv_table["kv"])
+    sel = (f >= f_min_Hz) & (f <= f_max_Hz) & np.isfinite(kv)
+    if not sel.any():
+        raise ValueError(f"no K_V values between {f_min_Hz} and {f_max_Hz} Hz")
+    i = np.flatnonzero(sel)[np.argmax(kv[sel])]
+    return float(f[i])

@@ -20,8 +20,8 @@ def mesh_frequency(frequency: str, kv_path: str | None, poincare: dict[str, Any]
     """
     if frequency != "peak":
         return float(frequency)
+    from dynamics.kv import peak_frequency
     from formats import kv as kv_file
-    from report.kv import peak_frequency
 
     return peak_frequency(
         kv_file.read(kv_path), poincare["peak_search_min_Hz"], poincare["peak_search_max_Hz"]

@@ -10,7 +10,8 @@ Modules
 - :mod:`report.survey`: the report's K_V tables (contact-loss bands, steady runs, ISO
   overlay); :mod:`report.sensitivity`: the sensitivity table;
   :mod:`report.identification`: the FRF and modal identification of a survey.
-- :mod:`report.kv`: windowed K_V = peak / static mesh force, contact-loss intervals.
+- :mod:`report.kv`: contact-loss intervals and bands of a survey (the windowed K_V
+  is :mod:`dynamics.kv`).
 - :mod:`report.frf`: H1 = S_xy / S_xx (Welch) and LSCF poles per model order. The LSCF
   estimator is sdypy-EMA's (PyPI ``pyema`` / ``sdypy-EMA``, maintained); the stability
   test and the clustering into identified modes are done here, so the criterion is

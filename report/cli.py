@@ -130,8 +130,8 @@ def cmd_kv(args) -> int:
 
 
 def cmd_peak(args) -> int:
+    from dynamics.kv import peak_frequency
     from formats.kv import read as read_kv
-    from report.kv import peak_frequency
 
     p = _params(args)["poincare"]
     f = peak_frequency(read_kv(args.kv), p["peak_search_min_Hz"], p["peak_search_max_Hz"])

@@ -1,7 +1,7 @@
 """Contact loss and the K_V peak of a survey (docs/model.md, section 5).
 
-The windowed K_V itself is :mod:`dynamics.kv`, shared by the integrator's runs and
-the report's re-read and synthetic signals.
+The windowed K_V itself and the peak of a K_V table are :mod:`dynamics.kv`, shared
+by the integrator's runs, the Poincare runs' choice of speed and the report.
 """
 
 from __future__ import annotations
@@ -70,16 +70,3 @@ def separation_bands(
         else:
             bands.append([lo, hi, s.duration_s, int(s.state == -1)])
     return [(b[0], b[1], b[2], int(b[3])) for b in bands]
-
-
-def peak_frequency(
-    kv_table: dict[str, np.ndarray], f_min_Hz: float = 0.0, f_max_Hz: float = np.inf
-) -> float:
-    """Mesh frequency of the strongest K_V peak of a survey table within [f_min, f_max]."""
-    f = np.asarray(kv_table["mesh_frequency_Hz"])
-    kv = np.asarray(kv_table["kv"])
-    sel = (f >= f_min_Hz) & (f <= f_max_Hz) & np.isfinite(kv)
-    if not sel.any():
-        raise ValueError(f"no K_V values between {f_min_Hz} and {f_max_Hz} Hz")
-    i = np.flatnonzero(sel)[np.argmax(kv[sel])]
-    return float(f[i])

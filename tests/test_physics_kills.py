@@ -450,7 +450,7 @@ def test_kv_windows_edge_cases():
 
 
 def test_peak_frequency_band_is_inclusive():
-    from report.kv import peak_frequency
+    from dynamics.kv import peak_frequency
 
     table = {"mesh_frequency_Hz": np.array([100.0, 200.0, 300.0]), "kv": np.array([1.1, 1.3, 1.2])}
     assert peak_frequency(table) == 200.0

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 from scipy import signal
 
-from dynamics.kv import mesh_phase, windowed_kv
+from dynamics.kv import mesh_phase, peak_frequency, windowed_kv
 from report.frf import h1_estimate, identified_modes, identify_poles
-from report.kv import peak_frequency, separation_bands, separations
+from report.kv import separation_bands, separations
 from report.poincare import distinct_points, poincare_section
 from report.waterfall import waterfall
 
