@@ -14,6 +14,7 @@ editing one reruns exactly the commands that import it (pipeline/params.py).
 
 - :mod:`formats.labels`: the number label of file names (``150`` -> ``"150"``)
 - :mod:`formats.table`: CSV tables with a header row (the common reader and writer)
+- :mod:`formats.objects`: files of one JSON object (the common reader and number check)
 - :mod:`formats.pair`: ``geometry/pair.json``
 - :mod:`formats.ltca`: ``fem/ltca_{T}Nm.csv`` file names
 - :mod:`formats.force_approach`: ``fem/force_approach.csv``

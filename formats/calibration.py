@@ -11,14 +11,12 @@ its check (:data:`RESULT_KEYS`). The FE stage writes both (:func:`write_curve`,
 from __future__ import annotations
 
 import io
-import json
-import math
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from formats import table
+from formats import objects, table
 from formats.table import ContractError
 
 CSV_NAME = "calibration.csv"
@@ -67,21 +65,8 @@ def write_result(path: str | Path, result: dict[str, Any]) -> None:
 
 def read_result(path: str | Path) -> dict[str, Any]:
     """calibration.json, checked for the :data:`RESULT_KEYS` as finite numbers."""
-    try:
-        data = json.loads(Path(path).read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise ContractError(f"{path}: cannot read the calibration result: {exc}") from None
-    if not isinstance(data, dict):
-        raise ContractError(f"{path}: expected a JSON object, got {type(data).__name__}")
-    bad = [
-        k
-        for k in RESULT_KEYS
-        if not (
-            isinstance(data.get(k), int | float)
-            and not isinstance(data.get(k), bool)
-            and math.isfinite(data[k])
-        )
-    ]
+    data = objects.read(path, "calibration result")
+    bad = objects.non_finite(data, RESULT_KEYS)
     if bad:
         raise ContractError(f"{path}: missing or non-finite {', '.join(bad)}")
     return data

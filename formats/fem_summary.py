@@ -18,11 +18,10 @@ report and the sweeps read it (:func:`read`).
 
 from __future__ import annotations
 
-import json
-import math
 from pathlib import Path
 from typing import Any
 
+from formats import objects
 from formats.table import ContractError
 
 #: File name in the FE stage's folder.
@@ -42,13 +41,8 @@ TORQUE_FIGURES = (
 )
 
 
-def _finite(x: Any) -> bool:
-    return isinstance(x, int | float) and not isinstance(x, bool) and math.isfinite(x)
-
-
 def _check(path: str | Path, data: Any) -> dict[str, Any]:
-    if not isinstance(data, dict):
-        raise ContractError(f"{path}: expected a JSON object, got {type(data).__name__}")
+    objects.require_object(path, data)
     torques, measured = data.get("torques"), data.get("measured")
     if not isinstance(torques, dict) or not torques:
         raise ContractError(f"{path}: no object 'torques' with one entry per FE torque")
@@ -57,7 +51,7 @@ def _check(path: str | Path, data: Any) -> dict[str, Any]:
     for label, figures in torques.items():
         if not isinstance(figures, dict):
             raise ContractError(f"{path}: torques.{label} is not an object")
-        bad = [k for k in TORQUE_FIGURES if not _finite(figures.get(k))]
+        bad = objects.non_finite(figures, TORQUE_FIGURES)
         if bad:
             raise ContractError(f"{path}: torques.{label}: no finite number at {', '.join(bad)}")
     return data
@@ -65,11 +59,7 @@ def _check(path: str | Path, data: Any) -> dict[str, Any]:
 
 def read(path: str | Path) -> dict[str, Any]:
     """The FE summary (raises ContractError naming the file and the keys at fault)."""
-    try:
-        data = json.loads(Path(path).read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise ContractError(f"{path}: not a readable FE summary ({exc})") from None
-    return _check(path, data)
+    return _check(path, objects.read(path, "FE summary"))
 
 
 def write(path: str | Path, summary: dict[str, Any]) -> None:

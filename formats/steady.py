@@ -11,11 +11,10 @@ comparison and the sweeps read it (:func:`read`).
 
 from __future__ import annotations
 
-import json
-import math
 from pathlib import Path
 from typing import Any
 
+from formats import objects
 from formats.labels import number
 from formats.table import ContractError
 
@@ -39,15 +38,7 @@ def name(frequency_Hz: float | str, case: str | None = None, suffix: str = ".jso
 
 
 def _check(path: str | Path, data: Any) -> dict[str, Any]:
-    if not isinstance(data, dict):
-        raise ContractError(f"{path}: expected a JSON object, got {type(data).__name__}")
-    bad = [
-        k
-        for k in FIGURES
-        if isinstance(data.get(k), bool)
-        or not isinstance(data.get(k), int | float)
-        or not math.isfinite(data[k])
-    ]
+    bad = objects.non_finite(objects.require_object(path, data), FIGURES)
     if bad:
         raise ContractError(f"{path}: no finite number at {', '.join(bad)}")
     return data
@@ -55,11 +46,7 @@ def _check(path: str | Path, data: Any) -> dict[str, Any]:
 
 def read(path: str | Path) -> dict[str, Any]:
     """The summary of a steady run (raises ContractError naming the file and the keys)."""
-    try:
-        data = json.loads(Path(path).read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise ContractError(f"{path}: not a readable steady-run summary ({exc})") from None
-    return _check(path, data)
+    return _check(path, objects.read(path, "steady-run summary"))
 
 
 def write(path: str | Path, summary: dict[str, Any]) -> None:
