@@ -66,23 +66,11 @@ def read(path: str | Path) -> dict[str, np.ndarray]:
         Naming the file when it is unreadable, has no angle or no gauge column, or an
         empty, non-numeric or non-finite cell.
     """
-    data = table.read(path, (ANGLE,))
-    gauges = gauge_columns(data)
-    if not gauges:
+    data = table.read(path, (ANGLE,), lambda c: c == ANGLE or c.startswith(GAUGE_PREFIX))
+    if not gauge_columns(data):
         raise ContractError(
             f"{path}: no gauge column ({column(0)}, ...) beside {ANGLE!r}; found {', '.join(data)}"
         )
     if not len(data[ANGLE]):
         raise ContractError(f"{path}: no data rows")
-    for c in (ANGLE, *gauges):
-        values = data[c]
-        if values.dtype.kind == "f":
-            bad = np.flatnonzero(~np.isfinite(values))
-        else:  # a cell that is not a number
-            bad = [i for i, v in enumerate(values) if not table.is_number(v)]
-        if len(bad):
-            raise ContractError(
-                f"{path}: column {c!r}, data row {bad[0] + 1}: {str(values[bad[0]])!r} is not a "
-                "finite number"
-            )
     return data

@@ -8,6 +8,7 @@ atomically, floats with all their digits (``repr``).
 from __future__ import annotations
 
 import csv
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -18,11 +19,14 @@ class ContractError(ValueError):
 
 
 def read(
-    path: str | Path, required: tuple[str, ...] = (), numeric: tuple[str, ...] = ()
+    path: str | Path,
+    required: tuple[str, ...] = (),
+    numeric: tuple[str, ...] | Callable[[str], bool] = (),
 ) -> dict[str, np.ndarray]:
     """Read a CSV with a header row into ``{column: float array}``.
 
-    Non-numeric columns are kept as string arrays, except the ``numeric`` ones,
+    Non-numeric columns are kept as string arrays, except the ``numeric`` ones (the
+    names, or a test of a name for tables whose columns are not known in advance),
     which must hold a finite number in every row.
 
     Raises
@@ -56,7 +60,7 @@ def read(
             cols[name] = np.array([float(v) if v != "" else np.nan for v in values])
         except ValueError:
             cols[name] = np.array(values)
-        if name in numeric:
+        if numeric(name) if callable(numeric) else name in numeric:
             bad = [i for i, v in enumerate(values) if not is_number(v)]
             if bad:
                 i = bad[0]
