@@ -7,6 +7,7 @@
 workflow:
   results_dir: results/paper
 geometry:
+  deviations: {source: none}         # the paper's gears are ideal (no tooth deviations, no band)
   sector_teeth: 5                    # the paper's "angular sector large enough to cover one meshing cycle"
   gear_a:
     relief: {shape: parabolic, v_max_um: 91.5, start_roll_angle_deg: null}  # 30.9 MN/m midrange; fem.calibration's v_max for 30.8 is 93.8 (reproduction.md shows both)
