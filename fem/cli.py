@@ -163,20 +163,29 @@ def cmd_sweep(a) -> None:
 
 def cmd_turn(a) -> None:
     from fem.store import load_model
-    from fem.turn import turn_table
+    from fem.turn import turn_tables
     from formats import deviations as deviations_file
     from formats import turn_law
 
     fem = parse_params(a.params, "fem", "turn")
     check_arg(a.torque, "fem.nominal_torque_Nm", "--torque")
+    if len(a.deviations) != len(a.out):
+        raise SystemExit(
+            f"error: {len(a.deviations)} --deviations files but {len(a.out)} --out files:"
+            " give one table per deviation set, in the same order"
+        )
     pair = _pair(a.pair)
     turn_law.check_size(pair.a.teeth, pair.b.teeth, fem["positions_per_period"])
-    devs = deviations_file.read(a.deviations, {"a": pair.a.teeth, "b": pair.b.teeth})
+    teeth = {"a": pair.a.teeth, "b": pair.b.teeth}
+    devs = [deviations_file.read(p, teeth) for p in a.deviations]
     model = load_model(a.model, pair, _settings(fem))
-    cols = turn_table(
+    t0 = time.perf_counter()
+    tables = turn_tables(
         model, devs, a.torque, fem["positions_per_period"], fem["contact"]["tangent_rel_step"]
     )
-    turn_law.write(a.out, cols)
+    for out, cols in zip(a.out, tables, strict=True):
+        turn_law.write(out, cols)
+    print(f"{len(tables)} turn tables in {time.perf_counter() - t0:.2f} s", file=sys.stderr)
 
 
 def cmd_gather(a) -> None:
@@ -312,9 +321,19 @@ def build_parser() -> argparse.ArgumentParser:
         "loaded mesh table over the hunting period of a pair with tooth deviations",
     )
     s.add_argument("--model", required=True, help="compliance .npz from 'condense'")
-    s.add_argument("--deviations", required=True, help="results/geometry/deviations/*.csv")
+    s.add_argument(
+        "--deviations",
+        nargs="+",
+        required=True,
+        help="results/geometry/deviations/*.csv, one or more (the model is loaded once)",
+    )
     s.add_argument("--torque", type=float, required=True, help="torque on gear b, N m")
-    s.add_argument("--out", required=True, help="results/fem/turn/{devset}/ltca_{T}Nm_r{k}.csv")
+    s.add_argument(
+        "--out",
+        nargs="+",
+        required=True,
+        help="results/fem/turn/{devset}/ltca_{T}Nm_r{k}.csv, one per --deviations file",
+    )
     s = add("gauges", cmd_gauges, "gauge signals over a full turn by superposition")
     s.add_argument("--ltca", required=True, help="ltca_{torque}Nm.npz")
     s.add_argument("--out", required=True, help="gauges_{torque}Nm.csv")

@@ -6,7 +6,9 @@ conditions themselves, no iteration). Problems: influence matrices of an elastic
 foundation with a friction skew (not symmetric), scaled by 1e-9 and 1e9 (the
 tolerances are relative), a point just outside contact, a duplicated point (a
 singular system), a P-matrix on which plain block pivoting cycles, the warm
-start and the iteration budget.
+start and the iteration budget. The batch solver (many problems sharing one matrix, the
+turn tables' case) against the scalar one, and its tangent against a closed form and the
+difference quotient.
 """
 
 from __future__ import annotations
@@ -16,7 +18,7 @@ import itertools
 import numpy as np
 import pytest
 
-from fem.contact import ContactError, solve_contact
+from fem.contact import ContactError, set_holds, solve_contact, solve_contact_batch
 
 
 def enumerate_contact(g0, C, a, m, load):
@@ -138,3 +140,57 @@ def test_no_load_closes_rigidly_without_a_solve():
     assert sol.q == pytest.approx(0.1)
     assert sol.gap.tolist() == pytest.approx([0.2, 0.05, 0.0])
     assert (sol.p.tolist(), sol.active.any(), sol.iterations) == ([0.0] * 3, False, 0)
+
+
+def test_batch_solves_every_row_as_the_scalar_solver():
+    """Rows of shifted gaps on one elastic problem, including the cycling one's matrix:
+    the same active sets, pressures and approach as solve_contact row by row."""
+    for seed in range(6):
+        g0, C, a, m, load = elastic_problem(seed)
+        rng = np.random.default_rng(100 + seed)
+        rows = g0[None, :] + 0.04 * rng.uniform(-1.0, 1.0, (40, g0.size))
+        start = solve_contact(g0, C, a, m, load).active
+        batch = solve_contact_batch(rows, C, a, m, load, start)
+        for i, row in enumerate(rows):
+            ref = solve_contact(row, C, a, m, load, start)
+            assert np.array_equal(batch.active[i], ref.active)
+            assert batch.p[i] == pytest.approx(ref.p, rel=1e-12, abs=1e-15 * ref.p.max())
+            assert batch.q[i] == pytest.approx(ref.q, rel=1e-12)
+    C = np.array([[1.0, 0.0, 1.978], [0.0, 1.0, 0.0], [0.0, -1.09, 1.0]])
+    g0, a = np.array([0.1, 0.356, 0.348]), np.ones(3)
+    p_ref, q_ref = enumerate_contact(g0, C, a, a, 3.24)
+    batch = solve_contact_batch(np.stack([g0, g0 + 0.01]), C, a, a, 3.24)
+    assert batch.p[0] == pytest.approx(p_ref, rel=1e-9) and batch.q[0] == pytest.approx(q_ref)
+
+
+def test_tangent_on_the_active_set_and_the_difference_quotient():
+    """Foundation C = diag(c): with points 0..k-1 in contact ``q = (L + sum g0_i / c_i) /
+    sum(1 / c_i)``, so ``dq/dL = 1 / sum(1 / c_i)`` on that set. Point 2 closes at
+    ``L2 = (g0_2 - g0_0) / c_0 + (g0_2 - g0_1) / c_1``: a row loaded 0.5 % below it has a
+    set that fails within +1 % (``set_holds``), and there the +-1 % difference quotient
+    (two solves) mixes the two sets' compliances, as the closed form says."""
+    c = np.array([2.0, 3.0, 1.5])
+    C, a, m = np.diag(c), np.ones(3), np.ones(3)
+    g0 = np.array([0.0, 0.3, 2.0])
+    L2 = (g0[2] - g0[0]) / c[0] + (g0[2] - g0[1]) / c[1]
+
+    def q_of(load):  # closed form, the points closed at that load
+        k = 3 if load > L2 else 2
+        return (load + np.sum(g0[:k] / c[:k])) / np.sum(1.0 / c[:k])
+
+    rel = 0.01
+    for load, holds in ((0.6 * L2, True), (0.995 * L2, False), (1.3 * L2, True)):
+        sol = solve_contact_batch(g0[None, :], C, a, m, load)
+        assert sol.q[0] == pytest.approx(q_of(load), rel=1e-12)
+        k = 3 if load > L2 else 2
+        assert sol.dq[0] == pytest.approx(1.0 / np.sum(1.0 / c[:k]), rel=1e-12)
+        ends = [set_holds(sol, C, m, load, load * (1 + s))[0] for s in (-rel, rel)]
+        assert all(ends) == holds
+        lo, hi = (solve_contact(g0, C, a, m, load * (1 + s)).q for s in (-rel, rel))
+        quotient = (hi - lo) / (2 * rel * load)
+        assert quotient == pytest.approx((q_of(load * 1.01) - q_of(load * 0.99)) / (0.02 * load))
+        if holds:
+            assert quotient == pytest.approx(sol.dq[0], rel=1e-9)
+        else:
+            # the quotient spans the kink: between the two sets' compliances
+            assert 1.0 / np.sum(1.0 / c) < quotient < sol.dq[0]

@@ -15,7 +15,7 @@ import pytest
 
 from fem.gears import FemSettings, build_model, setup_position, solve_position
 from fem.sweep import ltca_table, phases, run_positions
-from fem.turn import turn_table
+from fem.turn import turn_table, turn_tables
 from formats import table, turn_law
 from geometry.deviations import GearDeviations
 from geometry.gear import pair_from_params
@@ -251,3 +251,17 @@ def test_pure_eccentricity_shifts_every_pair_alike_once_per_turn(model):
     c1 = 2 * np.mean(d * np.exp(-2j * np.pi * tau / z))
     assert abs(c1) == pytest.approx(e, rel=0.01)
     assert np.max(np.abs(d - np.real(c1 * np.exp(2j * np.pi * tau / z)))) < 0.02e-6
+
+
+def test_sets_solved_together_give_each_set_its_own_table(model):
+    """One batch for the ideal pair and an eccentric gear b: each table is the one solved
+    alone (the sets share only the phases' set-up)."""
+    z = model.pair.a.teeth
+    ecc = _zero(model)
+    ecc["b"] = GearDeviations(np.zeros(z), np.zeros(z), np.zeros(z), 6e-6, 1.1)
+    both = turn_tables(model, [_zero(model), ecc], TORQUE, POSITIONS, progress=False)
+    for devs, cols in zip((_zero(model), ecc), both, strict=True):
+        alone = turn_table(model, devs, TORQUE, POSITIONS, progress=False)
+        for c in alone:
+            assert np.array_equal(alone[c], cols[c]), c
+    assert np.ptp(both[1]["lste_um"] - both[0]["lste_um"]) > 5.0
