@@ -79,7 +79,12 @@ PARAMS = {
     # least number of turns recorded; it runs the steady command's handler
     "steady-turn": {
         "run": "_cmd_steady_turn",
-        "keys": ["@dynamics.cli:steady", "dynamics.band.record_turns"],
+        "keys": [
+            "@dynamics.cli:steady",
+            "-dynamics.steady.transient_s",
+            "dynamics.band.record_turns",
+            "dynamics.band.transient_s",
+        ],
         "runs": ["dynamics.cli:steady"],
     },
     "kv-figure": {"run": "_cmd_kv_figure", "keys": []},
@@ -124,7 +129,8 @@ PARAMS = {
 # --------------------------------------------------------------------------- runs
 
 
-def _add_inputs(p: argparse.ArgumentParser) -> None:
+def _add_inputs(p: argparse.ArgumentParser, tables: bool = False) -> None:
+    """The inputs of a run; ``tables``: ``--turn-table`` takes several (one run each)."""
     from pipeline.cli import add_params_argument
 
     add_params_argument(p, "dynamics")
@@ -138,8 +144,10 @@ def _add_inputs(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--turn-table",
         default=None,
+        nargs="+" if tables else None,
         help="results/fem/turn/{devset}/ltca_{T}Nm_r{k}.csv: the mesh table over the hunting "
-        "period of manufactured gears (linear and paper laws; replaces --ltca)",
+        "period of manufactured gears (linear and paper laws; replaces --ltca)"
+        + ("; several: one run each, in one process" if tables else ""),
     )
 
 
@@ -294,20 +302,43 @@ def _cmd_warm(args: argparse.Namespace) -> int:
 
 
 def _cmd_steady_turn(args: argparse.Namespace) -> int:
-    """A steady run on ``--turn-table``, recording at least ``band.record_turns`` turns."""
+    """Steady runs on each ``--turn-table`` after ``band.transient_s``, recording at least
+    ``band.record_turns`` turns.
+
+    The runs of several tables share one process (its imports and the compiled kernels'
+    load), each writing its own JSON and HDF5."""
     import json
 
     from dynamics.turn import hunting_periods
 
+    tables = args.turn_table or []
+    n = len(tables)
+    given = {"--out-json": args.out_json, "--out-h5": args.out_h5, "--case": args.case}
+    for flag, values in given.items():
+        if values is not None and len(values) != n:
+            raise SystemExit(
+                f"error: {n} --turn-table files but {len(values)} {flag} values: give one "
+                "per table, in the same order"
+            )
+    if not n:
+        raise SystemExit("error: steady-turn needs --turn-table")
     params = _params(args)
     n_periods = hunting_periods(args.geometry)
     turns = int(params["band"]["record_turns"])
     sd = dict(params["steady"])
+    sd["transient_s"] = float(params["band"]["transient_s"])
     sd["record_s"] = max(float(sd["record_s"]), (turns + 0.01) * n_periods / args.frequency_Hz)
-    steady = argparse.Namespace(**vars(args))
-    steady.command = "steady"
-    steady.params = json.dumps({**{k: v for k, v in params.items() if k != "band"}, "steady": sd})
-    return _cmd_steady(steady)
+    run_params = json.dumps({**{k: v for k, v in params.items() if k != "band"}, "steady": sd})
+    for i, table in enumerate(tables):
+        steady = argparse.Namespace(**vars(args))
+        steady.command = "steady"
+        steady.params = run_params
+        steady.turn_table = table
+        steady.out_json = args.out_json[i]
+        steady.out_h5 = args.out_h5[i] if args.out_h5 else None
+        steady.case = args.case[i] if args.case else None
+        _cmd_steady(steady)
+    return 0
 
 
 def _cmd_kv_figure(args: argparse.Namespace) -> int:
@@ -383,14 +414,17 @@ def _register_runs(subparsers: argparse._SubParsersAction) -> None:
     q = subparsers.add_parser(
         "steady-turn",
         help="constant-speed run over whole turns of --turn-table -> steady JSON (+ .h5)",
-        description="The steady command on a turn mesh table, with dynamics.steady.record_s "
-        "lengthened to dynamics.band.record_turns whole turns where shorter.",
+        description="The steady command on each turn mesh table (one process), discarding "
+        "dynamics.band.transient_s and with dynamics.steady.record_s lengthened to "
+        "dynamics.band.record_turns whole turns where shorter.",
     )
-    _add_inputs(q)
+    _add_inputs(q, tables=True)
     q.add_argument("--frequency-Hz", type=float, required=True, help="mesh frequency (Hz)")
-    q.add_argument("--case", default=None, help="label stored in the JSON (default: mesh model)")
-    q.add_argument("--out-json", required=True, help="output summary JSON")
-    q.add_argument("--out-h5", default=None, help="output time history HDF5")
+    q.add_argument(
+        "--case", nargs="+", default=None, help="label stored in each JSON (default: mesh model)"
+    )
+    q.add_argument("--out-json", nargs="+", required=True, help="output summary JSON per table")
+    q.add_argument("--out-h5", nargs="+", default=None, help="output time history HDF5 per table")
     q.set_defaults(func=_cmd_steady_turn, initial_offset_um=0.0)
 
     h = subparsers.add_parser(

@@ -53,20 +53,29 @@ def _deviations(args: argparse.Namespace) -> int:
     from geometry.deviations import realize
     from geometry.gear import pair_from_json
 
+    if len(args.realization) != len(args.out):
+        raise ConfigError(
+            f"{len(args.realization)} --realization numbers but {len(args.out)} --out files:"
+            " give one file per realization, in the same order"
+        )
     dev = params.parse(args.params, "geometry.__main__:deviations", "geometry")["deviations"]
     pair = pair_from_json(args.pair)
-    try:
-        devs = realize(pair, dev, args.devset, args.realization)
-    except (ValueError, ContractError) as exc:
-        raise ConfigError(str(exc)) from None
-    deviations_file.write(args.out, devs)
-    for g in ("a", "b"):
-        d = devs[g]
-        print(
-            f"gear {g}: max single pitch {abs(d.single_pitch_m).max() * 1e6:.2f} um, cumulative "
-            f"{d.cumulative_pitch_m * 1e6:.2f} um, run-out {2 * d.eccentricity_m * 1e6:.2f} um",
-            file=sys.stderr,
-        )
+    sets = []
+    for k in args.realization:  # every set drawn (and checked) before any file is written
+        try:
+            sets.append(realize(pair, dev, args.devset, k))
+        except (ValueError, ContractError) as exc:
+            raise ConfigError(str(exc)) from None
+    for k, out, devs in zip(args.realization, args.out, sets, strict=True):
+        deviations_file.write(out, devs)
+        for g in ("a", "b"):
+            d = devs[g]
+            print(
+                f"{args.devset} r{k} gear {g}: max single pitch "
+                f"{abs(d.single_pitch_m).max() * 1e6:.2f} um, cumulative "
+                f"{d.cumulative_pitch_m * 1e6:.2f} um, run-out {2 * d.eccentricity_m * 1e6:.2f} um",
+                file=sys.stderr,
+            )
     return 0
 
 
@@ -100,8 +109,12 @@ def main(argv: list[str] | None = None) -> int:
         "--pair", type=Path, default=Path("results/geometry/pair.json"), help="pair.json"
     )
     d.add_argument("--devset", required=True, help="grade1 .. grade11, or measured")
-    d.add_argument("--realization", type=int, required=True, help="realization, from 1")
-    d.add_argument("--out", type=Path, required=True, help="deviation table CSV")
+    d.add_argument(
+        "--realization", type=int, nargs="+", required=True, help="realization(s), from 1"
+    )
+    d.add_argument(
+        "--out", type=Path, nargs="+", required=True, help="deviation table CSV per realization"
+    )
     d.set_defaults(func=_deviations)
     args = parser.parse_args(argv)
     try:

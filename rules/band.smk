@@ -5,28 +5,60 @@
 
 
 rule dynamics_turn_steady:
+    # the steady runs of the first batch of realizations of a set at one speed, one
+    # process (its start-up and the kernels' load paid once; rules/common.smk, DEV_FIRST)
     input:
-        table=lambda wc: turn_table(wc.devset, wc.realization),
+        tables=[f"{RESULTS}/fem/turn/{{devset}}/ltca_{DEV_TORQUE}Nm_r{k}.csv" for k in DEV_FIRST_KS],
         geometry=PAIR_JSON,
         rig=DYN_RIG,
         code=code("dynamics.cli:steady-turn"),
         warm=DYN_WARM,
     output:
-        json=f"{BAND_DIR}/{{devset}}/steady_{{dynfreq}}Hz_r{{realization}}.json",
-        h5=f"{BAND_DIR}/{{devset}}/steady_{{dynfreq}}Hz_r{{realization}}.h5",
+        json=[f"{BAND_DIR}/{{devset}}/steady_{{dynfreq}}Hz_r{k}.json" for k in DEV_FIRST_KS],
+        h5=[f"{BAND_DIR}/{{devset}}/steady_{{dynfreq}}Hz_r{k}.h5" for k in DEV_FIRST_KS],
     params:
         p=cfg_params("dynamics.cli:steady-turn", "dynamics", **dyn_preload([DYN_MODEL])),
+        cases=lambda wc: " ".join(f"{wc.devset}_r{k}" for k in DEV_FIRST_KS),
     threads: 1
     resources:
         mem_mb=1000,
         runtime=20,
     log:
-        f"{RESULTS}/logs/dynamics/turn/{{devset}}/steady_{{dynfreq}}Hz_r{{realization}}.log",
+        f"{RESULTS}/logs/dynamics/turn/{{devset}}/steady_{{dynfreq}}Hz_first.log",
     shell:
-        "{PY:q} -m dynamics steady-turn --params {params.p:q} --turn-table {input.table:q}"
+        "{PY:q} -m dynamics steady-turn --params {params.p:q} --turn-table {input.tables:q}"
         " --geometry {input.geometry:q} --rig {input.rig:q} --frequency-Hz {wildcards.dynfreq}"
-        " --case {wildcards.devset}_r{wildcards.realization} --out-json {output.json:q}"
-        " --out-h5 {output.h5:q} --no-progress > {log:q} 2>&1"
+        " --case {params.cases} --out-json {output.json:q} --out-h5 {output.h5:q}"
+        " --no-progress > {log:q} 2>&1"
+
+
+if DEV_REST_KS:
+
+    rule dynamics_turn_steady_rest:
+        # the default set's further realizations at one speed, one process
+        input:
+            tables=[turn_table(DEV_SET, k) for k in DEV_REST_KS],
+            geometry=PAIR_JSON,
+            rig=DYN_RIG,
+            code=code("dynamics.cli:steady-turn"),
+            warm=DYN_WARM,
+        output:
+            json=[f"{BAND_DIR}/{DEV_SET}/steady_{{dynfreq}}Hz_r{k}.json" for k in DEV_REST_KS],
+            h5=[f"{BAND_DIR}/{DEV_SET}/steady_{{dynfreq}}Hz_r{k}.h5" for k in DEV_REST_KS],
+        params:
+            p=cfg_params("dynamics.cli:steady-turn", "dynamics", **dyn_preload([DYN_MODEL])),
+            cases=" ".join(f"{DEV_SET}_r{k}" for k in DEV_REST_KS),
+        threads: 1
+        resources:
+            mem_mb=1000,
+            runtime=60,
+        log:
+            f"{RESULTS}/logs/dynamics/turn/{DEV_SET}/steady_{{dynfreq}}Hz_rest.log",
+        shell:
+            "{PY:q} -m dynamics steady-turn --params {params.p:q} --turn-table {input.tables:q}"
+            " --geometry {input.geometry:q} --rig {input.rig:q} --frequency-Hz {wildcards.dynfreq}"
+            " --case {params.cases} --out-json {output.json:q} --out-h5 {output.h5:q}"
+            " --no-progress > {log:q} 2>&1"
 
 
 rule dynamics_turn_survey:

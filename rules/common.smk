@@ -131,10 +131,11 @@ GEOMETRY_TARGETS = list(GEOMETRY_OUTPUTS.values()) + [f"{GEOM}/tooth_pair.png"]
 
 DEV_DIR = f"{GEOM}/deviations"
 #: the configured kind of deviations: "none", "iso1328" or "table"
-DEV_SOURCE = dag_key("geometry.deviations.source", "geometry_deviations", "fem_turn")
+DEV_RULES = ("geometry_deviations", "geometry_deviations_rest", "fem_turn", "fem_turn_rest")
+DEV_SOURCE = dag_key("geometry.deviations.source", *DEV_RULES)
 #: the configured ISO 1328-1 class (None unless DEV_SOURCE is iso1328)
 DEV_GRADE = (
-    int(dag_key("geometry.deviations.accuracy_grade", "geometry_deviations", "fem_turn"))
+    int(dag_key("geometry.deviations.accuracy_grade", *DEV_RULES))
     if DEV_SOURCE == "iso1328"
     else None
 )
@@ -142,7 +143,7 @@ DEV_GRADE = (
 #: measured table); DEV_SET: the configured deviation set (grade{G}, measured or None)
 if DEV_SOURCE == "iso1328":
     DEV_REALIZATIONS = int(
-        dag_key("geometry.deviations.realizations", "geometry_deviations", "fem_turn")
+        dag_key("geometry.deviations.realizations", *DEV_RULES)
     )
     DEV_SET = f"grade{DEV_GRADE}"
 else:
@@ -157,7 +158,29 @@ DEV_TABLES = [
     )
     if p
 ]
-DEV_TORQUE = num(dag_key("fem.nominal_torque_Nm", "fem_turn"))
+DEV_TORQUE = num(dag_key("fem.nominal_torque_Nm", "fem_turn", "fem_turn_rest"))
+#: The realizations of a set are built in two batches, each one job per stage (one process
+#: pays the start-up, the model load and the set-up of the phases once): the first
+#: min(realizations, dynamics.band.neighbour_realizations) of every set (all that the
+#: neighbouring grades use), and the default set's others. A new realization count reruns
+#: the default set's second batch only (or the first batches too when it is below
+#: neighbour_realizations).
+_NEIGHBOUR_R = int(config["dynamics"]["band"]["neighbour_realizations"])
+if DEV_SET and DEV_REALIZATIONS > _NEIGHBOUR_R:
+    # it bounds the first batch only when there are more realizations
+    dag_key(
+        "dynamics.band.neighbour_realizations",
+        "geometry_deviations",
+        "geometry_deviations_rest",
+        "fem_turn",
+        "fem_turn_rest",
+        "dynamics_turn_steady",
+        "dynamics_turn_steady_rest",
+    )
+DEV_FIRST = min(DEV_REALIZATIONS, _NEIGHBOUR_R) if DEV_SET else 0
+#: realization numbers of the two batches (the first also stands for a pattern when empty)
+DEV_FIRST_KS = list(range(1, max(DEV_FIRST, 1) + 1))
+DEV_REST_KS = list(range(DEV_FIRST + 1, DEV_REALIZATIONS + 1))
 if DEV_SET:
     # a hunting period too long for memory stops the run here, naming the teeth
     try:

@@ -73,13 +73,15 @@ rule fem_gather:
 
 
 rule fem_turn:
+    # the turn tables of the first batch of realizations of a set, one job: the condensed
+    # model is loaded and each phase set up once for all of them (rules/common.smk)
     input:
         pair=FEM_PAIR,
         model=f"{RESULTS}/fem/compliance.npz",
-        deviations=f"{DEV_DIR}/{{devset}}_r{{realization}}.csv",
+        deviations=[f"{DEV_DIR}/{{devset}}_r{k}.csv" for k in DEV_FIRST_KS],
         code=code("fem.cli:turn"),
     output:
-        f"{RESULTS}/fem/turn/{{devset}}/ltca_{{torque}}Nm_r{{realization}}.csv",
+        [f"{RESULTS}/fem/turn/{{devset}}/ltca_{DEV_TORQUE}Nm_r{k}.csv" for k in DEV_FIRST_KS],
     params:
         p=cfg_params("fem.cli:turn", "fem"),
     threads: 1
@@ -87,11 +89,36 @@ rule fem_turn:
         mem_mb=1000,
         runtime=30,
     log:
-        f"{RESULTS}/logs/fem/turn_{{devset}}_{{torque}}Nm_r{{realization}}.log",
+        f"{RESULTS}/logs/fem/turn_{{devset}}_first.log",
     shell:
         "{PY:q} -m fem turn --params {params.p:q} --pair {input.pair:q} --model {input.model:q} "
-        "--deviations {input.deviations:q} --torque {wildcards.torque} --out {output:q} "
+        f"--deviations {{input.deviations:q}} --torque {DEV_TORQUE} --out {{output:q}} "
         "> {log:q} 2>&1"
+
+
+if DEV_REST_KS:
+
+    rule fem_turn_rest:
+        # the default set's further realizations, one job
+        input:
+            pair=FEM_PAIR,
+            model=f"{RESULTS}/fem/compliance.npz",
+            deviations=[deviations_csv(DEV_SET, k) for k in DEV_REST_KS],
+            code=code("fem.cli:turn"),
+        output:
+            [turn_table(DEV_SET, k) for k in DEV_REST_KS],
+        params:
+            p=cfg_params("fem.cli:turn", "fem"),
+        threads: 1
+        resources:
+            mem_mb=1000,
+            runtime=60,
+        log:
+            f"{RESULTS}/logs/fem/turn_{DEV_SET}_rest.log",
+        shell:
+            "{PY:q} -m fem turn --params {params.p:q} --pair {input.pair:q} "
+            f"--model {{input.model:q}} --deviations {{input.deviations:q}} --torque {DEV_TORQUE}"
+            " --out {output:q} > {log:q} 2>&1"
 
 
 rule fem_gauges:

@@ -51,21 +51,47 @@ rule geometry_figure:
 
 
 rule geometry_deviations:
+    # the first batch of realizations of a set, one job (rules/common.smk, DEV_FIRST)
     input:
         pair=GEOMETRY_OUTPUTS["pair"],
         tables=dev_inputs,
         code=code("geometry.__main__:deviations"),
     output:
-        f"{DEV_DIR}/{{devset}}_r{{realization}}.csv",
+        [f"{DEV_DIR}/{{devset}}_r{k}.csv" for k in DEV_FIRST_KS],
     params:
         p=cfg_params("geometry.__main__:deviations", "geometry"),
+        ks=" ".join(map(str, DEV_FIRST_KS)),
     threads: 1
     resources:
         mem_mb=500,
         runtime=5,
     log:
-        f"{RESULTS}/logs/geometry/deviations_{{devset}}_r{{realization}}.log",
+        f"{RESULTS}/logs/geometry/deviations_{{devset}}_first.log",
     shell:
         "{PY:q} -m geometry deviations --params {params.p:q} --pair {input.pair:q} "
-        "--devset {wildcards.devset} --realization {wildcards.realization} --out {output:q}"
+        "--devset {wildcards.devset} --realization {params.ks} --out {output:q}"
         " > {log:q} 2>&1"
+
+
+if DEV_REST_KS:
+
+    rule geometry_deviations_rest:
+        # the default set's further realizations, one job
+        input:
+            pair=GEOMETRY_OUTPUTS["pair"],
+            code=code("geometry.__main__:deviations"),
+        output:
+            [deviations_csv(DEV_SET, k) for k in DEV_REST_KS],
+        params:
+            p=cfg_params("geometry.__main__:deviations", "geometry"),
+            ks=" ".join(map(str, DEV_REST_KS)),
+        threads: 1
+        resources:
+            mem_mb=500,
+            runtime=5,
+        log:
+            f"{RESULTS}/logs/geometry/deviations_{DEV_SET}_rest.log",
+        shell:
+            "{PY:q} -m geometry deviations --params {params.p:q} --pair {input.pair:q} "
+            f"--devset {DEV_SET} --realization {{params.ks}} --out {{output:q}}"
+            " > {log:q} 2>&1"

@@ -190,7 +190,7 @@ def test_band_commands_from_steady_runs_to_the_summary(pair, tmp_path):
     from report.synthetic import gauge_shape
 
     params = _params(0.03, 0.01)
-    params["band"] = {**params["band"], "record_turns": 2}
+    params["band"] = {**params["band"], "record_turns": 2, "transient_s": 0.03}
     pjson = tmp_path / "p.json"
     pjson.write_text(_json.dumps(params))
     tables = []
@@ -202,14 +202,21 @@ def test_band_commands_from_steady_runs_to_the_summary(pair, tmp_path):
         cols["e0_um"] = cols["e0_um"] + dev
         tables.append(tmp_path / turn_law.name(150.0, k))
         turn_law.write(tables[-1], cols)
-        for f in (6533, 140):
-            out = tmp_path / f"steady_{f}Hz_r{k}"
-            argv = ["steady-turn", "--params", f"@{pjson}", "--turn-table", str(tables[-1])]
-            argv += ["--geometry", str(pair), "--rig", RIG, "--frequency-Hz", str(f)]
-            argv += ["--out-json", f"{out}.json", "--out-h5", f"{out}.h5", "--no-progress"]
-            assert dynamics_main(argv) == 0
+    for f in (6533, 140):
+        # both realizations in one process, each its own JSON and HDF5
+        outs = [tmp_path / f"steady_{f}Hz_r{k}" for k in (1, 2)]
+        argv = ["steady-turn", "--params", f"@{pjson}", "--turn-table", *map(str, tables)]
+        argv += ["--geometry", str(pair), "--rig", RIG, "--frequency-Hz", str(f)]
+        argv += ["--out-json", *[f"{o}.json" for o in outs]]
+        argv += ["--out-h5", *[f"{o}.h5" for o in outs], "--no-progress"]
+        argv += ["--case", "grade5_r1", "grade5_r2"]
+        assert dynamics_main(argv) == 0
+        for k, out in enumerate(outs, start=1):
             s = _json.loads(Path(f"{out}.json").read_text())
             assert s["kv_turns"] >= 2 and s["hunting_periods"] == 56
+            assert s["case"] == f"grade5_r{k}" and s["transient_s"] == 0.03
+    with pytest.raises(SystemExit, match="2 --turn-table files but 1 --out-json"):
+        dynamics_main([*argv[: argv.index("--out-json")], "--out-json", "x.json"])
     ang = np.arange(-180.0, 180.0, 0.25)
     fem_gauges = tmp_path / gauges_file.name(150)
     gauges_file.write(fem_gauges, ang, gauge_shape(ang)[:, None])

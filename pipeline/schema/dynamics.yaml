@@ -180,6 +180,12 @@ properties:
         minimum: 1
         maximum: 100
         default: 2
+      transient_s:
+        type: number
+        description: "simulated time discarded before recording in a steady run over the turn (both its speeds; steady.transient_s is the ideal gears' own): 0.25 s moves each grade-5 realization's K_V at 6533 Hz by at most 0.002 from 1 s, less than 1 s moves it from 2 s (docs/performance.md) (s)"
+        minimum: 0
+        maximum: 100
+        default: 0.25
       neighbour_grades:
         type: boolean
         description: "also run the endurance speed for the accuracy grades one finer and one coarser than the configured one (summary.md compares them; ISO 1328 source only) (-)"

@@ -12,7 +12,7 @@ dynamics:
   survey: {mesh_frequency_start_Hz: 5000, mesh_frequency_end_Hz: 7000, ramp_duration_s: 0.2}
   steady: {transient_s: 0.05, record_s: 0.02}
   periodic: {resolution_Hz: 50}
-  band: {survey_realizations: 1, neighbour_grades: false}
+  band: {survey_realizations: 1, neighbour_grades: false, transient_s: 0.05}
 analysis:
   poincare: {mesh_damping_ratios: [0.05], initial_dte_um: [0.0]}
   sensitivity:
