@@ -24,12 +24,12 @@ nominal sweep's solve (:func:`fem.sweep.run_positions`) at the same phase, to th
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 from tqdm import tqdm
 
-from fem.contact import ContactError, set_holds, solve_contact_batch
+from fem.contact import BatchSolution, ContactError, set_holds, solve_contact_batch
 from fem.gears import (
     ContactWindowError,
     GearModel,
@@ -141,11 +141,29 @@ def _check_window(model: GearModel, prob: PositionProblem, q: np.ndarray, torque
         )
 
 
+#: Contact problems solved in one batch at most (their padded systems stay a few MB; a
+#: pair with a long hunting period and many realizations is solved in several).
+BATCH_ROWS = 2048
+
+
 def _batch(model: GearModel, prob: PositionProblem, g0: np.ndarray, torque: float, start):
+    start = np.broadcast_to(np.asarray(start, bool), g0.shape)
+    parts = []
     try:
-        return solve_contact_batch(g0, prob.C, prob.a, prob.m, torque / model.thickness_m, start)
+        for i in range(0, g0.shape[0], BATCH_ROWS):
+            rows = slice(i, i + BATCH_ROWS)
+            parts.append(
+                solve_contact_batch(
+                    g0[rows], prob.C, prob.a, prob.m, torque / model.thickness_m, start[rows]
+                )
+            )
     except ContactError as exc:
         raise ContactError(f"{exc} at {torque:g} N m, mesh phase xi = {prob.xi:.4f}") from None
+    if len(parts) == 1:
+        return parts[0]
+    return BatchSolution(
+        *(np.concatenate([getattr(p, f.name) for p in parts]) for f in fields(BatchSolution))
+    )
 
 
 def solve_phase(

@@ -253,9 +253,13 @@ def test_pure_eccentricity_shifts_every_pair_alike_once_per_turn(model):
     assert np.max(np.abs(d - np.real(c1 * np.exp(2j * np.pi * tau / z)))) < 0.02e-6
 
 
-def test_sets_solved_together_give_each_set_its_own_table(model):
-    """One batch for the ideal pair and an eccentric gear b: each table is the one solved
-    alone (the sets share only the phases' set-up)."""
+def test_sets_solved_together_give_each_set_its_own_table(model, monkeypatch):
+    """One batch for the ideal pair and an eccentric gear b (cut in three: at most 50
+    problems a batch): each table is the one solved alone (the sets share only the
+    phases' set-up)."""
+    import fem.turn
+
+    monkeypatch.setattr(fem.turn, "BATCH_ROWS", 50)
     z = model.pair.a.teeth
     ecc = _zero(model)
     ecc["b"] = GearDeviations(np.zeros(z), np.zeros(z), np.zeros(z), 6e-6, 1.1)
