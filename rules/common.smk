@@ -142,9 +142,7 @@ DEV_GRADE = (
 #: DEV_REALIZATIONS: realizations of the configured deviations (0 with none, 1 for a
 #: measured table); DEV_SET: the configured deviation set (grade{G}, measured or None)
 if DEV_SOURCE == "iso1328":
-    DEV_REALIZATIONS = int(
-        dag_key("geometry.deviations.realizations", *DEV_RULES)
-    )
+    DEV_REALIZATIONS = int(config["geometry"]["deviations"]["realizations"])
     DEV_SET = f"grade{DEV_GRADE}"
 else:
     DEV_REALIZATIONS = 1 if DEV_SOURCE == "table" else 0
@@ -178,6 +176,13 @@ if DEV_SET and DEV_REALIZATIONS > _NEIGHBOUR_R:
         "dynamics_turn_steady_rest",
     )
 DEV_FIRST = min(DEV_REALIZATIONS, _NEIGHBOUR_R) if DEV_SET else 0
+#: the batches a new realization count changes: the second, and the first while it holds
+#: them all
+DEV_COUNTED = tuple(
+    r for r in DEV_RULES if r.endswith("_rest") or DEV_REALIZATIONS <= _NEIGHBOUR_R
+)
+if DEV_SOURCE == "iso1328":
+    dag_key("geometry.deviations.realizations", *DEV_COUNTED)
 #: realization numbers of the two batches (the first also stands for a pattern when empty)
 DEV_FIRST_KS = list(range(1, max(DEV_FIRST, 1) + 1))
 DEV_REST_KS = list(range(DEV_FIRST + 1, DEV_REALIZATIONS + 1))
@@ -827,7 +832,6 @@ SWEEPS_TARGETS = [f"{RESULTS}/sweeps/{name}/summary.csv" for name in SWEEPS] + [
 
 
 BAND_RULES = (
-    "dynamics_turn_steady",
     "dynamics_turn_survey",
     "analysis_band",
     "analysis_orders",
@@ -838,14 +842,16 @@ BAND_DIR = f"{DYN_DIR}/turn"
 BAND_ANALYSIS = f"{ANALYSIS_DIR}/band"
 BAND_ON = DEV_SOURCE != "none"
 # the deviation set and its realizations shape these rules' jobs too
-dag_key("geometry.deviations.source", *BAND_RULES)
+BAND_STEADY_RULES = ("dynamics_turn_steady", "dynamics_turn_steady_rest")
+dag_key("geometry.deviations.source", *BAND_RULES, *BAND_STEADY_RULES)
 if DEV_SOURCE == "iso1328":
-    dag_key("geometry.deviations.accuracy_grade", *BAND_RULES)
+    dag_key("geometry.deviations.accuracy_grade", *BAND_RULES, *BAND_STEADY_RULES)
     # the surveys follow the realizations only where they bound dynamics.band.survey_realizations
     _surveys_bound = DEV_REALIZATIONS <= int(config["dynamics"]["band"]["survey_realizations"])
     dag_key(
         "geometry.deviations.realizations",
         *(r for r in BAND_RULES if _surveys_bound or r != "dynamics_turn_survey"),
+        *(r for r in BAND_STEADY_RULES if r.endswith("_rest") or DEV_REALIZATIONS <= _NEIGHBOUR_R),
     )
 if BAND_ON and float(config["fem"]["nominal_torque_Nm"]) != float(config["dynamics"]["torque_Nm"]):
     raise SystemExit(
@@ -905,7 +911,10 @@ def band_realizations(devset):
     dynamics.band.neighbour_realizations for a neighbouring grade."""
     if devset == BAND_DEVSET:
         return DEV_REALIZATIONS
-    return min(DEV_REALIZATIONS, int(dag_key("dynamics.band.neighbour_realizations", *BAND_RULES)))
+    return min(
+        DEV_REALIZATIONS,
+        int(dag_key("dynamics.band.neighbour_realizations", *BAND_RULES, "dynamics_turn_steady")),
+    )
 
 
 def band_inputs(wc):

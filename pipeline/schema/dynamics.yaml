@@ -182,7 +182,7 @@ properties:
         default: 2
       transient_s:
         type: number
-        description: "simulated time discarded before recording in a steady run over the turn (both its speeds; steady.transient_s is the ideal gears' own): 0.25 s moves each grade-5 realization's K_V at 6533 Hz by at most 0.002 from 1 s, less than 1 s moves it from 2 s (docs/performance.md) (s)"
+        description: "simulated time discarded before recording in a steady run over the turn (both its speeds; steady.transient_s is the ideal gears' own): at rtol 1e-6, 0.25 s, 1 s and 2 s give each grade-5 realization's K_V at 6533 Hz within 0.0001 (docs/performance.md) (s)"
         minimum: 0
         maximum: 100
         default: 0.25
