@@ -5,7 +5,10 @@ approach ``q`` of the mobile body (a hub rotation, or a translation). With gap
 ``g = g0 - q a + C p``: ``g >= 0``, ``p >= 0``, ``p g = 0`` and the equilibrium
 ``m . p = load``. Coulomb friction with a known sliding sense enters ``C`` and
 ``m`` linearly (so ``C`` is not symmetric). Solved by block principal pivoting
-(an active-set Newton method), falling back to single pivots if it cycles.
+(an active-set Newton method), falling back to single pivots if it cycles;
+:func:`solve_contact_batch` takes the same steps for many problems that share ``C``,
+``a`` and ``m`` at once, and gives the derivatives with respect to the load on each
+converged active set (:func:`set_holds`: whether that set still holds at another load).
 """
 
 from __future__ import annotations

@@ -19,6 +19,11 @@ the moment equilibrium. So the load shares among the pairs follow from the pairs
 and mutual compliance (the rim shared by neighbouring teeth included) and the contact
 of a pair may open or close with the deviations. With zero deviations every row is the
 nominal sweep's solve (:func:`fem.sweep.run_positions`) at the same phase, to the digit.
+
+The mesh periods of a phase and the deviation sets of a job differ only in ``g0``, so
+they are solved as one batch (:func:`solve_phase`, :func:`fem.contact.solve_contact_batch`),
+and the tangent stiffness comes from the converged active set wherever that set holds over
+the difference quotient's step (docs/model.md, 3.7).
 """
 
 from __future__ import annotations
@@ -195,7 +200,8 @@ def solve_phase(
     sol = _batch(model, prob, g0, torque_Nm, nominal.sol.active)
     _check_window(model, prob, sol.q, torque_Nm)
     # dq per unit torque on the converged set
-    k_linear = 1.0 / (rb**2 * sol.dq / b)
+    with np.errstate(divide="ignore"):
+        k_linear = 1.0 / (rb**2 * sol.dq / b)
     lo_load, hi_load = load * (1 - rel_step), load * (1 + rel_step)
     holds = set_holds(sol, prob.C, prob.m, load, lo_load) & set_holds(
         sol, prob.C, prob.m, load, hi_load
