@@ -4,8 +4,9 @@ baseline commit, each command run in a fresh interpreter as its workflow rules r
 The band's jobs are the deviation draws (``python -m geometry deviations``), the turn
 mesh tables (``python -m fem turn``) and the steady runs over the turn at the endurance
 speed and at the quasi-static reference (``python -m dynamics steady-turn``). The
-baseline runs one process per realization and stage, as its rules did; this tree runs
-one process per stage (and speed) for all ``--realizations``, as its batch rules do, and
+baseline runs one process per realization and stage (and speed), as its rules did; this
+tree runs one process per stage for all ``--realizations`` (both speeds in one), as its
+batch rules do, and
 once more for a single realization, so that the fixed cost of a job (start-up, imports,
 the model load and the phases' set-up, the kernels' cache load) and the cost of one more
 realization are told apart. From them it prints the CPU time (user + system of the
@@ -98,9 +99,8 @@ def stage_commands(root, out, ks, pair, model, batch):
     dev = [str(out / f"grade5_r{k}.csv") for k in ks]
     tab = [str(out / f"ltca_150Nm_r{k}.csv") for k in ks]
     groups = [list(range(len(ks)))] if batch else [[i] for i in range(len(ks))]
-    cmds: dict[str, list[list[str]]] = {"deviations": [], "turn tables": []}
-    for f in SPEEDS_HZ:
-        cmds[f"steady {f:g} Hz"] = []
+    cmds: dict[str, list[list[str]]] = {"deviations": [], "turn tables": [], "steady runs": []}
+    rig = str(root / "data" / "rig_table4.yaml")
     for g in groups:
         cmds["deviations"].append(
             [*py, "geometry", "deviations", "--params", geo, "--pair", pair, "--devset", "grade5"]
@@ -111,14 +111,15 @@ def stage_commands(root, out, ks, pair, model, batch):
             + ["--torque", "150", "--deviations", *[dev[i] for i in g], "--out"]
             + [tab[i] for i in g]
         )
-        for f in SPEEDS_HZ:
-            js = [str(out / f"steady_{f:g}Hz_r{ks[i]}.json") for i in g]
-            cmds[f"steady {f:g} Hz"].append(
+        # this tree: both speeds in the batch's process; the baseline: a process per run
+        for speeds in [SPEEDS_HZ] if batch else [(f,) for f in SPEEDS_HZ]:
+            js = [str(out / f"steady_{f:g}Hz_r{ks[i]}.json") for f in speeds for i in g]
+            cmds["steady runs"].append(
                 [*py, "dynamics", "steady-turn", "--params", dyn, "--turn-table"]
                 + [tab[i] for i in g]
-                + ["--geometry", pair, "--rig", str(root / "data" / "rig_table4.yaml")]
-                + ["--frequency-Hz", f"{f:g}", "--no-progress", "--out-json", *js]
-                + ["--out-h5", *[j[:-5] + ".h5" for j in js]]
+                + ["--geometry", pair, "--rig", rig, "--no-progress", "--frequency-Hz"]
+                + [f"{f:g}" for f in speeds]
+                + ["--out-json", *js, "--out-h5", *[j[:-5] + ".h5" for j in js]]
             )
     return cmds
 
@@ -160,7 +161,7 @@ def main() -> int:
             old, new, one = med["baseline"][stage], med["batch"][stage], med["single"][stage]
             per = (new - one) / max(n - 1, 1)  # one more realization in a batch
             fixed = one - per
-            d_old = old / n * total_runs
+            d_old = old / n * total_runs  # the baseline's jobs are one realization each
             d_new = DEFAULT_JOBS * fixed + total_runs * per
             tot_old += d_old
             tot_new += d_new

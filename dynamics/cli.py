@@ -302,40 +302,49 @@ def _cmd_warm(args: argparse.Namespace) -> int:
 
 
 def _cmd_steady_turn(args: argparse.Namespace) -> int:
-    """Steady runs on each ``--turn-table`` after ``band.transient_s``, recording at least
-    ``band.record_turns`` turns.
+    """Steady runs on each ``--turn-table`` at each ``--frequency-Hz`` after
+    ``band.transient_s``, recording at least ``band.record_turns`` turns.
 
-    The runs of several tables share one process (its imports and the compiled kernels'
-    load), each writing its own JSON and HDF5."""
+    The runs share one process (its imports and the compiled kernels' load), each writing
+    its own JSON and HDF5: the outputs are given speed by speed, the tables' order within
+    each."""
     import json
 
     from dynamics.turn import hunting_periods
 
     tables = args.turn_table or []
+    freqs = list(args.frequency_Hz)
     n = len(tables)
-    given = {"--out-json": args.out_json, "--out-h5": args.out_h5, "--case": args.case}
+    runs = [(f, i) for f in freqs for i in range(n)]
+    given = {"--out-json": args.out_json, "--out-h5": args.out_h5}
     for flag, values in given.items():
-        if values is not None and len(values) != n:
+        if values is not None and len(values) != len(runs):
             raise SystemExit(
-                f"error: {n} --turn-table files but {len(values)} {flag} values: give one "
-                "per table, in the same order"
+                f"error: {n} --turn-table files at {len(freqs)} --frequency-Hz but "
+                f"{len(values)} {flag} files: give one per table and speed, speed by speed"
             )
+    if args.case is not None and len(args.case) != n:
+        raise SystemExit(
+            f"error: {n} --turn-table files but {len(args.case)} --case labels: one per table"
+        )
     if not n:
         raise SystemExit("error: steady-turn needs --turn-table")
     params = _params(args)
     n_periods = hunting_periods(args.geometry)
     turns = int(params["band"]["record_turns"])
-    sd = dict(params["steady"])
-    sd["transient_s"] = float(params["band"]["transient_s"])
-    sd["record_s"] = max(float(sd["record_s"]), (turns + 0.01) * n_periods / args.frequency_Hz)
-    run_params = json.dumps({**{k: v for k, v in params.items() if k != "band"}, "steady": sd})
-    for i, table in enumerate(tables):
+    for r, (f, i) in enumerate(runs):
+        sd = dict(params["steady"])
+        sd["transient_s"] = float(params["band"]["transient_s"])
+        sd["record_s"] = max(float(sd["record_s"]), (turns + 0.01) * n_periods / f)
         steady = argparse.Namespace(**vars(args))
         steady.command = "steady"
-        steady.params = run_params
-        steady.turn_table = table
-        steady.out_json = args.out_json[i]
-        steady.out_h5 = args.out_h5[i] if args.out_h5 else None
+        steady.params = json.dumps(
+            {**{k: v for k, v in params.items() if k != "band"}, "steady": sd}
+        )
+        steady.turn_table = tables[i]
+        steady.frequency_Hz = f
+        steady.out_json = args.out_json[r]
+        steady.out_h5 = args.out_h5[r] if args.out_h5 else None
         steady.case = args.case[i] if args.case else None
         _cmd_steady(steady)
     return 0
@@ -419,12 +428,14 @@ def _register_runs(subparsers: argparse._SubParsersAction) -> None:
         "dynamics.band.record_turns whole turns where shorter.",
     )
     _add_inputs(q, tables=True)
-    q.add_argument("--frequency-Hz", type=float, required=True, help="mesh frequency (Hz)")
+    q.add_argument(
+        "--frequency-Hz", type=float, nargs="+", required=True, help="mesh frequencies (Hz)"
+    )
     q.add_argument(
         "--case", nargs="+", default=None, help="label stored in each JSON (default: mesh model)"
     )
-    q.add_argument("--out-json", nargs="+", required=True, help="output summary JSON per table")
-    q.add_argument("--out-h5", nargs="+", default=None, help="output time history HDF5 per table")
+    q.add_argument("--out-json", nargs="+", required=True, help="summary JSON per speed and table")
+    q.add_argument("--out-h5", nargs="+", default=None, help="time history per speed and table")
     q.set_defaults(func=_cmd_steady_turn, initial_offset_um=0.0)
 
     h = subparsers.add_parser(

@@ -5,8 +5,9 @@
 
 
 rule dynamics_turn_steady:
-    # the steady runs of the first batch of realizations of a set at one speed, one
-    # process (its start-up and the kernels' load paid once; rules/common.smk, DEV_FIRST)
+    # the steady runs of the first batch of realizations of a set at the endurance speed
+    # and the quasi-static reference, one process (its start-up and the kernels' load paid
+    # once; rules/common.smk, DEV_FIRST)
     input:
         tables=[f"{RESULTS}/fem/turn/{{devset}}/ltca_{DEV_TORQUE}Nm_r{k}.csv" for k in DEV_FIRST_KS],
         geometry=PAIR_JSON,
@@ -14,20 +15,21 @@ rule dynamics_turn_steady:
         code=code("dynamics.cli:steady-turn"),
         warm=DYN_WARM,
     output:
-        json=[f"{BAND_DIR}/{{devset}}/steady_{{dynfreq}}Hz_r{k}.json" for k in DEV_FIRST_KS],
-        h5=[f"{BAND_DIR}/{{devset}}/steady_{{dynfreq}}Hz_r{k}.h5" for k in DEV_FIRST_KS],
+        json=[f"{BAND_DIR}/{{devset}}/steady_{f}Hz_r{k}.json" for f in BAND_BASE_FREQS for k in DEV_FIRST_KS],
+        h5=[f"{BAND_DIR}/{{devset}}/steady_{f}Hz_r{k}.h5" for f in BAND_BASE_FREQS for k in DEV_FIRST_KS],
     params:
         p=cfg_params("dynamics.cli:steady-turn", "dynamics", **dyn_preload([DYN_MODEL])),
         cases=lambda wc: " ".join(f"{wc.devset}_r{k}" for k in DEV_FIRST_KS),
+        freqs=" ".join(BAND_BASE_FREQS),
     threads: 1
     resources:
         mem_mb=1000,
         runtime=20,
     log:
-        f"{RESULTS}/logs/dynamics/turn/{{devset}}/steady_{{dynfreq}}Hz_first.log",
+        f"{RESULTS}/logs/dynamics/turn/{{devset}}/steady_first.log",
     shell:
         "{PY:q} -m dynamics steady-turn --params {params.p:q} --turn-table {input.tables:q}"
-        " --geometry {input.geometry:q} --rig {input.rig:q} --frequency-Hz {wildcards.dynfreq}"
+        " --geometry {input.geometry:q} --rig {input.rig:q} --frequency-Hz {params.freqs}"
         " --case {params.cases} --out-json {output.json:q} --out-h5 {output.h5:q}"
         " --no-progress > {log:q} 2>&1"
 
@@ -35,7 +37,7 @@ rule dynamics_turn_steady:
 if DEV_REST_KS:
 
     rule dynamics_turn_steady_rest:
-        # the default set's further realizations at one speed, one process
+        # the default set's further realizations at the same speeds, one process
         input:
             tables=[turn_table(DEV_SET, k) for k in DEV_REST_KS],
             geometry=PAIR_JSON,
@@ -43,17 +45,49 @@ if DEV_REST_KS:
             code=code("dynamics.cli:steady-turn"),
             warm=DYN_WARM,
         output:
-            json=[f"{BAND_DIR}/{DEV_SET}/steady_{{dynfreq}}Hz_r{k}.json" for k in DEV_REST_KS],
-            h5=[f"{BAND_DIR}/{DEV_SET}/steady_{{dynfreq}}Hz_r{k}.h5" for k in DEV_REST_KS],
+            json=[band_steady(DEV_SET, f, k) for f in BAND_BASE_FREQS for k in DEV_REST_KS],
+            h5=[band_steady(DEV_SET, f, k, ".h5") for f in BAND_BASE_FREQS for k in DEV_REST_KS],
         params:
             p=cfg_params("dynamics.cli:steady-turn", "dynamics", **dyn_preload([DYN_MODEL])),
             cases=" ".join(f"{DEV_SET}_r{k}" for k in DEV_REST_KS),
+            freqs=" ".join(BAND_BASE_FREQS),
         threads: 1
         resources:
             mem_mb=1000,
             runtime=60,
         log:
-            f"{RESULTS}/logs/dynamics/turn/{DEV_SET}/steady_{{dynfreq}}Hz_rest.log",
+            f"{RESULTS}/logs/dynamics/turn/{DEV_SET}/steady_rest.log",
+        shell:
+            "{PY:q} -m dynamics steady-turn --params {params.p:q} --turn-table {input.tables:q}"
+            " --geometry {input.geometry:q} --rig {input.rig:q} --frequency-Hz {params.freqs}"
+            " --case {params.cases} --out-json {output.json:q} --out-h5 {output.h5:q}"
+            " --no-progress > {log:q} 2>&1"
+
+
+if BAND_EXTRA_FREQS:
+
+    rule dynamics_turn_steady_more:
+        # the default set's other steady speeds: one process per speed, every realization
+        input:
+            tables=[turn_table(DEV_SET, k) for k in range(1, DEV_REALIZATIONS + 1)],
+            geometry=PAIR_JSON,
+            rig=DYN_RIG,
+            code=code("dynamics.cli:steady-turn"),
+            warm=DYN_WARM,
+        output:
+            json=[band_steady(DEV_SET, "{dynfreq}", k) for k in range(1, DEV_REALIZATIONS + 1)],
+            h5=[band_steady(DEV_SET, "{dynfreq}", k, ".h5") for k in range(1, DEV_REALIZATIONS + 1)],
+        wildcard_constraints:
+            dynfreq="|".join(re.escape(f) for f in BAND_EXTRA_FREQS),
+        params:
+            p=cfg_params("dynamics.cli:steady-turn", "dynamics", **dyn_preload([DYN_MODEL])),
+            cases=" ".join(f"{DEV_SET}_r{k}" for k in range(1, DEV_REALIZATIONS + 1)),
+        threads: 1
+        resources:
+            mem_mb=1000,
+            runtime=60,
+        log:
+            f"{RESULTS}/logs/dynamics/turn/{DEV_SET}/steady_{{dynfreq}}Hz_all.log",
         shell:
             "{PY:q} -m dynamics steady-turn --params {params.p:q} --turn-table {input.tables:q}"
             " --geometry {input.geometry:q} --rig {input.rig:q} --frequency-Hz {wildcards.dynfreq}"

@@ -17,6 +17,7 @@
 import functools
 import json
 import os
+import re
 import shlex
 import sys
 
@@ -842,7 +843,7 @@ BAND_DIR = f"{DYN_DIR}/turn"
 BAND_ANALYSIS = f"{ANALYSIS_DIR}/band"
 BAND_ON = DEV_SOURCE != "none"
 # the deviation set and its realizations shape these rules' jobs too
-BAND_STEADY_RULES = ("dynamics_turn_steady", "dynamics_turn_steady_rest")
+BAND_STEADY_RULES = ("dynamics_turn_steady", "dynamics_turn_steady_rest", "dynamics_turn_steady_more")
 dag_key("geometry.deviations.source", *BAND_RULES, *BAND_STEADY_RULES)
 if DEV_SOURCE == "iso1328":
     dag_key("geometry.deviations.accuracy_grade", *BAND_RULES, *BAND_STEADY_RULES)
@@ -851,7 +852,7 @@ if DEV_SOURCE == "iso1328":
     dag_key(
         "geometry.deviations.realizations",
         *(r for r in BAND_RULES if _surveys_bound or r != "dynamics_turn_survey"),
-        *(r for r in BAND_STEADY_RULES if r.endswith("_rest") or DEV_REALIZATIONS <= _NEIGHBOUR_R),
+        *(r for r in BAND_STEADY_RULES if r != "dynamics_turn_steady" or DEV_REALIZATIONS <= _NEIGHBOUR_R),
     )
 if BAND_ON and float(config["fem"]["nominal_torque_Nm"]) != float(config["dynamics"]["torque_Nm"]):
     raise SystemExit(
@@ -888,10 +889,16 @@ BAND_SURVEYS = (
     if BAND_ON
     else 0
 )
-BAND_QS = num(dag_key("dynamics.quasi_static_Hz", "dynamics_turn_steady", "analysis_band"))
+BAND_QS = num(
+    dag_key("dynamics.quasi_static_Hz", "dynamics_turn_steady", "dynamics_turn_steady_rest", "analysis_band")
+)
 # the band's steady speeds (its turn runs, one order spectrum each) and the mesh model of
 # its runs (a turn survey of that law, and its nominal survey for the band figure)
-dag_key("dynamics.steady.mesh_frequencies_Hz", "dynamics_turn_steady", "analysis_orders")
+dag_key("dynamics.steady.mesh_frequencies_Hz", "dynamics_turn_steady_more", "analysis_orders")
+#: the speeds of every set's turn runs (one job per batch runs both), and the default set's
+#: further steady speeds (one job each, all its realizations)
+BAND_BASE_FREQS = list(dict.fromkeys([DYN_ENDURANCE_FREQ, BAND_QS]))
+BAND_EXTRA_FREQS = [f for f in DYN_STEADY_FREQS if f not in BAND_BASE_FREQS] if BAND_ON else []
 dag_key("dynamics.mesh_model", "dynamics_survey", "dynamics_turn_survey")
 
 

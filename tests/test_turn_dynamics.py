@@ -202,20 +202,20 @@ def test_band_commands_from_steady_runs_to_the_summary(pair, tmp_path):
         cols["e0_um"] = cols["e0_um"] + dev
         tables.append(tmp_path / turn_law.name(150.0, k))
         turn_law.write(tables[-1], cols)
-    for f in (6533, 140):
-        # both realizations in one process, each its own JSON and HDF5
-        outs = [tmp_path / f"steady_{f}Hz_r{k}" for k in (1, 2)]
-        argv = ["steady-turn", "--params", f"@{pjson}", "--turn-table", *map(str, tables)]
-        argv += ["--geometry", str(pair), "--rig", RIG, "--frequency-Hz", str(f)]
-        argv += ["--out-json", *[f"{o}.json" for o in outs]]
-        argv += ["--out-h5", *[f"{o}.h5" for o in outs], "--no-progress"]
-        argv += ["--case", "grade5_r1", "grade5_r2"]
-        assert dynamics_main(argv) == 0
-        for k, out in enumerate(outs, start=1):
-            s = _json.loads(Path(f"{out}.json").read_text())
-            assert s["kv_turns"] >= 2 and s["hunting_periods"] == 56
-            assert s["case"] == f"grade5_r{k}" and s["transient_s"] == 0.03
-    with pytest.raises(SystemExit, match="2 --turn-table files but 1 --out-json"):
+    # both realizations at both speeds in one process, each run its own JSON and HDF5
+    outs = [tmp_path / f"steady_{f}Hz_r{k}" for f in (6533, 140) for k in (1, 2)]
+    argv = ["steady-turn", "--params", f"@{pjson}", "--turn-table", *map(str, tables)]
+    argv += ["--geometry", str(pair), "--rig", RIG, "--frequency-Hz", "6533", "140"]
+    argv += ["--out-json", *[f"{o}.json" for o in outs]]
+    argv += ["--out-h5", *[f"{o}.h5" for o in outs], "--no-progress"]
+    argv += ["--case", "grade5_r1", "grade5_r2"]
+    assert dynamics_main(argv) == 0
+    for i, out in enumerate(outs):
+        s = _json.loads(Path(f"{out}.json").read_text())
+        assert s["kv_turns"] >= 2 and s["hunting_periods"] == 56
+        assert s["case"] == f"grade5_r{i % 2 + 1}" and s["transient_s"] == 0.03
+        assert s["mesh_frequency_Hz"] == (6533.0 if i < 2 else 140.0)
+    with pytest.raises(SystemExit, match="2 --turn-table files at 2 --frequency-Hz but 1"):
         dynamics_main([*argv[: argv.index("--out-json")], "--out-json", "x.json"])
     ang = np.arange(-180.0, 180.0, 0.25)
     fem_gauges = tmp_path / gauges_file.name(150)
