@@ -17,6 +17,7 @@
 import functools
 import json
 import os
+import re
 import shlex
 import sys
 
@@ -131,19 +132,18 @@ GEOMETRY_TARGETS = list(GEOMETRY_OUTPUTS.values()) + [f"{GEOM}/tooth_pair.png"]
 
 DEV_DIR = f"{GEOM}/deviations"
 #: the configured kind of deviations: "none", "iso1328" or "table"
-DEV_SOURCE = dag_key("geometry.deviations.source", "geometry_deviations", "fem_turn")
+DEV_RULES = ("geometry_deviations", "geometry_deviations_rest", "fem_turn", "fem_turn_rest")
+DEV_SOURCE = dag_key("geometry.deviations.source", *DEV_RULES)
 #: the configured ISO 1328-1 class (None unless DEV_SOURCE is iso1328)
 DEV_GRADE = (
-    int(dag_key("geometry.deviations.accuracy_grade", "geometry_deviations", "fem_turn"))
+    int(dag_key("geometry.deviations.accuracy_grade", *DEV_RULES))
     if DEV_SOURCE == "iso1328"
     else None
 )
 #: DEV_REALIZATIONS: realizations of the configured deviations (0 with none, 1 for a
 #: measured table); DEV_SET: the configured deviation set (grade{G}, measured or None)
 if DEV_SOURCE == "iso1328":
-    DEV_REALIZATIONS = int(
-        dag_key("geometry.deviations.realizations", "geometry_deviations", "fem_turn")
-    )
+    DEV_REALIZATIONS = int(config["geometry"]["deviations"]["realizations"])
     DEV_SET = f"grade{DEV_GRADE}"
 else:
     DEV_REALIZATIONS = 1 if DEV_SOURCE == "table" else 0
@@ -157,7 +157,36 @@ DEV_TABLES = [
     )
     if p
 ]
-DEV_TORQUE = num(dag_key("fem.nominal_torque_Nm", "fem_turn"))
+DEV_TORQUE = num(dag_key("fem.nominal_torque_Nm", "fem_turn", "fem_turn_rest"))
+#: The realizations of a set are built in two batches, each one job per stage (one process
+#: pays the start-up, the model load and the set-up of the phases once): the first
+#: min(realizations, dynamics.band.neighbour_realizations) of every set (all that the
+#: neighbouring grades use), and the default set's others. A new realization count reruns
+#: the default set's second batch only (or the first batches too when it is below
+#: neighbour_realizations).
+_NEIGHBOUR_R = int(config["dynamics"]["band"]["neighbour_realizations"])
+if DEV_SET and DEV_REALIZATIONS > _NEIGHBOUR_R:
+    # it bounds the first batch only when there are more realizations
+    dag_key(
+        "dynamics.band.neighbour_realizations",
+        "geometry_deviations",
+        "geometry_deviations_rest",
+        "fem_turn",
+        "fem_turn_rest",
+        "dynamics_turn_steady",
+        "dynamics_turn_steady_rest",
+    )
+DEV_FIRST = min(DEV_REALIZATIONS, _NEIGHBOUR_R) if DEV_SET else 0
+#: the batches a new realization count changes: the second, and the first while it holds
+#: them all
+DEV_COUNTED = tuple(
+    r for r in DEV_RULES if r.endswith("_rest") or DEV_REALIZATIONS <= _NEIGHBOUR_R
+)
+if DEV_SOURCE == "iso1328":
+    dag_key("geometry.deviations.realizations", *DEV_COUNTED)
+#: realization numbers of the two batches (the first also stands for a pattern when empty)
+DEV_FIRST_KS = list(range(1, max(DEV_FIRST, 1) + 1))
+DEV_REST_KS = list(range(DEV_FIRST + 1, DEV_REALIZATIONS + 1))
 if DEV_SET:
     # a hunting period too long for memory stops the run here, naming the teeth
     try:
@@ -804,7 +833,6 @@ SWEEPS_TARGETS = [f"{RESULTS}/sweeps/{name}/summary.csv" for name in SWEEPS] + [
 
 
 BAND_RULES = (
-    "dynamics_turn_steady",
     "dynamics_turn_survey",
     "analysis_band",
     "analysis_orders",
@@ -815,14 +843,16 @@ BAND_DIR = f"{DYN_DIR}/turn"
 BAND_ANALYSIS = f"{ANALYSIS_DIR}/band"
 BAND_ON = DEV_SOURCE != "none"
 # the deviation set and its realizations shape these rules' jobs too
-dag_key("geometry.deviations.source", *BAND_RULES)
+BAND_STEADY_RULES = ("dynamics_turn_steady", "dynamics_turn_steady_rest", "dynamics_turn_steady_more")
+dag_key("geometry.deviations.source", *BAND_RULES, *BAND_STEADY_RULES)
 if DEV_SOURCE == "iso1328":
-    dag_key("geometry.deviations.accuracy_grade", *BAND_RULES)
+    dag_key("geometry.deviations.accuracy_grade", *BAND_RULES, *BAND_STEADY_RULES)
     # the surveys follow the realizations only where they bound dynamics.band.survey_realizations
     _surveys_bound = DEV_REALIZATIONS <= int(config["dynamics"]["band"]["survey_realizations"])
     dag_key(
         "geometry.deviations.realizations",
         *(r for r in BAND_RULES if _surveys_bound or r != "dynamics_turn_survey"),
+        *(r for r in BAND_STEADY_RULES if r != "dynamics_turn_steady" or DEV_REALIZATIONS <= _NEIGHBOUR_R),
     )
 if BAND_ON and float(config["fem"]["nominal_torque_Nm"]) != float(config["dynamics"]["torque_Nm"]):
     raise SystemExit(
@@ -859,10 +889,16 @@ BAND_SURVEYS = (
     if BAND_ON
     else 0
 )
-BAND_QS = num(dag_key("dynamics.quasi_static_Hz", "dynamics_turn_steady", "analysis_band"))
+BAND_QS = num(
+    dag_key("dynamics.quasi_static_Hz", "dynamics_turn_steady", "dynamics_turn_steady_rest", "analysis_band")
+)
 # the band's steady speeds (its turn runs, one order spectrum each) and the mesh model of
 # its runs (a turn survey of that law, and its nominal survey for the band figure)
-dag_key("dynamics.steady.mesh_frequencies_Hz", "dynamics_turn_steady", "analysis_orders")
+dag_key("dynamics.steady.mesh_frequencies_Hz", "dynamics_turn_steady_more", "analysis_orders")
+#: the speeds of every set's turn runs (one job per batch runs both), and the default set's
+#: further steady speeds (one job each, all its realizations)
+BAND_BASE_FREQS = list(dict.fromkeys([DYN_ENDURANCE_FREQ, BAND_QS]))
+BAND_EXTRA_FREQS = [f for f in DYN_STEADY_FREQS if f not in BAND_BASE_FREQS] if BAND_ON else []
 dag_key("dynamics.mesh_model", "dynamics_survey", "dynamics_turn_survey")
 
 
@@ -882,7 +918,10 @@ def band_realizations(devset):
     dynamics.band.neighbour_realizations for a neighbouring grade."""
     if devset == BAND_DEVSET:
         return DEV_REALIZATIONS
-    return min(DEV_REALIZATIONS, int(dag_key("dynamics.band.neighbour_realizations", *BAND_RULES)))
+    return min(
+        DEV_REALIZATIONS,
+        int(dag_key("dynamics.band.neighbour_realizations", *BAND_RULES, "dynamics_turn_steady")),
+    )
 
 
 def band_inputs(wc):

@@ -180,6 +180,12 @@ properties:
         minimum: 1
         maximum: 100
         default: 2
+      transient_s:
+        type: number
+        description: "simulated time discarded before recording in a steady run over the turn (both its speeds; steady.transient_s is the ideal gears' own): at rtol 1e-6, 0.25 s, 1 s and 2 s give each grade-5 realization's K_V at 6533 Hz within 0.0001 (docs/performance.md) (s)"
+        minimum: 0
+        maximum: 100
+        default: 0.25
       neighbour_grades:
         type: boolean
         description: "also run the endurance speed for the accuracy grades one finer and one coarser than the configured one (summary.md compares them; ISO 1328 source only) (-)"
