@@ -171,6 +171,11 @@ def make_system(
 # Passing a namedtuple of ~20 arrays costs a reference-count update per array per
 # call, which dominated the right-hand side (the non-inlined kernels below are also
 # compiled with ``_nrt=False``, which drops those updates altogether).
+#
+# The small helpers are ``forceinline`` (LLVM's always-inline), not numba's
+# ``inline="always"``: the latter re-typed and re-lowered each helper at every call site,
+# and made up about a third of the kernels' compile time; LLVM inlines the same code
+# (same speed, benchmarks/integrator.py).
 
 #: Reassociation and FMA contraction only (vectorised sums); NaN/inf semantics kept so
 #: that a blow-up is still detected.
@@ -237,7 +242,7 @@ def pack(P: System) -> tuple[np.ndarray, ...]:
     return np.concatenate(floats), np.concatenate(ints), splines, fa_table, kc_dense
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, forceinline=True)
 def _seg(n, x0, x):
     u = x - x0
     u = (u - math.floor(u)) * n
@@ -247,7 +252,7 @@ def _seg(n, x0, x):
     return i, u - i
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, forceinline=True)
 def _poly(c, i, u):
     # row i of a (n, degree + 1) coefficient array; no slicing (a view costs a refcount)
     m = c.shape[1]
@@ -257,7 +262,7 @@ def _poly(c, i, u):
     return v
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, forceinline=True)
 def _poly4(c, k, j, i, u):
     m = c.shape[3]
     v = c[k, j, i, m - 1]
@@ -266,7 +271,7 @@ def _poly4(c, k, j, i, u):
     return v
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, forceinline=True)
 def _poly3(c, j, i, u):
     m = c.shape[2]
     if m == 6:
@@ -284,14 +289,14 @@ def _poly3(c, j, i, u):
     return v
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, forceinline=True)
 def spline_value(coef, x0, x):
     """Periodic spline value at phase ``x``."""
     i, u = _seg(coef.shape[0], x0, x)
     return _poly(coef, i, u)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, forceinline=True)
 def spline_slope(coef, x0, x):
     """Periodic spline derivative d/dx at phase ``x``."""
     n, m = coef.shape
@@ -302,33 +307,33 @@ def spline_slope(coef, x0, x):
     return n * v
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, forceinline=True)
 def n_free(ints):
     """Number of free coordinates (the state has twice as many entries)."""
     return ints[I_N]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, forceinline=True)
 def half_backlash(floats):
     return floats[F_HB]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, forceinline=True)
 def contact_law(ints):
     return ints[I_CONTACT]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, forceinline=True)
 def mesh_dof(ints, m):
     return ints[I_MI0 + m]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, forceinline=True)
 def phase_dof(ints):
     return ints[I_PIDX]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, forceinline=True)
 def mesh_g(floats, ints, splines, fa_table, kc_dense, xi, s):
     """Contact force ``G(xi, s)`` of the drive flank, smoothly extended to ``s < 0``."""
     x0 = floats[F_X0]
@@ -361,7 +366,7 @@ def mesh_g(floats, ints, splines, fa_table, kc_dense, xi, s):
     )
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, forceinline=True)
 def mesh_phase(t, y, floats, ints, splines, fa_table, kc_dense):
     """Mesh phase (cycles, not wrapped) from the rigid schedule and gear 11's vibration."""
     return (
@@ -371,7 +376,7 @@ def mesh_phase(t, y, floats, ints, splines, fa_table, kc_dense):
     )
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, forceinline=True)
 def mesh_eval(t, y, mode, floats, ints, splines, fa_table, kc_dense):
     """``(F, s, e, xi)``: mesh force in ``mode``, compression, excitation, phase."""
     n = ints[I_N]
@@ -396,7 +401,7 @@ def mesh_eval(t, y, mode, floats, ints, splines, fa_table, kc_dense):
     return sign * G + damper, s, e, xi
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, forceinline=True)
 def compression_rate(t, y, dy, floats, ints, splines, fa_table, kc_dense):
     """``ds/dt`` from the state and its derivative (for event bracketing)."""
     n = ints[I_N]
@@ -411,7 +416,7 @@ def compression_rate(t, y, dy, floats, ints, splines, fa_table, kc_dense):
     return aw - n_sp * v * xid
 
 
-@njit(cache=True, fastmath=_FAST, inline="always")
+@njit(cache=True, fastmath=_FAST, forceinline=True)
 def _row_force(i, y, floats, ints, kc_dense):
     """``load_i - ([K | C] y)_i`` of row ``i`` (dense row-major ``kc_dense``, see :func:`pack`)."""
     acc = 0.0

@@ -175,7 +175,7 @@ Outputs = namedtuple(
         "cursor",
     ],
 )
-#: Scratch arrays of the step loop, all views into one block (see integrate_chunk).
+#: Scratch arrays of the step loop, all views into one block (see work_block).
 Work = namedtuple(
     "Work",
     [
@@ -200,26 +200,34 @@ class IntegrationError(RuntimeError):
 
 
 # --------------------------------------------------------------------------- kernels
-# Every kernel that allocates nothing is compiled with ``_nrt=False`` (no numba runtime):
-# with it, each call updated the reference counts of its array arguments atomically, and
-# `perf` put half of the integrator's samples in NRT_incref/NRT_decref (1.5x faster
-# without, benchmarks/integrator.py). Only integrate_chunk and initial_step allocate.
+# The kernels allocate nothing (the work block is built in Python, :func:`work_block`) and
+# are compiled with ``_nrt=False`` (no numba runtime): with it, each call updated the
+# reference counts of its array arguments atomically, and `perf` put half of the
+# integrator's samples in NRT_incref/NRT_decref (1.5x faster without,
+# benchmarks/integrator.py).
 
 
-@njit(cache=True, _nrt=False)
-def _norm_scaled(x, y, atol, rtol):
+def _norm_scaled(x: np.ndarray, y: np.ndarray, atol: np.ndarray, rtol: float) -> float:
+    # summed in order, like a compiled loop, so the starting step does not depend on
+    # NumPy's pairwise summation
     acc = 0.0
-    for i in range(x.shape[0]):
-        sc = atol[i] + rtol * abs(y[i])
-        acc += (x[i] / sc) ** 2
+    for xi, yi, ai in zip(x.tolist(), y.tolist(), atol.tolist(), strict=True):
+        acc += (xi / (ai + rtol * abs(yi))) ** 2
     return math.sqrt(acc / x.shape[0])
 
 
-@njit(cache=True)
-def initial_step(t, y, f, mode, model, rtol, atol, h_max, y_ref):
-    """Hairer's starting step estimate for an 8th-order method."""
-    floats, ints, splines, fa_table, kc_dense = model
-    ny = y.shape[0]
+def initial_step(
+    t: float,
+    y: np.ndarray,
+    f: np.ndarray,
+    mode: int,
+    model: tuple[np.ndarray, ...],
+    rtol: float,
+    atol: np.ndarray,
+    h_max: float,
+    y_ref: np.ndarray,
+) -> float:
+    """Hairer's starting step estimate for an 8th-order method (one right-hand side)."""
     u = y - y_ref
     d0 = _norm_scaled(u, u, atol, rtol)
     d1 = _norm_scaled(f, u, atol, rtol)
@@ -229,8 +237,8 @@ def initial_step(t, y, f, mode, model, rtol, atol, h_max, y_ref):
         h0 = 0.01 * d0 / d1
     h0 = min(h0, h_max)
     y1 = y + h0 * f
-    f1 = np.empty(ny)
-    rhs(t + h0, y1, mode, floats, ints, splines, fa_table, kc_dense, f1)
+    f1 = np.empty(y.shape[0])
+    rhs(t + h0, y1, mode, *model, f1)
     d2 = _norm_scaled(f1 - f, u, atol, rtol) / h0
     if d1 <= 1e-15 and d2 <= 1e-15:
         h1 = max(1e-6, h0 * 1e-3)
@@ -239,7 +247,7 @@ def initial_step(t, y, f, mode, model, rtol, atol, h_max, y_ref):
     return min(100 * h0, h1, h_max)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, forceinline=True)
 def _stages(t, y, h, first, end, mode, model, K, y_stage):
     """Stages ``first .. end - 1`` of the tableau into the rows of ``K``.
 
@@ -451,7 +459,14 @@ def _sample(t, y, mode, model, out):
 
 @njit(cache=True, _nrt=False)
 def _advance(st, y, f, t_end, model, ctrl, out, work):
-    """The step loop of :func:`integrate_chunk` on its work arrays."""
+    """Advance ``(st[0] = t, y, f)`` to ``t_end``; fill output samples; return a status.
+
+    ``st = [t, h_suggested, mode]``; ``out.cursor[0]`` is the next output sample
+    (``t_k = ctrl.sample_start + k ctrl.sample_dt``, ``k < len(out.approach)``);
+    ``f`` is ``rhs`` at ``(t, y)``. The error is measured relative to
+    ``|y - ctrl.y_ref|``. ``y``, ``f``, ``model``, ``ctrl`` and ``work`` are the views
+    of :func:`work_block`.
+    """
     floats, ints, splines, fa_table, kc_dense = model
     ny = y.shape[0]
     n_out = out.approach.shape[0]
@@ -604,80 +619,57 @@ def _advance(st, y, f, t_end, model, ctrl, out, work):
     return OK
 
 
-#: Doubles between consecutive arrays of the work block (see integrate_chunk).
+#: Doubles between consecutive arrays of the work block (see :func:`work_block`).
 _GAP = 40
+#: Alignment of the work block (bytes): a cache line, whatever NumPy's allocator returns.
+_ALIGN = 64
 
 
-@njit(cache=True)
-def integrate_chunk(st, y, f, t_end, model, ctrl, out):
-    """Advance ``(st[0] = t, y, f)`` to ``t_end``; fill output samples; return a status.
+def work_block(
+    model: tuple[np.ndarray, ...], y: np.ndarray, f: np.ndarray, atol: np.ndarray, y_ref: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, tuple[np.ndarray, ...], np.ndarray, np.ndarray, Work]:
+    """The arrays the step loop touches at every stage, copied into one block.
 
-    ``st = [t, h_suggested, mode]``; ``out.cursor[0]`` is the next output sample
-    (``t_k = ctrl.sample_start + k ctrl.sample_dt``, ``k < len(out.approach)``);
-    ``f`` is ``rhs`` at ``(t, y)``. The error is measured relative to
-    ``|y - ctrl.y_ref|``.
-
-    Everything the step loop touches at every stage (state, stages, ``[K | C]``,
-    tolerances) is copied into one block, each array followed by a gap of
-    :data:`_GAP` doubles, so that their relative addresses are fixed and not
-    multiples of 4 KiB: with separate allocations the run time varied by up to
-    1.5x from one run to the next (4K aliasing of the stage loads and stores).
+    Returns ``(y, f, model, atol, y_ref, work)`` as views into one cache-line aligned
+    block, each array followed by a gap of :data:`_GAP` doubles, so that their relative
+    addresses are fixed and not multiples of 4 KiB: with separate allocations the run
+    time varied by up to 1.5x from one run to the next (4K aliasing of the stage loads
+    and stores). Built here, in Python, so that the compiled code allocates nothing
+    (and compiles faster: no allocation, reshape or slice-copy code to generate).
     """
     floats, ints, splines, fa_table, kc_dense = model
     ny = y.shape[0]
     nk = kc_dense.size
     sizes = (ny, ny, ny, ny, (_NS + 4) * ny, ny, ny, ny, ny, nk, 7 * ny, ny, ny, 16)
-    total = 0
-    for z in sizes:
-        total += z + _GAP
-    buf = np.zeros(total)
-    offs = np.empty(len(sizes), np.int64)
-    o = 0
-    for k in range(len(sizes)):
-        offs[k] = o
-        o += sizes[k] + _GAP
-    yb = buf[offs[0] : offs[0] + ny]
-    fb = buf[offs[1] : offs[1] + ny]
-    atb = buf[offs[2] : offs[2] + ny]
-    yrb = buf[offs[3] : offs[3] + ny]
-    kc_block = buf[offs[9] : offs[9] + nk].reshape(kc_dense.shape)
-    small = buf[offs[13] : offs[13] + 16]
+    offs = np.concatenate([[0], np.cumsum(np.add(sizes, _GAP))])
+    raw = np.zeros(int(offs[-1]) + _ALIGN // 8)
+    skip = (-raw.ctypes.data % _ALIGN) // 8
+    buf = raw[skip : skip + int(offs[-1])]
+
+    def part(k: int, shape: tuple[int, ...] | None = None) -> np.ndarray:
+        view = buf[offs[k] : offs[k] + sizes[k]]
+        return view if shape is None else view.reshape(shape)
+
+    yb, fb, atb, yrb = part(0), part(1), part(2), part(3)
+    kc_block = part(9, kc_dense.shape)
+    yb[:], fb[:], atb[:], yrb[:], kc_block[:] = y, f, atol, y_ref, kc_dense
+    small = part(13)
     flags = np.zeros(3, np.bool_)
     work = Work(
-        stages=buf[offs[4] : offs[4] + sizes[4]].reshape((_NS + 4, ny)),
-        dense=buf[offs[10] : offs[10] + sizes[10]].reshape((7, ny)),
-        y_stage=buf[offs[5] : offs[5] + ny],
-        y_dense_stage=buf[offs[6] : offs[6] + ny],
-        y_new=buf[offs[7] : offs[7] + ny],
-        err5=buf[offs[8] : offs[8] + ny],
-        err3=buf[offs[11] : offs[11] + ny],
-        y_dense=buf[offs[12] : offs[12] + ny],
+        stages=part(4, (_NS + 4, ny)),
+        dense=part(10, (7, ny)),
+        y_stage=part(5),
+        y_dense_stage=part(6),
+        y_new=part(7),
+        err5=part(8),
+        err3=part(11),
+        y_dense=part(12),
         g_cache=small[0:5],
         g_next=small[5:9],
         dense_ready=flags[0:1],
         needed=flags[1:3],
     )
-    yb[:] = y
-    fb[:] = f
-    atb[:] = ctrl.atol
-    yrb[:] = ctrl.y_ref
-    kc_block[:, :] = kc_dense
-    block_ctrl = Control(
-        rtol=ctrl.rtol,
-        atol=atb,
-        h_max=ctrl.h_max,
-        sample_start=ctrl.sample_start,
-        sample_dt=ctrl.sample_dt,
-        max_steps=ctrl.max_steps,
-        y_ref=yrb,
-        need=ctrl.need,
-    )
-    status = _advance(
-        st, yb, fb, t_end, (floats, ints, splines, fa_table, kc_block), block_ctrl, out, work
-    )
-    y[:] = yb
-    f[:] = fb
-    return status
+    return yb, fb, (floats, ints, splines, fa_table, kc_block), atb, yrb, work
 
 
 # --------------------------------------------------------------------------- driver
@@ -797,6 +789,8 @@ def integrate(
         need=need,
     )
     edges = np.linspace(t0, t1, max(1, n_chunks) + 1)
+    yb, fb, Qb, atb, yrb, work = work_block(Q, y, f, atol, yref)
+    ctrl = ctrl._replace(atol=atb, y_ref=yrb)
     bar = None
     if progress:
         from tqdm import tqdm
@@ -810,19 +804,20 @@ def integrate(
     start = time.perf_counter()
     try:
         for t_end in edges[1:]:
-            status = integrate_chunk(st, y, f, float(t_end), Q, ctrl, out)
+            status = _advance(st, yb, fb, float(t_end), Qb, ctrl, out, work)
             if status != OK:
                 raise IntegrationError(
                     f"{label}: integration failed at t = {st[0]:.9g} s "
                     f"(step {st[1]:.3g} s, contact mode {int(st[2])}): {_STATUS[status]}"
                 )
-            if not np.all(np.isfinite(y)):
+            if not np.all(np.isfinite(yb)):
                 raise IntegrationError(f"{label}: non-finite state at t = {st[0]:.9g} s")
             if bar is not None:
                 bar.update(float(t_end) - bar.n)
     finally:
         if bar is not None:
             bar.close()
+    y[:] = yb
     wall = time.perf_counter() - start
     filled = int(out.cursor[0])
     n_logged = int(out.stats[4])
