@@ -52,7 +52,7 @@ dynamics:
   mesh_tables: {ltca: null, force_approach: null}   # null = the FE stage's tables
   mesh_damping_ratio: null           # null = the rig file's 0.05
   survey: {mesh_frequency_start_Hz: 1400, mesh_frequency_end_Hz: 9800, ramp_duration_s: 15, rtol: 1.0e-6}
-  steady: {mesh_frequencies_Hz: [6533], rtol: 1.0e-6, transient_s: 1.0, record_s: 0.2}  # 1e-3 (paper): TE p-p off by ~0.7 um
+  steady: {mesh_frequencies_Hz: [6533], rtol: 1.0e-6, transient_s: 0.2, record_s: 0.2}  # 1e-3 (paper): TE p-p off by ~0.7 um; K_V settled after 0.1 s
   periodic: {resolution_Hz: 5.0, n_harmonics: 100}   # steady-state K_V curve by harmonic balance (linear law)
   band: {survey_realizations: 2, record_turns: 2, neighbour_grades: true, neighbour_realizations: 5, lower_percentile: 5.0, upper_percentile: 95.0, max_orders: 120, gauge_teeth: [0, 1, 2]}   # K_V band over deviation realizations (geometry.deviations)
   modal:
@@ -66,6 +66,7 @@ analysis:
     mesh_frequencies_Hz: [6533.0]
     mesh_damping_ratios: [0.01, 0.05]
     initial_dte_um: [0.0, 20.0]
+    transient_s: 1.0                 # discarded before each map's record
   sensitivity:                       # each value is its own survey job
     ramp_duration_s: 5.0             # shorter than the 15 s survey (paper: > 10 s changes little)
     cases: [linear, paper]           # mesh models whose sensitivity surveys run

@@ -22,6 +22,15 @@ Usage::
         [--geometry results/geometry/pair.json] [--fresh-compile] [--no-survey]
 
 Without ``--ltca`` the synthetic FE-like tables of :mod:`dynamics.meshtable` are used.
+
+``--baseline COMMIT`` (with ``--ltca``, ``--force-approach``, ``--geometry``): the default
+survey of each case and the steady run at 6533 Hz, integration time, of this tree against
+the tree of ``COMMIT`` (``git archive``, its numba cache warmed first, not timed), each run
+in a fresh interpreter, alternating this tree and the baseline, medians of ``--repeats``;
+with the ratios and how far the K_V windows and the steady K_V moved::
+
+    .venv/bin/python benchmarks/integrator.py --baseline 7b15490 --ltca results/fem/ltca_150Nm.csv \
+        --force-approach results/fem/force_approach.csv --geometry results/geometry/pair.json
 """
 
 from __future__ import annotations
@@ -41,6 +50,78 @@ sys.path.insert(0, str(ROOT))
 # after the model set-up would otherwise inflate the measured process (CPU) times.
 for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
+
+
+#: One run in a fresh interpreter on the tree ``argv[1]``: a survey (case ``argv[2]``) or a
+#: steady run (``argv[2] = "steady"``), as JSON (integration time, steps, K_V).
+_RUN = """
+import json, sys, time
+sys.path.insert(0, sys.argv[1])
+from pipeline.config import section_defaults
+from dynamics import runs
+ltca, fa, geometry, rig = sys.argv[3:7]
+p = section_defaults("dynamics")
+if sys.argv[2] == "steady":
+    p["steady"].update(rtol=1e-6, transient_s=1.0, record_s=0.2)
+    res = runs.steady(p, ltca, fa, geometry, rig, 6533.0, progress=False)
+    kv = [runs.steady_summary(res)["kv"]]
+else:
+    from dynamics.kv import windowed_kv
+    p["mesh_model"] = sys.argv[2]
+    res = runs.survey(p, ltca, fa, geometry, rig, sys.argv[2], progress=False)
+    w = windowed_kv(res.rigid_phase, res.mesh_frequency_Hz, res.solution.mesh_force_N,
+                    res.attrs["static_mesh_force_N"], p["survey"]["kv_window_mesh_periods"],
+                    res.solution.contact_state)
+    kv = w.kv.tolist()
+a = res.attrs
+print(json.dumps({"wall": a["wall_s"], "steps": a["n_steps"], "rejected": a["n_rejected"],
+                  "per_period": a["steps_per_mesh_period"], "kv": kv}))
+"""
+
+
+def _walls(found: list[dict]) -> str:
+    return ", ".join(f"{r['wall']:.2f}" for r in found)
+
+
+def baseline(commit: str, tables: tuple[str, str, str, str], repeats: int) -> None:
+    """This tree's survey and steady integration against ``commit``'s (see the docstring)."""
+    import shutil
+    import subprocess
+
+    import numpy as np
+
+    base = Path(tempfile.mkdtemp(prefix="gear-rig-base-"))
+    archive = subprocess.run(["git", "archive", commit], cwd=ROOT, check=True,
+                             capture_output=True).stdout  # fmt: skip
+    subprocess.run(["tar", "-x", "-C", str(base)], input=archive, check=True)
+    rig = tables[3]
+    try:
+        for root in (ROOT, base):  # compile (or load) both trees' kernels before timing
+            subprocess.run([sys.executable, "-m", "dynamics", "warm", "--rig", rig], cwd=root,
+                           check=True, capture_output=True)  # fmt: skip
+        for case in ("linear", "nonlinear", "paper", "steady"):
+            found: dict[str, list[dict]] = {"this tree": [], commit: []}
+            for _ in range(repeats if case in ("linear", "steady") else 1):
+                for label, root in (("this tree", ROOT), (commit, base)):
+                    out = subprocess.run(
+                        [sys.executable, "-c", _RUN, str(root), case, *tables], check=True,
+                        capture_output=True, text=True, cwd=root,
+                    ).stdout  # fmt: skip
+                    found[label].append(json.loads(out.splitlines()[-1]))
+            med = {k: statistics.median(r["wall"] for r in v) for k, v in found.items()}
+            a, b = found["this tree"][0], found[commit][0]
+            dkv = float(np.max(np.abs(np.subtract(a["kv"], b["kv"]))))
+            name = "steady 6533 Hz, 1.2 s" if case == "steady" else f"survey {case}, 15 s"
+            print(
+                f"{name}: integration {med['this tree']:.2f} s against {med[commit]:.2f} s "
+                f"({commit}), ratio {med['this tree'] / med[commit]:.2f} (medians of "
+                f"{len(found[commit])}: {_walls(found['this tree'])}"
+                f" / {_walls(found[commit])}); steps {a['steps']} "
+                f"({a['per_period']:.1f} per mesh period, {a['rejected']} rejected) against "
+                f"{b['steps']} ({b['per_period']:.1f}, {b['rejected']}); max |K_V change| {dkv:.1e}"
+            )
+    finally:
+        shutil.rmtree(base, ignore_errors=True)
 
 
 def _scipy(ref, m, s, window, repeats, sol):
@@ -136,7 +217,16 @@ def main(argv: list[str] | None = None) -> int:
         help="compile into an empty numba cache to time the compilation",
     )
     ap.add_argument("--no-survey", action="store_true")
+    ap.add_argument("--baseline", metavar="COMMIT", help="survey and steady run against COMMIT")
     args = ap.parse_args(argv)
+    if args.baseline:
+        if not (args.ltca and args.force_approach and args.geometry):
+            ap.error("--baseline needs --ltca, --force-approach and --geometry")
+        rig = str(ROOT / "data" / "rig_table4.yaml")
+        tables = tuple(str(Path(x).resolve()) for x in (args.ltca, args.force_approach,
+                                                          args.geometry)) + (rig,)  # fmt: skip
+        baseline(args.baseline, tables, args.repeats)
+        return 0
     if args.fresh_compile:
         os.environ["NUMBA_CACHE_DIR"] = tempfile.mkdtemp(prefix="numba_cache_")
 

@@ -106,8 +106,8 @@ properties:
         maximum: 0.1
       transient_s:
         type: [number, "null"]
-        description: "transient discarded before the Poincare record (s); null = dynamics.steady.transient_s"
-        default: null
+        description: "transient discarded before the Poincare record (s); null = dynamics.steady.transient_s (a map near a lightly damped resonance needs longer than the steady runs' K_V)"
+        default: 1.0
         exclusiveMinimum: 0.0
       record_s:
         type: [number, "null"]
