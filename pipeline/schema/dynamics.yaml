@@ -146,7 +146,7 @@ properties:
         default: 1.0e-3
       transient_s:
         type: number
-        description: "simulated time discarded before recording (s); at 6533 and 140 Hz, ideal and grade-5 gears, K_V of the record moves by less than 2e-5 and its TE peak-to-peak by less than 0.001 um from 0.2 s to 4 s (docs/performance.md)"
+        description: "simulated time discarded before recording (s); at 6533 and 140 Hz, ideal and grade-5 gears, K_V of the record moves by less than 2e-5 and its TE peak-to-peak by less than 0.001 um from 0.2 s to 4 s (twist servo and the paper's pair loading; with preload: torque the freed branch rings for seconds, docs/performance.md)"
         minimum: 0
         maximum: 100
         default: 0.2
