@@ -55,7 +55,12 @@ The compiled functions take their arrays in a few named groups:
 - ``work`` (:data:`Work`): scratch of the step loop, all views into one block:
   ``stages`` (16 x 2n, rows 0..12 the stage derivatives, 13..15 the dense-output
   stages), ``dense`` (7 x 2n, the dense-output polynomial), stage and trial
-  states, error vectors and the cached switching functions.
+  states, error vectors and the cached switching functions, built in Python
+  (:func:`work_block`) so that no compiled kernel allocates.
+
+The step loop :func:`_advance` is the one kernel the driver calls (once per
+chunk); the starting step (:func:`initial_step`) is Python around one compiled
+right-hand side.
 
 Each kernel has a plain-NumPy counterpart for testing: the right-hand side is
 mirrored by :class:`dynamics.equations.NumpyRHS`, the whole scheme by
