@@ -50,6 +50,8 @@ SURVEY_COLUMNS = (
     "kv_median",
     "kv_lower",
     "kv_upper",
+    "lower_percentile",
+    "upper_percentile",
 )
 
 
@@ -161,6 +163,8 @@ def survey_band(
         "kv_median": np.median(kv, axis=0),
         "kv_lower": np.percentile(kv, lower, axis=0),
         "kv_upper": np.percentile(kv, upper, axis=0),
+        "lower_percentile": np.full(f.size, float(lower)),
+        "upper_percentile": np.full(f.size, float(upper)),
     }
 
 

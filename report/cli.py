@@ -170,7 +170,10 @@ def cmd_kv(args) -> int:
             (float(first["mesh_frequency_Hz"][i]), float(first["kv"][i]))
             for i in kv_peaks(first)[: figures.N_DANGEROUS]
         ]
-    band = read_band(args.band) if args.band else None
+    band = None
+    if args.band:
+        devset, path = next(iter(_labelled([args.band]).items()))
+        band = read_band(path, devset)
     fig = figures.kv_figure(
         curves,
         bands,
@@ -190,13 +193,28 @@ def cmd_kv(args) -> int:
     return 0
 
 
-def read_band(path: str) -> dict[str, np.ndarray]:
-    """A K_V band CSV (``mesh_frequency_Hz``, ``kv_low``, ``kv_high``), sorted by frequency."""
+def read_band(path: str, devset: str = "") -> dict | None:
+    """The survey band of a deviation set (``kv_band_survey.csv``, :mod:`report.band`) as
+    :func:`report.figures.kv_figure` draws it: ``mesh_frequency_Hz``, ``kv_low``,
+    ``kv_high``, ``kv_median`` sorted by frequency, and a legend ``label`` naming the set,
+    the percentiles and the number of realizations; ``None`` when the set has no survey
+    (``dynamics.band.survey_realizations: 0`` writes the header only)."""
     from formats.table import read as read_table
+    from report.band import SURVEY_COLUMNS
 
-    t = read_table(path, required=("mesh_frequency_Hz", "kv_low", "kv_high"))
+    used = ("mesh_frequency_Hz", "kv_median", "kv_lower", "kv_upper", "realizations")
+    t = read_table(path, required=SURVEY_COLUMNS, numeric=used)
+    if not len(t["mesh_frequency_Hz"]):
+        return None
     order = np.argsort(t["mesh_frequency_Hz"])
-    return {k: np.asarray(t[k], float)[order] for k in ("mesh_frequency_Hz", "kv_low", "kv_high")}
+    cols = {"kv_lower": "kv_low", "kv_upper": "kv_high", "kv_median": "kv_median"}
+    band = {"mesh_frequency_Hz": np.asarray(t["mesh_frequency_Hz"], float)[order]}
+    band.update({new: np.asarray(t[old], float)[order] for old, new in cols.items()})
+    lo, hi = float(t["lower_percentile"][0]), float(t["upper_percentile"][0])
+    n = int(t["realizations"][0])
+    name = f"{devset} deviations" if devset else "deviations"
+    band["label"] = f"{name}: median and {lo:g}-{hi:g} % of {n} realizations"
+    return band
 
 
 def cmd_peak(args) -> int:
@@ -547,7 +565,10 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--out-iso", default=None, help="JSON of the ISO 6336 results")
     q.add_argument("--title", default=None)
     q.add_argument(
-        "--band", default=None, help="K_V band CSV (mesh_frequency_Hz, kv_low, kv_high), shaded"
+        "--band",
+        default=None,
+        help="DEVSET=kv_band_survey.csv: the survey band of manufactured gears (report band), "
+        "drawn as its median and percentile band",
     )
     q.add_argument("--out-fig", required=True)
     q.add_argument("--out-steady", default=None, help="CSV of steady-state K_V")

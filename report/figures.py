@@ -40,7 +40,8 @@ def kv_figure(
     ``teeth`` (of gear 11) adds the shaft speed, rpm, as a second axis on top;
     ``dangerous``: ``(mesh frequency, K_V)`` of the dangerous speeds, marked with dotted
     lines and their rpm; ``band``: a K_V band over mesh frequency (``mesh_frequency_Hz``,
-    ``kv_low``, ``kv_high``; e.g. the spread over manufacturing deviations), shaded.
+    ``kv_low``, ``kv_high``; optionally ``kv_median``, drawn as a line, and the legend
+    ``label``), shaded: the spread of the survey over manufacturing deviations.
     """
     fig, (ax, ax2) = plt.subplots(
         2, 1, figsize=(9, 6.5), sharex=True, gridspec_kw={"height_ratios": [3, 1]}
@@ -65,8 +66,11 @@ def kv_figure(
     if any(bands.values()):
         ax.axvspan(np.nan, np.nan, color="grey", alpha=0.2, label="contact loss (shaded)")
     if band is not None:
+        label = band.get("label", "K_V band")
         ax.fill_between(band["mesh_frequency_Hz"], band["kv_low"], band["kv_high"],
-                        color="tab:purple", alpha=0.25, lw=0, label="K_V band")  # fmt: skip
+                        color="tab:purple", alpha=0.25, lw=0, label=label)  # fmt: skip
+        if "kv_median" in band:
+            ax.plot(band["mesh_frequency_Hz"], band["kv_median"], color="tab:purple", lw=0.8)
     rpm = (lambda f: 60.0 * np.asarray(f) / teeth) if teeth else None
     for rank, (f, _kv) in enumerate(dangerous, start=1):
         ax.axvline(f, color="tab:red", ls=":", lw=1.0)

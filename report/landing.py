@@ -209,12 +209,19 @@ def landing_html(
     sentences = "".join(f"<li>{s}</li>" for s in answer_sentences(inp, steady))
     pvm = by_key.get("predicted-vs-measured")
     kv_keys = by_key["survey-peaks"].config_keys if "survey-peaks" in by_key else ()
+    if inp.band:
+        kv_keys = (*kv_keys, "geometry.deviations", "dynamics.band")
     kv_cap = (
         "K_V = peak / static mesh force against mesh frequency (lower axis) and shaft speed "
         "(upper axis, rpm): survey curves per mesh law, steady-state points, the measured "
         "K_V, the ISO 6336-1 Method B curve; dotted red lines mark the dangerous speeds "
-        "(numbered by strength, rpm in the legend), shading "
-        "where the teeth separate (and the K_V band of the deviations where it exists)."
+        "(numbered by strength, rpm in the legend), shading where the teeth separate. "
+        + (
+            f"Purple: the survey with the tooth deviations of {next(iter(inp.band))}, median "
+            "(line) and percentile band of its realizations, window by window (legend)."
+            if inp.band
+            else "Ideal gears (no tooth deviations): no K_V band."
+        )
     )
     gauge_cap = (
         "Root strain gauge over one gear turn: the FE signal at 150 N m (static) and the "

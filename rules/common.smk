@@ -714,10 +714,6 @@ SUMMARY_FE_LTCA = [
     if float(t) == float(dag_key("fem.nominal_torque_Nm", "report_summary"))
 ][:1]
 
-# a K_V band over mesh frequency (CSV: mesh_frequency_Hz, kv_low, kv_high) that the K_V
-# figure shades; empty until a rule writes one (e.g. the spread over manufacturing deviations)
-KV_BAND = []
-
 # the report's first view (report/landing.rst includes it) and the K_V figure caption's
 # tables (report/captions/analysis_kv.rst includes them), from the summary's sections
 LANDING_HTML = f"{RESULTS}/report/summary_landing.html"
@@ -905,6 +901,12 @@ def band_inputs(wc):
 
 
 BAND_DEVSETS = ([BAND_DEVSET] + BAND_NEIGHBOURS) if BAND_ON else []
+# the K_V figure (analysis_kv, the landing page's) shades the survey band of the default
+# deviation set (median and percentiles per window, report/band.py); ideal gears: none
+KV_BAND = [f"{BAND_ANALYSIS}/{BAND_DEVSET}/kv_band_survey.csv"] if BAND_ON else []
+dag_key("geometry.deviations.source", "analysis_kv")
+if DEV_SOURCE == "iso1328":
+    dag_key("geometry.deviations.accuracy_grade", "analysis_kv")
 BAND_TARGETS = (
     [f"{BAND_ANALYSIS}/{d}/kv_band_steady.csv" for d in BAND_DEVSETS]
     + ([f"{BAND_ANALYSIS}/{BAND_DEVSET}/kv_band_survey.csv", f"{BAND_ANALYSIS}/kv_band.png"] if BAND_ON else [])

@@ -43,7 +43,7 @@ rule analysis_kv:
         torque=cfg_value("report.cli:kv", "dynamics.torque_Nm"),
         kv=lambda wc, input: labelled(DYN_CASES, input.kv),
         survey=lambda wc, input: labelled(DYN_CASES, input.survey),
-        band=lambda wc, input: optional("--band", input.band),
+        band=lambda wc, input: ("--band " + labelled([BAND_DEVSET], input.band)) if input.band else "",
     threads: 1
     resources:
         mem_mb=2000,

@@ -229,3 +229,26 @@ def test_report_opens_on_the_answer_in_chromium(built):
     assert kv_img["left"] >= table["right"]  # beside the table, not over or below it
     (title,) = got["selectors"]["#gear-landing h1"]
     assert "K_V" in title["text"] and title["top"] < 200
+
+
+@pytest.mark.slow
+def test_kv_figure_gets_the_deviation_band_only_when_there_is_one(tmp_path):
+    """The K_V figure (the landing page's) is drawn with the survey band of the configured
+    deviation set (rules/common.smk KV_BAND -> analysis_kv --band); ideal gears: no band.
+    Dry runs of the project's own Snakefile on the tiny config."""
+    from tests.test_e2e import tiny_config
+    from tests.workflow_utils import copy_project, snakemake
+
+    def kv_command(config: dict) -> str:
+        work = copy_project(tmp_path / config["geometry"]["deviations"]["source"], config)
+        out = snakemake(work, "-n", "-p", "--cores", "1", "results/analysis/kv/kv_survey.png")
+        (line,) = [s for s in out.stdout.splitlines() if " -m report kv " in s]
+        return line
+
+    cfg = tiny_config()
+    grade = cfg["geometry"]["deviations"]["accuracy_grade"]
+    assert cfg["geometry"]["deviations"]["source"] == "iso1328"
+    band = f"--band grade{grade}=results/analysis/band/grade{grade}/kv_band_survey.csv"
+    assert band in kv_command(cfg)
+    cfg["geometry"]["deviations"]["source"] = "none"
+    assert "--band" not in kv_command(cfg)

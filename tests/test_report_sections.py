@@ -111,6 +111,45 @@ def test_kv_figure_has_an_rpm_axis_dangerous_speeds_and_a_band():
     assert "K_V band" in legend
 
 
+def test_kv_figure_draws_the_deviation_band_of_the_surveys(tmp_path):
+    """The band the K_V figure gets is the survey band that report.band writes: per window
+    the median and the percentiles of the realizations' surveys; the figure shades exactly
+    those edges, draws the median, and its legend names the set and the percentiles."""
+    from formats import kv as kv_file
+    from report.band import survey_band, write
+    from report.cli import read_band
+    from report.figures import kv_figure
+
+    f = np.linspace(1400, 9800, 50)
+    paths = []
+    for k, amp in enumerate((0.1, 0.2, 0.4), start=1):  # three realizations' surveys
+        curve = {"mesh_frequency_Hz": f, "kv": 1 + amp * np.exp(-(((f - 2800) / 300) ** 2)),
+                 "contact_loss": 0 * f, "back_side_impacts": 0 * f}  # fmt: skip
+        paths.append(tmp_path / f"kv_r{k}.csv")
+        kv_file.write(paths[-1], curve)
+    write(tmp_path / "kv_band_survey.csv", survey_band([str(p) for p in paths], None, 5, 95))
+    band = read_band(str(tmp_path / "kv_band_survey.csv"), "grade5")
+    peak = int(np.argmin(np.abs(f - 2800)))
+    # closed form at a window: 3 values 1 + (0.1, 0.2, 0.4) g, linear percentiles between
+    # order statistics (5 %: 0.1 of the way from the 1st to the 2nd; 95 %: 0.9 from 2nd to 3rd)
+    g = np.exp(-(((f[peak] - 2800) / 300) ** 2))
+    assert band["kv_median"][peak] == pytest.approx(1 + 0.2 * g, rel=1e-5)  # CSV precision
+    assert band["kv_low"][peak] == pytest.approx(1 + 0.11 * g, rel=1e-5)
+    assert band["kv_high"][peak] == pytest.approx(1 + 0.38 * g, rel=1e-5)
+    assert band["label"] == "grade5 deviations: median and 5-95 % of 3 realizations"
+    fig = kv_figure({"linear": kv_file.read(paths[0])}, {}, [], band=band)
+    ax = fig.axes[0]
+    assert band["label"] in [t.get_text() for t in ax.get_legend().get_texts()]
+    (fill,) = [c for c in ax.collections if c.get_label() == band["label"]]
+    edge = fill.get_paths()[0].vertices
+    assert edge[:, 1].max() == pytest.approx(band["kv_high"].max())
+    assert edge[:, 1].min() == pytest.approx(band["kv_low"].min())
+    assert any(np.array_equal(line.get_ydata(), band["kv_median"]) for line in ax.lines)
+    # a set without surveys (dynamics.band.survey_realizations: 0) has no band to draw
+    write(tmp_path / "empty.csv", survey_band([], None))
+    assert read_band(str(tmp_path / "empty.csv"), "grade5") is None
+
+
 def test_summary_values_name_a_missing_key():
     from pipeline.config import ConfigError
     from pipeline.params import parse_values
