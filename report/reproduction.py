@@ -179,6 +179,21 @@ def first_with_loss(values: list[float], tables: list[dict | None]) -> float | N
     return None
 
 
+def back_side_peaks(
+    values: list[float], tables: list[dict | None]
+) -> list[tuple[float, float, float]]:
+    """``(value, K_V, mesh frequency Hz)`` of each survey whose strongest window has
+    back-side impacts: its peak is on the branch where both flanks strike."""
+    out = []
+    for v, t in zip(values, tables, strict=True):
+        if t is None or not len(t["kv"]):
+            continue
+        i = int(np.argmax(t["kv"]))
+        if t["back_side_impacts"][i] > 0:
+            out.append((v, float(t["kv"][i]), float(t["mesh_frequency_Hz"][i])))
+    return out
+
+
 def gain_per_step(values: list[float], peaks: list[float | None]) -> list[float]:
     """The change of the peak K_V from each value to the next (both known)."""
     out = []
@@ -371,6 +386,12 @@ def _studies(run: Run, settings: dict[str, Any], out: dict[str, str]) -> None:
             if first is None
             else f"{number(first)} N m"
         ) + f" (peaks {pre.peak_text(number)})"
+        back = back_side_peaks(pre.values, pre.tables)
+        out["preload_back"] = (
+            "; ".join(f"{number(v)} N m: {fmt(k)} at {_hz(f)} Hz" for v, k, f in back)
+            if back
+            else "none"
+        )
 
 
 # --------------------------------------------------------------------------- the table
@@ -460,6 +481,12 @@ def row_specs(settings: dict[str, Any]) -> list[tuple[str, str, str, str]]:
         ("te_gain", "TE scaling: peak K_V gained per step of the TE scale", PROJECT_DEF, st),
         ("te_loss", "TE scaling: first scale with contact loss", "", st),
         ("preload", "preload lowered: highest torque with contact loss", PROJECT_DEF, st),
+        (
+            "preload_back",
+            "preload lowered: peaks with back-side impacts (both flanks strike)",
+            PROJECT_DEF,
+            st,
+        ),
         ("iso_kv", f"ISO 6336-1 Method B K_V at {f_end} Hz", "ISO", sv),
         ("iso_resonance", "ISO 6336-1 single-DOF resonance (mesh frequency)", "", sv),
     ]

@@ -91,6 +91,23 @@ def test_first_contact_loss_and_gain_per_step():
     assert repro.gain_per_step([1.0, 1.5, 2.0], [1.1, 1.3, None]) == pytest.approx([0.2])
 
 
+def test_back_side_peaks_are_the_surveys_whose_strongest_window_hits_the_back_flank():
+    """Only the peak window counts: back-side impacts elsewhere in a survey do not."""
+    f = np.array([1600.0, 1650.0, 1700.0])
+
+    def survey(kv, impacts):
+        return {"mesh_frequency_Hz": f, "kv": np.array(kv), "back_side_impacts": np.array(impacts)}
+
+    tables = [
+        survey([1.2, 1.4, 1.3], [0, 0, 3]),  # impacts, but not in the peak window
+        survey([2.0, 24.6, 3.0], [5, 5, 0]),
+        None,  # a survey that did not run
+        survey([1.0, 74.2, 2.0], [0, 5, 0]),
+    ]
+    found = repro.back_side_peaks([150.0, 100.0, 90.0, 75.0], tables)
+    assert found == [(100.0, 24.6, 1650.0), (75.0, 74.2, 1650.0)]
+
+
 def test_start_at_a_multiple_of_the_equilibrium_displacement(inputs):
     """``initial_multiple`` N shifts the start by (N - 1) x the static displacement along
     the line of action, ``r_11 th_11 + r_12 th_12`` from where the drive flanks touch: the
