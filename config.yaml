@@ -59,7 +59,7 @@ dynamics:
     k_mesh_cases_N_per_m: [30800000.0]   # plus FE min/midrange/max per torque
     use_fe_tables: true
 analysis:
-  iso6336: {accuracy_grade: 5, running_in_um: 0.0}   # ISO 6336-1 Method B K_V overlay
+  iso6336: {accuracy_grade: 5, running_in_um: 0.0, grade_differs_from_deviations: false}   # ISO 6336-1 Method B K_V overlay; its grade (ISO 1328-1:1995) is geometry.deviations.accuracy_grade's (2013) unless it differs on purpose
   frf: {resolution_Hz: 10.0, f_min_Hz: 1400.0, f_max_Hz: 9800.0, max_model_order: 30}
   poincare:                          # each (frequency, damping, initial TE) map is its own job
     include_peak: true               # + the strongest peak of kv_linear.csv, found automatically

@@ -274,7 +274,7 @@ def validate(
     if errors:
         raise ConfigError("invalid config:\n  " + "\n  ".join(_describe(e) for e in errors))
     if run_stage_checks:
-        across = []
+        across, between = [], []
         for section in SECTIONS:
             module = _CHECKS.get(section, f"{section}.checks")
             try:
@@ -284,13 +284,15 @@ def validate(
                     continue
                 raise
             checks.check_config(config.get(section, {}))
+            if hasattr(checks, "check_sections"):  # keys of this section against others'
+                between.append(checks.check_sections)
             if check_files and hasattr(checks, "check_files"):
                 checks.check_files(config.get(section, {}))
             if check_files and section in _INPUT_CHECKS:
                 checks = importlib.import_module(_INPUT_CHECKS[section])
             if check_files and hasattr(checks, "check_inputs"):
                 across.append(checks.check_inputs)
-        for check in across:  # every section's own checks passed: now the sections together
+        for check in between + across:  # every section's own checks passed: now together
             check(config)
     return config
 

@@ -24,6 +24,7 @@ PARAMS = {
             "analysis.steady_skip_fraction",
             "analysis.contact_loss_merge_Hz",
             "analysis.iso6336",
+            "-analysis.iso6336.grade_differs_from_deviations",  # read by the config check only
             "analysis.gauges.published_kv",
             "dynamics.torque_Nm",
         ],
@@ -91,6 +92,7 @@ PARAMS = {
             "analysis.poincare.mesh_model",
             "analysis.poincare.mesh_damping_ratios",
             "analysis.iso6336",
+            "-analysis.iso6336.grade_differs_from_deviations",
         ],
     },
     "synthetic": {"run": "cmd_synthetic", "keys": []},

@@ -113,3 +113,42 @@ def test_hostile_values_give_valid_config_or_config_error(key, value):
     except cfg.ConfigError as exc:
         parent = key.rsplit(".", 1)[0]
         assert key in str(exc) or parent in str(exc), str(exc)
+
+
+def test_the_iso6336_grade_is_the_grade_of_the_drawn_deviations():
+    """Two editions of ISO 1328-1 name one quality of the test gears: a config whose ISO
+    6336 overlay grade differs from the deviations' is refused, naming both keys, unless it
+    says so; measured or no deviations have no grade to compare."""
+    base = yaml.safe_load((ROOT / "config.yaml").read_text())
+    cfg.validate(copy.deepcopy(base))
+    for key, grade in (("geometry", 4), ("analysis", 6)):
+        c = copy.deepcopy(base)
+        if key == "geometry":
+            c["geometry"]["deviations"]["accuracy_grade"] = grade
+        else:
+            c["analysis"]["iso6336"]["accuracy_grade"] = grade
+        with pytest.raises(cfg.ConfigError) as err:
+            cfg.validate(copy.deepcopy(c))
+        msg = str(err.value)
+        assert "analysis.iso6336.accuracy_grade" in msg
+        assert "geometry.deviations.accuracy_grade" in msg and f"= {grade}" in msg
+        assert "grade_differs_from_deviations" in msg
+        c["analysis"]["iso6336"]["grade_differs_from_deviations"] = True
+        cfg.validate(copy.deepcopy(c))
+        c["analysis"]["iso6336"]["grade_differs_from_deviations"] = False
+        c["geometry"]["deviations"]["source"] = "none"
+        cfg.validate(c)
+
+
+def test_the_two_editions_of_iso1328_nearly_agree_for_the_test_gears():
+    """The reason the two keys are one grade (docs/model.md, 2.1): single pitch and profile
+    form of ISO 1328-1:1995 (standards/iso6336.py) within 3.5 % of the 2013 edition's
+    (geometry/tolerances.py) at every grade, for d = 142.24 mm and m_n = 2.54 mm."""
+    from geometry.tolerances import GRADES, tolerances
+    from standards.iso6336 import iso1328_deviations_um
+
+    for g in GRADES:
+        old = iso1328_deviations_um(g, 2.54, 142.24)
+        new = tolerances(142.24, 2.54, g)
+        assert old["f_pt"] == pytest.approx(new.single_pitch_um, rel=0.035), g
+        assert old["f_f_alpha"] == pytest.approx(new.profile_form_um, rel=0.035), g

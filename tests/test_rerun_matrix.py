@@ -93,6 +93,9 @@ PARTNER: dict[str, dict[str, Any]] = {
     # of its own is refused with them, so these run on ideal gears
     "dynamics.torque_Nm": {"geometry.deviations.source": "none"},
     "fem.nominal_torque_Nm": {"geometry.deviations.source": "none"},
+    # the ISO 6336 overlay's grade and the deviations' are one grade unless said otherwise
+    "geometry.deviations.accuracy_grade": {"analysis.iso6336.grade_differs_from_deviations": True},
+    "analysis.iso6336.accuracy_grade": {"analysis.iso6336.grade_differs_from_deviations": True},
 }
 
 

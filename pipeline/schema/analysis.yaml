@@ -28,10 +28,14 @@ properties:
     properties:
       accuracy_grade:
         type: integer
-        description: "ISO 1328-1 accuracy grade of the test gears (-)"
+        description: "ISO 1328-1:1995 accuracy grade of the test gears, whose single pitch and profile form deviations Method B takes (-); with geometry.deviations.source iso1328 it must equal geometry.deviations.accuracy_grade (the 2013 edition's class of the same gears) unless grade_differs_from_deviations is true (docs/model.md, 2.1)"
         default: 5
         minimum: 1
         maximum: 12
+      grade_differs_from_deviations:
+        type: boolean
+        description: "true: accuracy_grade may differ from geometry.deviations.accuracy_grade on purpose (e.g. the ISO overlay of another grade beside the same drawn deviations); false: a config whose two grades differ is refused before any job (-)"
+        default: false
       running_in_um:
         type: number
         description: "running-in allowance y_p = y_f subtracted from the pitch and profile deviations (um); 0 = not run in"
