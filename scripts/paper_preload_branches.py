@@ -33,7 +33,6 @@ from pathlib import Path
 
 import numpy as np
 import yaml
-from scipy.integrate import solve_ivp
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
@@ -42,6 +41,7 @@ from dynamics.equations import NumpyRHS  # noqa: E402
 from dynamics.floquet import largest_multiplier  # noqa: E402
 from dynamics.integrator import integrate  # noqa: E402
 from dynamics.kv import windowed_kv  # noqa: E402
+from dynamics.reference import solve_with_events  # noqa: E402
 from dynamics.setup import prepare  # noqa: E402
 from dynamics.statics import rest_contact_mode  # noqa: E402
 from pipeline.config import validate  # noqa: E402
@@ -175,76 +175,6 @@ def cmd_branches(inp: Inputs, T: float, f_hold: float, rate: float, t_run: float
 # --------------------------------------------------------------------------- 3. reference
 
 
-def _force_in_mode(ref: NumpyRHS, t: float, y: np.ndarray, mode: int) -> tuple[float, float]:
-    """Mesh force in a given contact mode and the compression ``s`` (docs/model.md, 4)."""
-    P = ref.P
-    n = ref.n
-    (d0, d1), (r0, r1) = ref.mi, ref.mr
-    xi = P.xi0 + t * (P.f0 + 0.5 * P.alpha * t) + P.pgain * float(y[P.pidx])
-    s = r0 * float(y[d0]) + r1 * float(y[d1]) - ref._spline(ref._e, xi)
-    if mode == 0:
-        return 0.0, s
-    aw = r0 * float(y[n + d0]) + r1 * float(y[n + d1])
-    if mode == 1:
-        return ref._g(xi, s) + P.c_mesh * aw, s
-    return -ref._g(xi, -s - 2.0 * P.half_backlash) + P.c_mesh * aw, s
-
-
-def scipy_with_events(ref: NumpyRHS, y0, mode0: int, t1: float, t_eval, rtol, atol):
-    """solve_ivp (DOP853) on one smooth law per contact mode, switching at terminal events."""
-    b2 = 2.0 * ref.P.half_backlash
-
-    def rhs(t, y, mode):
-        F = _force_in_mode(ref, t, y, mode)[0]
-        acc = ref.load - ref.KC @ y
-        acc[ref.mi[0]] -= ref.mr[0] * F
-        acc[ref.mi[1]] -= ref.mr[1] * F
-        return np.concatenate([y[ref.n :], acc * ref.minv])
-
-    def ev(fun, direction):
-        def g(tt, yy, _mode):
-            return fun(tt, yy)
-
-        g.terminal, g.direction = True, direction
-        return g
-
-    def s_of(tt, yy):
-        return _force_in_mode(ref, tt, yy, 1)[1]
-
-    def back_of(tt, yy):
-        return s_of(tt, yy) + b2
-
-    # per contact mode: (switching function, direction it is crossed, mode after it)
-    switches = {
-        1: [(s_of, -1, 0)],
-        0: [(s_of, 1, 1), (back_of, -1, -1)],
-        -1: [(back_of, 1, 0)],
-    }
-    t, y, mode = 0.0, np.array(y0, float), int(mode0)
-    F_out = np.full(len(t_eval), np.nan)
-    modes = np.zeros(len(t_eval), int)
-    n_events = 0
-    while t < t1:
-        events = [ev(fun, d) for fun, d, _ in switches[mode]]
-        new = [m for _, _, m in switches[mode]]
-        sol = solve_ivp(rhs, (t, t1), y, method="DOP853", args=(mode,), rtol=rtol, atol=atol,
-                        events=events, dense_output=True)  # fmt: skip
-        if not sol.success:
-            raise RuntimeError(sol.message)
-        t_stop = sol.t[-1]
-        sel = (t_eval >= t) & (t_eval <= t_stop)
-        for i in np.flatnonzero(sel):
-            F_out[i] = _force_in_mode(ref, t_eval[i], sol.sol(t_eval[i]), mode)[0]
-            modes[i] = mode
-        hit = [i for i, te in enumerate(sol.t_events) if len(te)]
-        if sol.status != 1 or not hit:
-            break
-        i = min(hit, key=lambda j: sol.t_events[j][0])
-        t, y, mode = float(sol.t_events[i][0]), sol.y_events[i][0].copy(), new[i]
-        n_events += 1
-    return F_out, modes, n_events
-
-
 def cmd_reference(inp: Inputs, T: float, f_on: float, rate: float, window_s: float) -> None:
     print(f"\nReference at {T:g} N m: survey state at {f_on:g} Hz, then {window_s * 1e3:g} ms held")
     s, sol = ramp(inp, T, 1400.0, f_on, rate)
@@ -259,7 +189,7 @@ def cmd_reference(inp: Inputs, T: float, f_on: float, rate: float, window_s: flo
                      h_max=s.h_max, y_ref=m.y_ref)  # fmt: skip
     ref = NumpyRHS(P0, m.law, m.M, m.K, m.C)
     w0 = time.perf_counter()
-    F_ref, modes, n_ev = scipy_with_events(ref, sol.y_end, sol.mode_end, window_s,
+    F_ref, modes, n_ev = solve_with_events(ref, sol.y_end, sol.mode_end, window_s,
                                            ours.time_s, rtol, atol)  # fmt: skip
     F0 = m.static_force_N
     ok = np.isfinite(F_ref)
