@@ -638,6 +638,9 @@ def write(
             else " (not found: run the default workflow first)"
         ),
         "the studies' K_V (damping, TE scale, preload) is M/r_b: their low-speed runs are not made",
+        "peaks with back-side impacts: the survey's strongest window has the back flanks "
+        "striking too (with the published law on the sector's tables, a parametric "
+        "resonance on a branch the sweep's history picks: docs/published-model.md)",
     ]
     write_text(out_md, render_markdown(rows, notes))
     write_text(out_csv, render_csv(rows))
