@@ -150,7 +150,7 @@ def cmd_branches(inp: Inputs, T: float, f_hold: float, rate: float, t_run: float
         xi = P.xi0 + P.f0 * sol.t_end + 0.5 * P.alpha * sol.t_end**2
         way = "up" if f_from < f_hold else "down"
         # without the mesh phase's feedback the branch has nothing left to bound it
-        for gain, t_h in ((P.pgain, t_run), (0.0, min(t_run, 0.2)))[: 2 if way == "up" else 1]:
+        for gain, t_h in ((P.pgain, t_run), (0.0, min(t_run, 0.2))):
             s.model.system = P._replace(pgain=gain)
             h = hold(s, sol.y_end, sol.mode_end, xi, f_hold, t_h)
             what = "" if gain else f" {t_h:g} s with the mesh phase of the rigid rotation"
