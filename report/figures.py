@@ -100,8 +100,14 @@ def kv_figure(
             ax.axvline(f_res, color="k", ls=":", lw=1, label=f"ISO SDOF resonance {f_res:.0f} Hz")
     ax.axhline(1.0, color="grey", lw=0.5)
     ax.set_ylabel("K_V = peak / static mesh force")
-    # right of the resonances, below the measured point at the endurance speed
-    ax.legend(fontsize=8, loc="center right", bbox_to_anchor=(1.0, 0.665))
+    if band is None:
+        # right of the resonances, below the measured point at the endurance speed
+        ax.legend(fontsize=8, loc="center right", bbox_to_anchor=(1.0, 0.665))
+    else:
+        # the band spans the whole speed range: the legend goes above the curves
+        lo, hi = ax.get_ylim()
+        ax.set_ylim(lo, hi + 0.5 * (hi - lo))
+        ax.legend(fontsize=7, loc="upper right", ncol=2)  # clear of the numbered speeds
     if teeth:
         top = ax.secondary_xaxis("top", functions=(rpm, lambda n: np.asarray(n) * teeth / 60.0))
         top.set_xlabel(f"shaft speed of gear 11 (z = {teeth}), rpm")
