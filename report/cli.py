@@ -404,7 +404,13 @@ def cmd_summary(args) -> int:
         from report.landing import caption_rst
 
         write_text(args.out_caption, caption_rst(sections))
-    write_text(args.out, render_markdown(sections))
+    text = render_markdown(sections)
+    if args.unknowns:
+        # the unknowns study's own section (report/unknowns_summary.py), when it has run
+        from pathlib import Path
+
+        text += "\n" + Path(args.unknowns).read_text(encoding="utf-8")
+    write_text(args.out, text)
     return 0
 
 
@@ -648,6 +654,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     q.add_argument(
         "--band", nargs="*", default=[], help="DEVSET=kv_band_steady.csv (manufactured gears)"
+    )
+    q.add_argument(
+        "--unknowns", default=None, help="results/unknowns/summary.md (the study's section)"
     )
     q.set_defaults(func=cmd_summary)
 

@@ -67,12 +67,16 @@ def fit(u: np.ndarray, y: dict[str, np.ndarray], seed: int = 0) -> Surrogate:
     return Surrogate(list(y), models)
 
 
-def validate(s: Surrogate, u: np.ndarray, y: dict[str, np.ndarray]) -> list[dict]:
+def validate(
+    s: Surrogate, u: np.ndarray, y: dict[str, np.ndarray], max_relative_rmse: float = 0.3
+) -> list[dict]:
     """Error of the surrogate on held-out runs: one row per scalar output.
 
     ``rmse`` and ``max_abs_error`` in the output's unit; ``relative_rmse`` = rmse / the
     held-out outputs' standard deviation (0 = exact, 1 = no better than their mean);
-    ``coverage_2sd``: fraction of held-out runs within two predicted standard deviations.
+    ``coverage_2sd``: fraction of held-out runs within two predicted standard deviations;
+    ``passed``: ``relative_rmse <= max_relative_rmse`` (an output the held-out runs do not
+    vary passes when the surrogate reproduces it to 1e-9 of its size).
     """
     rows = []
     for name in s.names:
@@ -83,6 +87,10 @@ def validate(s: Surrogate, u: np.ndarray, y: dict[str, np.ndarray]) -> list[dict
         err = mean - true
         spread = float(np.std(true))
         rmse = float(np.sqrt(np.mean(err**2)))
+        if spread > 0:
+            passed = rmse <= max_relative_rmse * spread
+        else:
+            passed = rmse <= 1e-9 * max(float(np.max(np.abs(true))), 1e-30)
         rows.append(
             {
                 "output": name,
@@ -92,6 +100,7 @@ def validate(s: Surrogate, u: np.ndarray, y: dict[str, np.ndarray]) -> list[dict
                 "holdout_sd": spread,
                 "relative_rmse": rmse / spread if spread > 0 else float("nan"),
                 "coverage_2sd": float(np.mean(np.abs(err) <= 2.0 * sd + 1e-12)),
+                "passed": bool(passed),
             }
         )
     return rows

@@ -30,10 +30,13 @@ def sensitivity_figure(study: dict, path: Path) -> None:
     mu = _matrix(study["morris"], outputs, keys, "mu_star")
     mu_n = mu / np.maximum(mu.max(axis=1, keepdims=True), 1e-300)
     st = _matrix(study["sobol"], outputs, keys, "ST")
+    # no index where the surrogate failed its held-out check: those rows stay blank
+    passed = study["surrogate"].get("passed", outputs)
+    st[[o not in passed for o in outputs]] = np.nan
     fig, axes = plt.subplots(1, 2, figsize=(12, 0.45 * len(outputs) + 2.5), sharey=True)
     for ax, m, title, clabel in (
         (axes[0], mu_n, "Morris screening (model runs)", "mu* / largest mu* of the output (-)"),
-        (axes[1], st, "total Sobol index (surrogate)", "S_T (-)"),
+        (axes[1], st, "total Sobol index (surrogate; - = failed its check)", "S_T (-)"),
     ):
         im = ax.imshow(m, vmin=0, vmax=1, cmap="viridis", aspect="auto")
         ax.set_xticks(range(len(keys)), labels, rotation=35, ha="right")
@@ -42,8 +45,9 @@ def sensitivity_figure(study: dict, path: Path) -> None:
         ax.set_title(title)
         for i in range(m.shape[0]):
             for j in range(m.shape[1]):
-                ax.text(j, i, f"{m[i, j]:.2f}", ha="center", va="center", fontsize=7,
-                        color="w" if m[i, j] < 0.6 else "k")  # fmt: skip
+                text = f"{m[i, j]:.2f}" if np.isfinite(m[i, j]) else "-"
+                ax.text(j, i, text, ha="center", va="center", fontsize=7,
+                        color="w" if not m[i, j] >= 0.6 else "k")  # fmt: skip
         fig.colorbar(im, ax=ax, label=clabel, shrink=0.8)
     axes[0].set_ylabel("output")
     fig.tight_layout()

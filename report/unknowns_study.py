@@ -82,7 +82,8 @@ def run_study(unknowns, data, freq, p, measurements, nominal, out: Path) -> dict
     t_fit = time.perf_counter()
     s = sg.fit(u_tr, y_tr, seed)
     t_fit = time.perf_counter() - t_fit
-    validation = sg.validate(s, data["holdout"][0], data["holdout"][1])
+    validation = sg.validate(s, data["holdout"][0], data["holdout"][1],
+                             float(p["max_relative_rmse"]))  # fmt: skip
     curve_err = s.predict(data["holdout"][0], "curve") - data["holdout"][2]
     _csv(out / "surrogate_validation.csv", validation)
     active = uq.influential(mu, float(p["influential_fraction"]))
@@ -119,6 +120,13 @@ def run_study(unknowns, data, freq, p, measurements, nominal, out: Path) -> dict
         "interval_level": level,
         "prior_predictions": prior_pred,
     }
+    passed = {r["output"] for r in validation if r["passed"]}
+    study["surrogate"]["passed"] = sorted(passed, key=names.index)
+    study["surrogate"]["max_relative_rmse"] = float(p["max_relative_rmse"])
+    failed = [m["output"] for m in measurements if m["output"] not in passed]
+    study["identification_withheld"] = failed
+    # an identification through a surrogate that fails on a measured output is no result:
+    # it is still computed (the files exist), and the summary says it is withheld
     study["identification"] = _identify(s, unknowns, measurements, names, freq, p, u_prior, out)
     study["analysis_s"] = time.perf_counter() - t0
     return study

@@ -18,33 +18,57 @@ def _dominant(study: dict, output: str) -> str:
     return ", ".join(names) if names else "none above S_T 0.1"
 
 
+def _morris_top(study: dict, output: str, n: int = 2) -> str:
+    """The ``n`` largest Morris mu* of an output (on model runs, whatever the surrogate)."""
+    rows = sorted(
+        (r for r in study["morris"] if r["output"] == output), key=lambda r: -r["mu_star"]
+    )
+    short = {u["key"]: u["short"] for u in study["unknowns"]}
+    return ", ".join(f"{short[r['unknown']]} {r['mu_star']:.3g}" for r in rows[:n])
+
+
 def section(study: dict) -> list[str]:
     """Markdown lines of the section (``study`` is the content of ``study.json``)."""
     level = int(round(100 * study["interval_level"]))
     runs = study["runs"]
     val = {r["output"]: r for r in study["surrogate"]["validation"]}
+    limit = study["surrogate"].get("max_relative_rmse", 0.3)
     out = [
         "## Unknown inputs: sensitivity and identification",
         "",
         f"Model runs: {runs['morris']} Morris, {runs['train']} training, {runs['holdout']} "
-        f"held out ({sum(runs.values())} in all). Sobol indices and the identification are on "
-        "a Gaussian-process surrogate trained on the Morris and training runs; its error on "
-        "the held-out runs is in the table (relative = RMSE / spread of the held-out runs).",
+        f"held out ({sum(runs.values())} in all). Morris mu* (the mean change of the output "
+        "over an unknown's whole range) is on the model runs; Sobol indices and the "
+        "identification are on a Gaussian-process surrogate trained on the Morris and "
+        "training runs, reported for an output only when the surrogate passes its held-out "
+        f"check (RMSE at most {limit:g} of the held-out runs' spread; relative RMSE in the "
+        "table).",
         "",
-        "| output | dominant unknowns (total Sobol index +- 95 % CI) | surrogate RMSE "
-        "(relative) | prior " + f"{level} % range |",
-        "|---|---|---|---|",
+        "| output | largest Morris mu* (model runs) | dominant unknowns (total Sobol index "
+        f"+- 95 % CI) | surrogate RMSE (relative) | prior {level} % range |",
+        "|---|---|---|---|---|",
     ]
     for name in study["outputs"]:
         v = val.get(name, {})
         pr = study["prior_predictions"][name]
+        ok = v.get("passed", False)
+        dom = _dominant(study, name) if ok else "not reported: surrogate failed its check"
+        band = f"{pr[1]:.4g} - {pr[2]:.4g}" if ok else "-"
         out.append(
-            f"| `{name}` | {_dominant(study, name)} | {v.get('rmse', float('nan')):.3g} "
-            f"({v.get('relative_rmse', float('nan')):.2f}) | {pr[1]:.4g} - {pr[2]:.4g} |"
+            f"| `{name}` | {_morris_top(study, name)} | {dom} | {v.get('rmse', float('nan')):.3g} "
+            f"({v.get('relative_rmse', float('nan')):.2f}) | {band} |"
         )
     ident = study.get("identification")
     if not ident:
         return out + ["", "No measurements given (analysis.measurements): no identification."]
+    withheld = study.get("identification_withheld") or []
+    if withheld:
+        return out + [
+            "",
+            "Identification withheld: the surrogate fails its held-out check on the measured "
+            + ", ".join(f"`{n}`" for n in withheld)
+            + ", so a posterior through it is no result (the files are written, not reported).",
+        ]
     out += [
         "",
         "**Identification (a fit to the measurements, asked for here):** "

@@ -1030,9 +1030,10 @@ def unk_fe_json(fe_id):
 
 
 def unk_fe_params(wc):
-    """The FE job's geometry and FE sections (the point's merged config), as JSON."""
-    fe = unknowns_study().fe[wc.unk_fe]
-    return json.dumps(sweeps_design.job_sections(fe, False), sort_keys=True)
+    """The FE job's geometry and FE sections (the body's config), as JSON."""
+    sec = sweeps_design.job_sections(unknowns_study().fe[wc.unk_fe], False)
+    sec["geometry"] = {k: v for k, v in sec["geometry"].items() if k != "deviations"}
+    return json.dumps(sec, sort_keys=True)
 
 
 def unk_point(wc):
@@ -1044,10 +1045,12 @@ def unk_point(wc):
 
 
 def unk_point_params(wc):
-    """A point job's dynamics section and the analysis keys it reads, as JSON."""
+    """A point job's geometry, FE and dynamics sections and the analysis keys it reads."""
     c = unk_point(wc).config
-    an = {"gauges": c["analysis"]["gauges"], "uncertainty": {"modes": c["analysis"]["uncertainty"]["modes"]}}
-    return json.dumps({"dynamics": c["dynamics"], "analysis": an}, sort_keys=True)
+    unc = c["analysis"]["uncertainty"]
+    an = {"gauges": c["analysis"]["gauges"],
+          "uncertainty": {k: unc[k] for k in ("modes", "deviation_realizations")}}
+    return json.dumps({**sweeps_design.job_sections(c, True), "analysis": an}, sort_keys=True)
 
 
 def unk_points(design):
@@ -1069,6 +1072,11 @@ def unk_nominal():
     return json.dumps(out, sort_keys=True)
 
 
+#: The study's section of the summaries, an input of report_summary once the study has
+#: run (read when the workflow is parsed: the default target never runs the study).
+UNK_SUMMARY_DONE = (
+    [f"{UNK_DIR}/summary.md"] if os.path.exists(f"{UNK_DIR}/study.json") else []
+)
 UNKNOWNS_TARGETS = [
     f"{UNK_DIR}/study.json",
     f"{UNK_DIR}/sensitivity.png",

@@ -293,6 +293,8 @@ rule report_summary:
         band=[f"{BAND_ANALYSIS}/{d}/kv_band_steady.csv" for d in BAND_DEVSETS],
         # read beside each band table (the measured value's rank among the realizations)
         band_realizations=[f"{BAND_ANALYSIS}/{d}/kv_realizations.csv" for d in BAND_DEVSETS],
+        # the unknowns study's section once `snakemake unknowns` has written it
+        unknowns=UNK_SUMMARY_DONE,
     output:
         md=f"{RESULTS}/{{summary}}.md",
         landing=f"{RESULTS}/report/{{summary}}_landing.html",
@@ -308,6 +310,7 @@ rule report_summary:
         band=lambda wc, input: (
             "--band " + labelled(BAND_DEVSETS, input.band) if BAND_DEVSETS else ""
         ),
+        unknowns=lambda wc, input: optional("--unknowns", input.unknowns),
     threads: 1
     resources:
         mem_mb=1000,
@@ -324,4 +327,4 @@ rule report_summary:
         " --case-comparison {input.comparison:q} --values {params.values:q}"
         " --kv-figure {input.kv_fig:q} --gauges-figure {input.gauges_fig:q}"
         " --out-landing {output.landing:q} --out-caption {output.caption:q}"
-        " {params.band} --out {output.md:q} > {log:q} 2>&1"
+        " {params.band} {params.unknowns} --out {output.md:q} > {log:q} 2>&1"

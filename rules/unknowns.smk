@@ -13,7 +13,7 @@ rule unknowns_fe:
     threads: 1
     resources:
         mem_mb=3000,  # as fem_condense
-        runtime=60,  # geometry 10, condense 20, one torque's sweep, gather and gauges 25
+        runtime=30,  # geometry 10, condense 20
     log:
         f"{RESULTS}/logs/unknowns/fe/{{unk_fe}}.log",
     shell:
@@ -25,6 +25,7 @@ rule unknowns_point:
         fe=lambda wc: unk_fe_json(unk_point(wc).fe_id),
         rig=lambda wc: unk_point(wc).config["dynamics"]["rig_file"],
         code=code("sweeps.cli:study-point"),
+        warm=DYN_WARM,
     output:
         f"{UNK_DIR}/{{unk_design}}/{{unk_point}}/point.json",
     params:
@@ -33,7 +34,7 @@ rule unknowns_point:
     threads: 1
     resources:
         mem_mb=2000,
-        runtime=30,  # steady runs 20 per frequency, harmonic balance 5, modal 5
+        runtime=30,  # LTCA 10, steady runs 5 per frequency, harmonic balance 5, per realization 10
     log:
         f"{RESULTS}/logs/unknowns/{{unk_design}}/{{unk_point}}.log",
     shell:

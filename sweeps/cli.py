@@ -41,23 +41,20 @@ PARAMS = {
     # the unknowns study (sweeps/study.py): --params is the point's merged config
     "study-fe": {
         "run": "_study_fe",
-        "keys": ["geometry", "-geometry.figure", "fem", "-fem.figures"],
-        "runs": [
-            "geometry.__main__:build",
-            "fem.cli:condense",
-            "fem.cli:sweep",
-            "fem.cli:gather",
-            "fem.cli:gauges",
-        ],
+        "keys": ["geometry", "-geometry.figure", "-geometry.deviations", "fem", "-fem.figures"],
+        "runs": ["geometry.__main__:build", "fem.cli:condense"],
     },
     "study-point": {
         "run": "_study_point",
-        "keys": ["dynamics", "analysis.gauges", "analysis.uncertainty.modes"],
-        "runs": [
-            "dynamics.cli:steady",
-            "dynamics.cli:periodic",
-            "dynamics.cli:modal-table",
-            "report.cli:gauges",
+        "keys": [
+            "geometry",
+            "-geometry.figure",
+            "fem",
+            "-fem.figures",
+            "dynamics",
+            "analysis.gauges",
+            "analysis.uncertainty.modes",
+            "analysis.uncertainty.deviation_realizations",
         ],
     },
 }
@@ -125,12 +122,18 @@ def _collect(args: argparse.Namespace) -> int:
 
 
 def _study_fe(args: argparse.Namespace) -> int:
+    import os
+
     from pipeline.atomic import write_json
     from sweeps.point import StageError
     from sweeps.study import run_fe
 
     config = _point_params(args.params)
     out = Path(args.out)
+    # one BLAS thread in the stage processes, as the job declares (threaded BLAS on a
+    # shared machine costs several times the CPU)
+    for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ.setdefault(var, "1")
     try:
         files = run_fe(config, out.parent, f"unknowns {out.parent.name}")
     except StageError as exc:
@@ -141,6 +144,8 @@ def _study_fe(args: argparse.Namespace) -> int:
 
 
 def _study_point(args: argparse.Namespace) -> int:
+    from threadpoolctl import threadpool_limits
+
     from pipeline.atomic import write_json
     from sweeps.point import StageError
     from sweeps.study import run_outputs
@@ -153,12 +158,16 @@ def _study_point(args: argparse.Namespace) -> int:
     fe = json.loads(Path(args.fe).read_text())["files"]
     out = Path(args.out)
     try:
-        res = run_outputs(config, fe, out.parent, f"unknowns {args.point}")
+        # one BLAS thread, as the job declares: threaded BLAS made the harmonic balance
+        # take 7x the CPU on the shared machine
+        with threadpool_limits(1):
+            res = run_outputs(config, fe, out.parent, f"unknowns {args.point}")
     except StageError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1
     record = {"point": args.point, "overrides": json.loads(args.overrides), "fe": args.fe, **res}
     write_json(out, record)
+    print(f"unknowns {args.point}: {json.dumps(res['timings_s'])}", file=sys.stderr)
     return 0
 
 

@@ -6,16 +6,21 @@ three designs in the unit cube of their quantiles ``u`` (0 = low end, 1 = high e
 - ``morris``: Morris (1991) trajectories on a ``levels``-level grid, one factor moved by
   ``delta = levels / (2 (levels - 1))`` per step, in the layout SALib's Morris analyser
   reads (``trajectories * (k + 1)`` rows);
-- ``train``: a Latin hypercube that, with the Morris points, trains the surrogate;
+- ``train``: a Latin hypercube that, with the Morris points, trains the surrogate; its
+  coordinates of the keys that change the FE body come from a smaller hypercube, each
+  value shared by ``train_points_per_body`` points (:func:`nested_hypercube`);
 - ``holdout``: a second Latin hypercube, never trained on, that validates it.
 
 Each sample point becomes a point of the sweeps machinery: a dict of dotted-key
-overrides with a stable id (:func:`sweeps.design.point_id`). Its FE id is the id of its
-geometry and FE overrides alone, so points that differ only in dynamics keys share
-one FE job. The trajectories are drawn here with NumPy rather than SALib's sampler
-because the Snakefile builds the design at every parse and SALib's import costs
-2-3 s there; ``SALib.analyze.morris`` reads them (tests/test_unknowns.py checks the
-pair on a function with known elementary effects).
+overrides with a stable id (:func:`sweeps.design.point_id`). Its FE id is the id of the
+overrides that change the FE body (mesh and condensed compliance: the bore, the gauge
+position, FE settings) alone. The keys of :data:`GAP_KEYS` change only the unloaded
+gaps of the contact problem (the tip reliefs, the backlash thinning, the tooth
+deviations), so points that differ only in them, or in dynamics keys, share one FE
+body and re-solve the contact on it (:mod:`sweeps.study`). The trajectories are drawn
+here with NumPy rather than SALib's sampler because the Snakefile builds the design at
+every parse and SALib's import costs 2-3 s there; ``SALib.analyze.morris`` reads them
+(tests/test_unknowns.py checks the pair on a function with known elementary effects).
 """
 
 from __future__ import annotations
@@ -38,6 +43,22 @@ FE_SECTIONS = ("geometry", "fem")
 NORMAL_TAIL = 0.001
 #: The study's designs, in the order their points are listed.
 DESIGNS = ("morris", "train", "holdout")
+#: Geometry keys (prefixes) that change only the unloaded gaps of the FE contact problem,
+#: by micrometres, not the FE body: a point re-solves the contact with its own gaps on
+#: the condensed compliance of its body (docs/unknowns.md states the error of this).
+GAP_KEYS = (
+    "geometry.gear_a.relief.",
+    "geometry.gear_b.relief.",
+    "geometry.backlash_mm",
+    "geometry.deviations.",
+)
+
+
+def changes_body(key: str) -> bool:
+    """Whether a config key changes the FE body (mesh, compliance) of a study point."""
+    if key.split(".")[0] not in FE_SECTIONS:
+        return False
+    return not any(key == g or key.startswith(g) for g in GAP_KEYS)
 
 
 @dataclass(frozen=True)
@@ -181,20 +202,44 @@ def parse_unknowns(items: list[dict[str, Any]]) -> list[Unknown]:
     return out
 
 
-def output_names(steady_Hz: list[float], modes: list[int]) -> list[str]:
-    """The study's scalar outputs, in order."""
+def output_names(steady_Hz: list[float], modes: list[int], deviations: bool = False) -> list[str]:
+    """The study's scalar outputs, in order (``deviations``: also the mesh-force K_V of the
+    manufactured pair, ``kv_mesh_dev_{f}Hz``, mean over the study's realizations)."""
     out = ["gauge_pp_microstrain"]
     for f in steady_Hz:
         out += [f"kv_mesh_{number(f)}Hz", f"kv_gauge_{number(f)}Hz"]
+        if deviations:
+            out.append(f"kv_mesh_dev_{number(f)}Hz")
     out += ["peak_kv", "peak_frequency_Hz"]
     out += [f"mode_{m}_Hz" for m in modes]
     return out
 
 
+def with_deviations(config: dict[str, Any]) -> bool:
+    """Whether the study's runs include the manufactured pair (tooth deviations drawn,
+    ``analysis.uncertainty.deviation_realizations`` > 0)."""
+    src = config["geometry"]["deviations"]["source"]
+    return src != "none" and int(config["analysis"]["uncertainty"]["deviation_realizations"]) > 0
+
+
+def deviation_sets(config: dict[str, Any]) -> list[tuple[str, int]]:
+    """``(devset, realization)`` of the manufactured pairs a study point runs: realizations
+    1 .. ``deviation_realizations`` of its accuracy grade (the same random numbers at every
+    grade and point), or the measured tables' one; [] without deviations."""
+    if not with_deviations(config):
+        return []
+    dev = config["geometry"]["deviations"]
+    if dev["source"] == "table":
+        return [("measured", 1)]
+    n = int(config["analysis"]["uncertainty"]["deviation_realizations"])
+    return [(f"grade{int(dev['accuracy_grade'])}", k) for k in range(1, n + 1)]
+
+
 def check_measurements(config: dict[str, Any]) -> None:
     """Every ``analysis.measurements`` entry must name an output of the study."""
     names = output_names(config["dynamics"]["steady"]["mesh_frequencies_Hz"],
-                         config["analysis"]["uncertainty"]["modes"])  # fmt: skip
+                         config["analysis"]["uncertainty"]["modes"],
+                         with_deviations(config))  # fmt: skip
     for i, m in enumerate(config["analysis"]["measurements"]):
         if m["output"] not in names:
             raise ConfigError(
@@ -242,6 +287,22 @@ def latin_hypercube(n: int, k: int, seed: int) -> np.ndarray:
     return (strata + rng.random((n, k))) / n
 
 
+def nested_hypercube(n: int, body: list[bool], per_body: int, seed: int) -> np.ndarray:
+    """``n`` points in [0, 1]^k whose ``body`` coordinates take ``ceil(n / per_body)``
+    values (a Latin hypercube of its own), each shared by ``per_body`` points, and whose
+    other coordinates are a Latin hypercube of all ``n``: every body (mesh, condensation)
+    serves several runs. ``per_body`` 1 (or no body coordinate) is a plain Latin
+    hypercube."""
+    u = latin_hypercube(n, len(body), seed)
+    cols = np.flatnonzero(body)
+    if per_body <= 1 or n == 0 or not cols.size:
+        return u
+    n_b = math.ceil(n / per_body)
+    ub = latin_hypercube(n_b, cols.size, seed + 1000)
+    u[:, cols] = ub[np.arange(n) % n_b]
+    return u
+
+
 def _round(x: float) -> float:
     # 6 significant digits: readable ids, and the same id for the same value
     return float(f"{x:.6g}")
@@ -257,10 +318,16 @@ def plan(config: dict[str, Any]) -> Study:
         "morris": morris_trajectories(
             k, int(p["morris_trajectories"]), int(p["morris_levels"]), seed
         ),  # fmt: skip
-        "train": latin_hypercube(int(p["train_points"]), k, seed + 1),
+        "train": nested_hypercube(
+            int(p["train_points"]),
+            [changes_body(u.key) for u in unknowns],
+            int(p["train_points_per_body"]),
+            seed + 1,
+        ),  # fmt: skip
         "holdout": latin_hypercube(int(p["holdout_points"]), k, seed + 2),
     }
     base = study_base(config)
+    _check_deviation_unknowns(unknowns, base)
     points: dict[str, dict[str, StudyPoint]] = {d: {} for d in DESIGNS}
     fe: dict[str, dict[str, Any]] = {}
     for design, us in samples.items():
@@ -273,12 +340,34 @@ def plan(config: dict[str, Any]) -> Study:
             merged = copy.deepcopy(base)
             for key, value in over.items():
                 apply_override(merged, key, value, f"analysis.unknowns point {pid}")
-            fe_over = {k_: v for k_, v in over.items() if k_.split(".")[0] in FE_SECTIONS}
+            fe_over = {k_: v for k_, v in over.items() if changes_body(k_)}
             fe_id = f"fe-{point_id(fe_over)[-8:]}" if fe_over else "fe-nominal"
-            fe.setdefault(fe_id, merged)
+            if fe_id not in fe:  # the body: the base config with the body's keys only
+                body = copy.deepcopy(base)
+                for key, value in fe_over.items():
+                    apply_override(body, key, value, f"analysis.unknowns body {fe_id}")
+                fe[fe_id] = body
             points[design][pid] = StudyPoint(design, pid, tuple(map(float, row)), over, fe_id,
                                              merged)  # fmt: skip
     return Study(unknowns, points, fe)
+
+
+def _check_deviation_unknowns(unknowns: list[Unknown], base: dict[str, Any]) -> None:
+    """An unknown of the tooth deviations needs deviations drawn in the study's runs."""
+    for u in unknowns:
+        if u.key.startswith("geometry.deviations.") and not with_deviations(base):
+            raise ConfigError(
+                f"config key analysis.unknowns: {u.key} is an unknown but the study runs no "
+                "manufactured pair: set geometry.deviations.source to iso1328 and "
+                "analysis.uncertainty.deviation_realizations > 0"
+            )
+        if u.key == "geometry.deviations.accuracy_grade" and \
+                base["geometry"]["deviations"]["source"] != "iso1328":  # fmt: skip
+            raise ConfigError(
+                "config key analysis.unknowns: geometry.deviations.accuracy_grade is an "
+                "unknown, so geometry.deviations.source must be iso1328, got "
+                f"{base['geometry']['deviations']['source']!r}"
+            )
 
 
 def study_base(config: dict[str, Any]) -> dict[str, Any]:

@@ -43,21 +43,31 @@ def test_latin_hypercube_fills_every_stratum():
         assert sorted(np.floor(u[:, j] * 10).astype(int)) == list(range(10))
 
 
-def test_default_plan_shares_fe_only_where_dynamics_keys_vary():
+def test_default_plan_shares_fe_bodies_where_only_gaps_or_dynamics_vary():
     study = ud.plan(_config())
     pts = study.all_points()
-    assert study.n_runs == 4 * 7 + 12 + 6
+    assert study.n_runs == 4 * 8 + 40 + 10
     by_fe: dict[str, list] = {}
     for p in pts:
         by_fe.setdefault(p.fe_id, []).append(p)
-    for group in by_fe.values():
-        fe_values = {
-            tuple((k, v) for k, v in p.overrides.items() if not k.startswith("dynamics"))
-            for p in group
+    for fe_id, group in by_fe.items():
+        body_values = {
+            tuple((k, v) for k, v in p.overrides.items() if ud.changes_body(k)) for p in group
         }
-        assert len(fe_values) == 1
-    # a Morris step of the damping ratio reuses the FE of the point before it
-    assert len(study.fe) < len(pts)
+        assert len(body_values) == 1
+        # the body itself carries the base config's reliefs, backlash and grade
+        body = study.fe[fe_id]
+        assert body["geometry"]["gear_a"]["relief"]["v_max_um"] == 30.0
+        assert body["geometry"]["backlash_mm"] == 0.075
+        ((_, bore), (_, angle)) = next(iter(body_values))
+        assert body["geometry"]["bore_radius_mm"] == bore
+        assert body["fem"]["gauges"]["tangent_angle_deg"] == angle
+    # only the bore and the gauge angle change the body: a Morris trajectory has three
+    assert len(study.fe) <= 3 * 4 + 40 + 10
+    assert not ud.changes_body("geometry.gear_b.relief.v_max_um")
+    assert not ud.changes_body("geometry.deviations.accuracy_grade")
+    assert not ud.changes_body("dynamics.mesh_damping_ratio")
+    assert ud.changes_body("geometry.bore_radius_mm") and ud.changes_body("fem.mesh.h_contact_mm")
     for p in pts:
         assert p.config["fem"]["torques_Nm"] == [p.config["dynamics"]["torque_Nm"]]
         v = p.overrides["geometry.gear_a.relief.v_max_um"]
@@ -205,7 +215,7 @@ def test_workflow_plans_one_fe_job_per_fe_setting(tmp_path):
     work = copy_project(tmp_path / "proj", c)
     study = ud.plan(cfg.validate(yaml.safe_load((work / "config.yaml").read_text())))
     jobs = planned_jobs(work, "unknowns")
-    assert jobs["unknowns_point"] == study.n_runs == 2 * 7 + 2 + 2
+    assert jobs["unknowns_point"] == study.n_runs == 2 * 8 + 2 + 2
     assert jobs["unknowns_fe"] == len(study.fe) < study.n_runs
     assert jobs["unknowns_study"] == 1
 
@@ -224,6 +234,18 @@ def test_a_config_the_study_cannot_run_stops_only_its_target(tmp_path):
     assert proc.returncode != 0
     assert "analysis.measurements.1.output" in proc.stdout and "kv_gauge_6533Hz" in proc.stdout
     assert snakemake(work, "-n", "--cores", "1", check=False).returncode == 0
+
+
+def test_grade_unknown_needs_the_manufactured_pair_and_adds_its_output():
+    c = _config()
+    names = ud.output_names([6533.0], [5], ud.with_deviations(c))
+    assert "kv_mesh_dev_6533Hz" in names
+    assert ud.deviation_sets(c) == [("grade5", 1), ("grade5", 2), ("grade5", 3)]
+    c["geometry"]["deviations"]["source"] = "none"
+    with pytest.raises(ConfigError, match="geometry.deviations.accuracy_grade"):
+        ud.plan(c)
+    c["analysis"]["unknowns"] = c["analysis"]["unknowns"][:-1]
+    assert not ud.deviation_sets(c) and len(ud.plan(c).unknowns) == 6
 
 
 def test_integer_unknown_takes_each_integer_equally_often():

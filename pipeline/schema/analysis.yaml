@@ -330,6 +330,7 @@ properties:
       - {key: geometry.backlash_mm, distribution: uniform, low: 0.05, high: 0.1, source: "usual 0.05-0.10 mm for this size"}
       - {key: geometry.bore_radius_mm, distribution: uniform, low: 35.0, high: 55.0, source: "not published; rim of 1.2 to 2.8 modules under the root for the 45 mm default"}
       - {key: fem.gauges.tangent_angle_deg, distribution: uniform, low: 36.0, high: 42.0, source: "gauge position not published; 38.9 deg fits 1017 microstrain, +-3 deg is about +-0.3 mm along the fillet"}
+      - {key: geometry.deviations.accuracy_grade, distribution: uniform, low: 4, high: 6, source: "ISO 1328-1 class of the test gears not published; aerospace test gears are made to 4-5, 6 the next coarser"}
     items:
       type: object
       description: "one unknown: a dotted config key and its distribution"
@@ -353,13 +354,16 @@ properties:
       seed: {type: integer, description: "seed of the sample designs, the Sobol sample and the sampler, -", minimum: 0, default: 1}
       morris_trajectories: {type: integer, description: "Morris trajectories (each is number of unknowns + 1 model runs), -", minimum: 2, maximum: 100, default: 4}
       morris_levels: {type: integer, description: "levels of the Morris grid (even), -", minimum: 2, maximum: 20, default: 4}
-      train_points: {type: integer, description: "Latin-hypercube model runs added to the Morris runs to train the surrogate, -", minimum: 0, maximum: 1000, default: 12}
-      holdout_points: {type: integer, description: "Latin-hypercube model runs that validate the surrogate (never trained on), -", minimum: 2, maximum: 1000, default: 6}
+      train_points: {type: integer, description: "Latin-hypercube model runs added to the Morris runs to train the surrogate, -", minimum: 0, maximum: 1000, default: 40}
+      train_points_per_body: {type: integer, description: "training runs that share one FE body (the values of the unknowns that change the mesh or the condensation: bore, gauge angle, FE settings), drawn as a Latin hypercube of their own; 1 = every training run its own body, -", minimum: 1, maximum: 100, default: 5}
+      holdout_points: {type: integer, description: "Latin-hypercube model runs that validate the surrogate (never trained on), -", minimum: 2, maximum: 1000, default: 10}
       base:
         type: object
         description: "dotted-key overrides of every study point before the unknowns (FE and dynamics settings of the study runs); the FE runs at dynamics.torque_Nm only"
         propertyNames: {pattern: "^(geometry|fem|dynamics)(\\.[A-Za-z0-9_]+)+$"}
-        default: {dynamics.periodic.resolution_Hz: 10.0, dynamics.steady.transient_s: 0.5}
+        default: {fem.positions_per_period: 16, fem.mesh.h_contact_mm: 0.25, dynamics.periodic.resolution_Hz: 20.0, dynamics.periodic.n_harmonics: 40, dynamics.steady.transient_s: 0.5}
+      deviation_realizations: {type: integer, description: "realizations of the tooth deviations (geometry.deviations, 1 .. n, the same random numbers at every point and grade) each study point runs on the manufactured pair: its kv_mesh_dev_{f}Hz outputs are their mean; 0 = the ideal pair only, -", minimum: 0, maximum: 50, default: 3}
+      max_relative_rmse: {type: number, description: "the surrogate passes its held-out validation for an output when its RMSE there is at most this fraction of the held-out runs' spread (standard deviation); Sobol indices and identification are reported only for outputs that pass, -", exclusiveMinimum: 0, maximum: 1, default: 0.3}
       modes: {type: array, description: "mode numbers (1-based) whose natural frequency at the FE midrange stiffness is an output (the mesh-sensitive ones), -", items: {type: integer, minimum: 1, maximum: 17}, default: [5, 8, 9, 13]}
       sobol_samples: {type: integer, description: "base sample N of the Sobol indices on the surrogate (N (2k + 2) evaluations), -", minimum: 64, maximum: 65536, default: 1024}
       influential_fraction: {type: number, description: "an unknown enters the Sobol analysis when its Morris mu* reaches this fraction of the largest for some output; the others stay at their config values, -", minimum: 0, maximum: 1, default: 0.05}
