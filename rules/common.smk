@@ -1054,9 +1054,10 @@ def unk_point_params(wc):
 
 
 def unk_points(design):
-    """Input function: point.json of every point of a design, in sample order."""
+    """Input function: point.json of every sample of a design, in sample order (a sample
+    drawn twice is run once and listed twice)."""
     return lambda wc: [
-        f"{UNK_DIR}/{design}/{pid}/point.json" for pid in unknowns_study().points[design]
+        f"{UNK_DIR}/{design}/{pid}/point.json" for pid in unknowns_study().order[design]
     ]
 
 

@@ -6,10 +6,14 @@ three designs in the unit cube of their quantiles ``u`` (0 = low end, 1 = high e
 - ``morris``: Morris (1991) trajectories on a ``levels``-level grid, one factor moved by
   ``delta = levels / (2 (levels - 1))`` per step, in the layout SALib's Morris analyser
   reads (``trajectories * (k + 1)`` rows);
-- ``train``: a Latin hypercube that, with the Morris points, trains the surrogate; its
-  coordinates of the keys that change the FE body come from a smaller hypercube, each
-  value shared by ``train_points_per_body`` points (:func:`nested_hypercube`);
-- ``holdout``: a second Latin hypercube, never trained on, that validates it.
+- ``train``: space-filling points (a scrambled Halton sequence) that, with the Morris
+  points, train the surrogate; their coordinates of the keys that change the FE body
+  come from a sequence of their own, each value shared by ``train_points_per_body``
+  consecutive points (:func:`nested_sequence`);
+- ``holdout``: a second sequence, never trained on, that validates it.
+
+Both sequences keep their first points when they grow: more training or held-out runs
+add runs and redo none.
 
 Each sample point becomes a point of the sweeps machinery: a dict of dotted-key
 overrides with a stable id (:func:`sweeps.design.point_id`). Its FE id is the id of the
@@ -128,6 +132,9 @@ class Study:
     unknowns: list[Unknown]
     points: dict[str, dict[str, StudyPoint]]
     fe: dict[str, dict[str, Any]] = field(repr=False)
+    #: point ids of each design in sample order, a repeated sample repeated (the Morris
+    #: analysis reads the trajectories row by row)
+    order: dict[str, list[str]] = field(default_factory=dict, repr=False)
 
     def all_points(self) -> list[StudyPoint]:
         """Every point, design by design (a point of two designs is listed in each)."""
@@ -287,19 +294,29 @@ def latin_hypercube(n: int, k: int, seed: int) -> np.ndarray:
     return (strata + rng.random((n, k))) / n
 
 
-def nested_hypercube(n: int, body: list[bool], per_body: int, seed: int) -> np.ndarray:
-    """``n`` points in [0, 1]^k whose ``body`` coordinates take ``ceil(n / per_body)``
-    values (a Latin hypercube of its own), each shared by ``per_body`` points, and whose
-    other coordinates are a Latin hypercube of all ``n``: every body (mesh, condensation)
-    serves several runs. ``per_body`` 1 (or no body coordinate) is a plain Latin
-    hypercube."""
-    u = latin_hypercube(n, len(body), seed)
+def halton(n: int, k: int, seed: int) -> np.ndarray:
+    """The first ``n`` points of a scrambled Halton sequence in [0, 1]^k: space-filling,
+    and the first ``n`` points are the same for every larger ``n`` (a design grows by
+    new runs only)."""
+    from scipy.stats import qmc
+
+    if n == 0:
+        return np.empty((0, k))
+    return qmc.Halton(k, scramble=True, seed=seed).random(n)
+
+
+def nested_sequence(n: int, body: list[bool], per_body: int, seed: int) -> np.ndarray:
+    """``n`` points in [0, 1]^k (:func:`halton`) whose ``body`` coordinates are shared by
+    ``per_body`` consecutive points, from a sequence of their own: every FE body (mesh,
+    condensation) serves several runs, and the first ``n`` points stay the same for a
+    larger ``n``. ``per_body`` 1 (or no body coordinate) is the plain sequence."""
+    u = halton(n, len(body), seed)
     cols = np.flatnonzero(body)
     if per_body <= 1 or n == 0 or not cols.size:
         return u
     n_b = math.ceil(n / per_body)
-    ub = latin_hypercube(n_b, cols.size, seed + 1000)
-    u[:, cols] = ub[np.arange(n) % n_b]
+    ub = halton(n_b, cols.size, seed + 1000)
+    u[:, cols] = ub[np.arange(n) // per_body]
     return u
 
 
@@ -318,17 +335,18 @@ def plan(config: dict[str, Any]) -> Study:
         "morris": morris_trajectories(
             k, int(p["morris_trajectories"]), int(p["morris_levels"]), seed
         ),  # fmt: skip
-        "train": nested_hypercube(
+        "train": nested_sequence(
             int(p["train_points"]),
             [changes_body(u.key) for u in unknowns],
             int(p["train_points_per_body"]),
             seed + 1,
         ),  # fmt: skip
-        "holdout": latin_hypercube(int(p["holdout_points"]), k, seed + 2),
+        "holdout": halton(int(p["holdout_points"]), k, seed + 2),
     }
     base = study_base(config)
     _check_deviation_unknowns(unknowns, base)
     points: dict[str, dict[str, StudyPoint]] = {d: {} for d in DESIGNS}
+    order: dict[str, list[str]] = {d: [] for d in DESIGNS}
     fe: dict[str, dict[str, Any]] = {}
     for design, us in samples.items():
         for row in us:
@@ -337,6 +355,7 @@ def plan(config: dict[str, Any]) -> Study:
                 for u, x in zip(unknowns, row, strict=True)
             }
             pid = f"{design}-{point_id(over)[-8:]}"
+            order[design].append(pid)
             merged = copy.deepcopy(base)
             for key, value in over.items():
                 apply_override(merged, key, value, f"analysis.unknowns point {pid}")
@@ -349,7 +368,7 @@ def plan(config: dict[str, Any]) -> Study:
                 fe[fe_id] = body
             points[design][pid] = StudyPoint(design, pid, tuple(map(float, row)), over, fe_id,
                                              merged)  # fmt: skip
-    return Study(unknowns, points, fe)
+    return Study(unknowns, points, fe, order)
 
 
 def _check_deviation_unknowns(unknowns: list[Unknown], base: dict[str, Any]) -> None:

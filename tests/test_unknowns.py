@@ -43,10 +43,31 @@ def test_latin_hypercube_fills_every_stratum():
         assert sorted(np.floor(u[:, j] * 10).astype(int)) == list(range(10))
 
 
+def test_nested_sequence_shares_bodies_and_grows_without_redoing_runs():
+    body = [False, True, False, True]
+    u = ud.nested_sequence(12, body, 4, seed=3)
+    assert len({tuple(r) for r in u[:, [1, 3]]}) == 3  # 12 runs, 4 per body
+    assert len({tuple(r) for r in u[:, [0, 2]]}) == 12
+    assert np.array_equal(ud.nested_sequence(20, body, 4, seed=3)[:12], u)
+    # space-filling: every quarter of each coordinate holds 2-4 of the 12 runs
+    for j in (0, 2):
+        counts = np.bincount(np.floor(u[:, j] * 4).astype(int), minlength=4)
+        assert counts.min() >= 2 and counts.max() <= 4
+
+
+def test_repeated_morris_sample_is_run_once_and_listed_in_order():
+    c = _config(morris_trajectories=6)
+    c["analysis"]["unknowns"] = c["analysis"]["unknowns"][:1]  # 1 unknown: few distinct rows
+    study = ud.plan(c)
+    assert len(study.order["morris"]) == 6 * 2
+    assert len(study.points["morris"]) < 12  # a 4-level grid repeats rows
+    assert set(study.order["morris"]) == set(study.points["morris"])
+
+
 def test_default_plan_shares_fe_bodies_where_only_gaps_or_dynamics_vary():
     study = ud.plan(_config())
     pts = study.all_points()
-    assert study.n_runs == 4 * 8 + 40 + 10
+    assert study.n_runs == 4 * 8 + 24 + 8
     by_fe: dict[str, list] = {}
     for p in pts:
         by_fe.setdefault(p.fe_id, []).append(p)
@@ -63,7 +84,7 @@ def test_default_plan_shares_fe_bodies_where_only_gaps_or_dynamics_vary():
         assert body["geometry"]["bore_radius_mm"] == bore
         assert body["fem"]["gauges"]["tangent_angle_deg"] == angle
     # only the bore and the gauge angle change the body: a Morris trajectory has three
-    assert len(study.fe) <= 3 * 4 + 40 + 10
+    assert len(study.fe) <= 3 * 4 + 24 // 4 + 8
     assert not ud.changes_body("geometry.gear_b.relief.v_max_um")
     assert not ud.changes_body("geometry.deviations.accuracy_grade")
     assert not ud.changes_body("dynamics.mesh_damping_ratio")
