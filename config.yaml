@@ -85,10 +85,10 @@ analysis:
     - {key: geometry.bore_radius_mm, distribution: uniform, low: 35.0, high: 55.0, source: "not published; rim of 1.2 to 2.8 modules under the root for the 45 mm default"}
     - {key: fem.gauges.tangent_angle_deg, distribution: uniform, low: 36.0, high: 42.0, source: "gauge position not published; 38.9 deg fits 1017 microstrain, +-3 deg is about +-0.3 mm along the fillet"}
     - {key: geometry.deviations.accuracy_grade, distribution: uniform, low: 4, high: 6, source: "ISO 1328-1 class of the test gears not published; aerospace test gears are made to 4-5, 6 the next coarser"}
-  uncertainty:                       # 4 x 8 Morris + 24 training + 8 held-out runs, 24 FE bodies (docs/unknowns.md)
+  uncertainty:                       # 4 x 8 Morris + 32 training + 8 held-out runs, 26 FE bodies (docs/unknowns.md)
     morris_trajectories: 4
-    train_points: 24
-    train_points_per_body: 4           # 6 FE bodies (bore and gauge angle) for the 24
+    train_points: 32
+    train_points_per_body: 4           # 8 FE bodies (bore and gauge angle) for the 32
     holdout_points: 8
     deviation_realizations: 3          # manufactured pairs per point (kv_mesh_dev_{f}Hz: their mean)
     base: {fem.positions_per_period: 16, fem.mesh.h_contact_mm: 0.25, dynamics.periodic.resolution_Hz: 20.0, dynamics.periodic.n_harmonics: 40, dynamics.steady.transient_s: 0.5}   # the study runs' settings (error: docs/unknowns.md)

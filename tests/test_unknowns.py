@@ -241,6 +241,21 @@ def test_workflow_plans_one_fe_job_per_fe_setting(tmp_path):
     assert jobs["unknowns_study"] == 1
 
 
+def test_summary_takes_the_study_section_once_the_study_has_run(tmp_path):
+    """Dry runs: without results/unknowns/study.json the summary has no study input; with
+    it, the summary command gets the study's section."""
+    from tests.workflow_utils import copy_project, snakemake
+
+    work = copy_project(tmp_path / "proj")
+    target = ["-n", "-p", "--cores", "1", "results/summary.md"]
+    assert "--unknowns" not in snakemake(work, *target).stdout
+    unk = work / "results" / "unknowns"
+    unk.mkdir(parents=True)
+    (unk / "study.json").write_text("{}")
+    (unk / "summary.md").write_text("## Unknown inputs\n")
+    assert "--unknowns results/unknowns/summary.md" in snakemake(work, *target).stdout
+
+
 def test_a_config_the_study_cannot_run_stops_only_its_target(tmp_path):
     """A measured K_V at a speed the steady runs lack: `snakemake unknowns` stops before
     any job, naming the key; the default target still plans."""

@@ -354,9 +354,9 @@ properties:
       seed: {type: integer, description: "seed of the sample designs, the Sobol sample and the sampler, -", minimum: 0, default: 1}
       morris_trajectories: {type: integer, description: "Morris trajectories (each is number of unknowns + 1 model runs), -", minimum: 2, maximum: 100, default: 4}
       morris_levels: {type: integer, description: "levels of the Morris grid (even), -", minimum: 2, maximum: 20, default: 4}
-      train_points: {type: integer, description: "Latin-hypercube model runs added to the Morris runs to train the surrogate, -", minimum: 0, maximum: 1000, default: 24}
+      train_points: {type: integer, description: "model runs (a scrambled Halton sequence) added to the Morris runs to train the surrogate, -", minimum: 0, maximum: 1000, default: 32}
       train_points_per_body: {type: integer, description: "training runs that share one FE body (the values of the unknowns that change the mesh or the condensation: bore, gauge angle, FE settings), drawn as a Latin hypercube of their own; 1 = every training run its own body, -", minimum: 1, maximum: 100, default: 4}
-      holdout_points: {type: integer, description: "Latin-hypercube model runs that validate the surrogate (never trained on), -", minimum: 2, maximum: 1000, default: 8}
+      holdout_points: {type: integer, description: "model runs (a second Halton sequence) that validate the surrogate (never trained on), -", minimum: 2, maximum: 1000, default: 8}
       base:
         type: object
         description: "dotted-key overrides of every study point before the unknowns (FE and dynamics settings of the study runs); the FE runs at dynamics.torque_Nm only"
