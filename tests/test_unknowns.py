@@ -67,7 +67,7 @@ def test_repeated_morris_sample_is_run_once_and_listed_in_order():
 def test_default_plan_shares_fe_bodies_where_only_gaps_or_dynamics_vary():
     study = ud.plan(_config())
     pts = study.all_points()
-    assert study.n_runs == 4 * 8 + 24 + 8
+    assert study.n_runs == 4 * 8 + 32 + 8
     by_fe: dict[str, list] = {}
     for p in pts:
         by_fe.setdefault(p.fe_id, []).append(p)
@@ -84,7 +84,7 @@ def test_default_plan_shares_fe_bodies_where_only_gaps_or_dynamics_vary():
         assert body["geometry"]["bore_radius_mm"] == bore
         assert body["fem"]["gauges"]["tangent_angle_deg"] == angle
     # only the bore and the gauge angle change the body: a Morris trajectory has three
-    assert len(study.fe) <= 3 * 4 + 24 // 4 + 8
+    assert len(study.fe) <= 3 * 4 + 32 // 4 + 8
     assert not ud.changes_body("geometry.gear_b.relief.v_max_um")
     assert not ud.changes_body("geometry.deviations.accuracy_grade")
     assert not ud.changes_body("dynamics.mesh_damping_ratio")
