@@ -400,6 +400,9 @@ def study_base(config: dict[str, Any]) -> dict[str, Any]:
     merged["fem"]["position_chunks"] = 1
     for key, value in (config["analysis"]["uncertainty"]["base"] or {}).items():
         apply_override(merged, key, value, "config key analysis.uncertainty.base")
+    # the points vary the deviations' grade on purpose; the ISO 6336 overlay, which takes
+    # the other edition's grade, is no output of the study
+    merged["analysis"]["iso6336"]["grade_differs_from_deviations"] = True
     g = config["analysis"]["gauges"]["torque_Nm"]
     if float(g) != float(config["dynamics"]["torque_Nm"]):
         raise ConfigError(
