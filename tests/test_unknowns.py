@@ -330,3 +330,15 @@ def test_study_analysis_writes_indices_identification_and_summary(tmp_path):
     unknowns_figures.sensitivity_figure(study, tmp_path / "s.png")
     unknowns_figures.identification_figure(study, tmp_path / "i.png")
     assert (tmp_path / "s.png").stat().st_size > 0 and (tmp_path / "i.png").stat().st_size > 0
+
+
+def test_default_study_corners_pass_the_config_checks():
+    """The default unknowns, every one at its low and at its high end, pass the checks a
+    sweep point gets (the grade unknown moves the deviations' grade away from the ISO 6336
+    overlay's on purpose)."""
+    from sweeps import design as sweeps_design
+
+    c = _config()
+    study = ud.plan(c)
+    assert "geometry.deviations.accuracy_grade" in [u.key for u in study.unknowns]
+    ud.check_extremes(study, sweeps_design._check_point)
