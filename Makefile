@@ -40,11 +40,13 @@ sensitivity poincare studies: setup
 	$(BIN)/snakemake --cores $(CORES) $@
 
 # Two pytest workers (one per core); a test file stays on one worker, so its
-# module fixtures (a finished tiny workflow, a SLURM cluster) are built once. The
-# files go out in the order tests/conftest.py gives them (the longest first), not
-# xdist's default by number of tests.
+# module fixtures (a SLURM cluster) are built once, and the finished tiny workflow
+# that several files read is built once for both workers (tests/conftest.py,
+# `tiny_workflow`). The files go out in the order tests/conftest.py gives them (the
+# longest first), not xdist's default by number of tests; the 25 slowest tests are
+# listed at the end.
 test: setup browser dynamics/__pycache__/.warm
-	$(BIN)/python -m pytest -q -n $(CORES) --dist loadfile --no-loadscope-reorder
+	$(BIN)/python -m pytest -q -n $(CORES) --dist loadfile --no-loadscope-reorder --durations=25
 
 # The report's browser test (tests/test_report_rules.py) runs Debian's chromium: installed
 # here when it is missing and apt-get can run as root (a fresh CI machine); elsewhere the

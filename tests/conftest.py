@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 import matplotlib
+import pytest
 
 matplotlib.use("Agg")
 
@@ -77,15 +78,52 @@ def run_from_orbit(setup, model, response, f_mesh: float):
     )
 
 
-#: the longest test files, longest first (durations of a full run on two workers)
+@pytest.fixture(scope="session")
+def session_root(tmp_path_factory) -> Path:
+    """A temporary folder shared by every pytest-xdist worker of this session.
+
+    Each worker's base temporary folder lies in the session's (``.../pytest-N/popen-gw0``);
+    without xdist the session's own is used.
+    """
+    base = tmp_path_factory.getbasetemp()
+    return base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base
+
+
+@pytest.fixture(scope="session")
+def tiny_workflow(session_root):
+    """A scratch project on which the whole tiny workflow (tests/data/tiny_overrides.yaml,
+    the default target) ran once: built by the first worker that needs it, then shared.
+
+    Read only: a test that changes the project, its config or its results, works on a
+    copy (``workflow_utils.copy_workflow``); a test that wrote into it fails the session's
+    end of the worker that ran it (the sizes and times of results/ are checked).
+    """
+    from tests import workflow_utils as wf
+
+    def build(work: Path) -> None:
+        wf.copy_project(work, wf.tiny_config())
+        wf.snakemake(work, "--cores", "2", timeout=1500)
+
+    work = wf.shared_workflow(session_root, "tiny", build)
+    yield work
+    wf.check_unchanged(work)
+
+
+#: The long test files, in the order the workers start them. The first builds the shared
+#: tiny workflow (``tiny_workflow``); the second, the SLURM run, needs it only for its local
+#: reference, after its cluster run has started; the rerun matrix (its two halves share one
+#: workflow built from the tiny one) follows a file that needs neither, so that a worker
+#: seldom waits for a build the other one is doing. A worker takes a file's tests at once
+#: and the next file while it still has two tests or fewer to run.
 LONGEST = (
     "test_e2e.py",
-    "test_rerun_matrix.py",
     "test_slurm.py",
-    "test_mesh_tables.py",
-    "test_sweeps.py",
     "test_report_rules.py",
+    "test_rerun_matrix.py",
+    "test_sweeps.py",
+    "test_rerun_matrix_modules.py",
     "test_fem_workflow.py",
+    "test_mesh_tables.py",
     "test_report.py",
     "test_cluster.py",
 )

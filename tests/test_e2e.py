@@ -1,11 +1,12 @@
 """End to end: the whole workflow on a tiny config, what reruns after a change, kill and recover.
 
-These run Snakemake on a scratch copy of the project (slow; they run in CI).
+These run Snakemake on a scratch copy of the project (slow; they run in CI). The finished
+tiny workflow is the session's shared one (``tiny_workflow``, tests/conftest.py): the tests
+that only read it use it as it is, those that change it a copy of it.
 """
 
 from __future__ import annotations
 
-import copy
 import os
 import signal
 import subprocess
@@ -15,29 +16,14 @@ from pathlib import Path
 import pytest
 import yaml
 
-from tests.conftest import ROOT
-from tests.workflow_utils import SNAKEMAKE, copy_project, planned_jobs, snakemake
-
-
-def _merge(base: dict, over: dict) -> dict:
-    out = copy.deepcopy(base)
-    for k, v in over.items():
-        out[k] = _merge(out.get(k, {}), v) if isinstance(v, dict) else v
-    return out
-
-
-def tiny_config() -> dict:
-    base = yaml.safe_load((ROOT / "config.yaml").read_text())
-    over = yaml.safe_load((ROOT / "tests" / "data" / "tiny_overrides.yaml").read_text())
-    return _merge(base, over)
-
-
-@pytest.fixture(scope="module")
-def built(tmp_path_factory) -> Path:
-    """A scratch project on which the whole tiny workflow has run once."""
-    work = copy_project(tmp_path_factory.mktemp("e2e"), tiny_config())
-    snakemake(work, "--cores", "2", timeout=1500)
-    return work
+from tests.workflow_utils import (
+    SNAKEMAKE,
+    copy_workflow,
+    planned_jobs,
+    snakemake,
+    tiny_config,  # noqa: F401
+)
+from tests.workflow_utils import merge as _merge  # noqa: F401 (imported from here elsewhere)
 
 
 def _with(work: Path, key: str, value) -> None:
@@ -51,7 +37,7 @@ def _with(work: Path, key: str, value) -> None:
 
 
 @pytest.mark.slow
-def test_tiny_workflow_writes_every_stage(built):
+def test_tiny_workflow_writes_every_stage(tiny_workflow):
     for rel in (
         "results/geometry/pair.json",
         "results/fem/summary.json",
@@ -59,31 +45,30 @@ def test_tiny_workflow_writes_every_stage(built):
         "results/dynamics/kv_linear.csv",
         "results/summary.md",
     ):
-        assert (built / rel).stat().st_size > 0, rel
-    assert planned_jobs(built) == {}, "a second run must have nothing to do"
+        assert (tiny_workflow / rel).stat().st_size > 0, rel
+    assert planned_jobs(tiny_workflow) == {}, "a second run must have nothing to do"
 
 
 @pytest.mark.slow
-def test_tiny_workflow_writes_the_kv_band_of_the_deviations(built):
+def test_tiny_workflow_writes_the_kv_band_of_the_deviations(tiny_workflow):
     """The default deviations (ISO grade 5, the tiny workflow's 2 realizations): the band,
     the order spectrum and the band figure, and the summary's lines at 6533 Hz."""
     from formats.table import read
     from report.band import STEADY_COLUMNS
 
-    band = read(built / "results/analysis/band/grade5/kv_band_steady.csv", STEADY_COLUMNS)
+    band = read(tiny_workflow / "results/analysis/band/grade5/kv_band_steady.csv", STEADY_COLUMNS)
     assert list(band["realizations"]) == [2.0]
     assert band["kv_min"][0] <= band["kv_median"][0] <= band["kv_max"][0]
     assert 0.5 < band["kv_gauge_median"][0] < 2.0
     for rel in ("orders_6533Hz.png", "orders_6533Hz.csv", "../kv_band.png"):
-        assert (built / "results/analysis/band/grade5" / rel).stat().st_size > 0, rel
-    summary = (built / "results/summary.md").read_text()
+        assert (tiny_workflow / "results/analysis/band/grade5" / rel).stat().st_size > 0, rel
+    summary = (tiny_workflow / "results/summary.md").read_text()
     assert "K_V of manufactured gears" in summary and "| grade5 | 6533 | 2 |" in summary
 
 
 @pytest.mark.slow
-def test_geometry_change_reruns_geometry_and_everything_downstream(built):
-    work = copy_project(built.parent / "geom", tiny_config())
-    _sync_results(built, work)
+def test_geometry_change_reruns_geometry_and_everything_downstream(tiny_workflow, tmp_path):
+    work = copy_workflow(tiny_workflow, tmp_path / "work")
     _with(work, "geometry.gear_a.relief.v_max_um", 25.0)
     jobs = planned_jobs(work)
     for rule in (
@@ -97,17 +82,15 @@ def test_geometry_change_reruns_geometry_and_everything_downstream(built):
 
 
 @pytest.mark.slow
-def test_figure_only_change_reruns_only_the_figure(built):
-    work = copy_project(built.parent / "fig", tiny_config())
-    _sync_results(built, work)
+def test_figure_only_change_reruns_only_the_figure(tiny_workflow, tmp_path):
+    work = copy_workflow(tiny_workflow, tmp_path / "work")
     _with(work, "geometry.figure.relief_magnification", 7.0)
     assert set(planned_jobs(work)) == {"geometry_figure", "all"}
 
 
 @pytest.mark.slow
-def test_mesh_damping_change_reruns_only_dynamics_and_report(built):
-    work = copy_project(built.parent / "damp", tiny_config())
-    _sync_results(built, work)
+def test_mesh_damping_change_reruns_only_dynamics_and_report(tiny_workflow, tmp_path):
+    work = copy_workflow(tiny_workflow, tmp_path / "work")
     _with(work, "dynamics.mesh_damping_ratio", 0.04)
     jobs = planned_jobs(work)
     assert jobs, "a damping change must rerun the dynamics"
@@ -117,17 +100,20 @@ def test_mesh_damping_change_reruns_only_dynamics_and_report(built):
 
 
 @pytest.mark.slow
-def test_html_report(built):
-    snakemake(built, "--cores", "1", "--report", "results/report.html", timeout=600)
-    html = (built / "results" / "report.html").read_text(errors="replace")
+def test_html_report(tiny_workflow, tmp_path):
+    work = copy_workflow(tiny_workflow, tmp_path / "work")
+    snakemake(work, "--cores", "1", "--report", "results/report.html", timeout=600)
+    html = (work / "results" / "report.html").read_text(errors="replace")
     assert "FE contact" in html and "Rig dynamics" in html
 
 
 @pytest.mark.slow
-def test_reduced_reproduction_writes_every_row_and_leaves_the_default_untouched(built):
+def test_reduced_reproduction_writes_every_row_and_leaves_the_default_untouched(
+    tiny_workflow, tmp_path
+):
     from tests.reproduction_workflow import run_and_check
 
-    run_and_check(built, built.parent / "paper")
+    run_and_check(tiny_workflow, tmp_path / "paper")
 
 
 def _job_pids(work: Path, marker: str) -> list[int]:
@@ -147,15 +133,14 @@ def _job_pids(work: Path, marker: str) -> list[int]:
 
 
 @pytest.mark.slow
-def test_killed_job_leaves_no_result_and_rerun_recovers_the_same(built):
+def test_killed_job_leaves_no_result_and_rerun_recovers_the_same(tiny_workflow, tmp_path):
     """kill -9 of Snakemake and of one of two parallel jobs; the other job finishes alone.
 
     Its output is complete but Snakemake's metadata marks it incomplete: without the
     default profile the rerun stops (IncompleteFilesException); with it (what
     `make run` uses) --unlock and a plain rerun recover the same results.
     """
-    work = copy_project(built.parent / "kill2", tiny_config()).resolve()
-    _sync_results(built, work)
+    work = copy_workflow(tiny_workflow, tmp_path / "work").resolve()
     dyn = work / "results" / "dynamics"
     targets = ["results/dynamics/kv_linear.csv", "results/dynamics/kv_nonlinear.csv"]
     reference = {t: (work / t).read_text() for t in targets}
@@ -198,9 +183,3 @@ def test_killed_job_leaves_no_result_and_rerun_recovers_the_same(built):
     snakemake(work, "--cores", "2", *targets, timeout=1500)
     for t in targets:
         assert (work / t).read_text() == reference[t], t
-
-
-def _sync_results(src: Path, dest: Path) -> None:
-    """Copy the results and Snakemake's metadata, keeping modification times."""
-    for name in ("results", ".snakemake"):
-        subprocess.run(["cp", "-a", str(src / name), str(dest)], check=True)

@@ -18,8 +18,8 @@ import pytest
 
 from dynamics.meshtable import MeshTableError, paper_law, read_ltca_table
 from tests.conftest import F0, ROOT
-from tests.test_e2e import _merge, tiny_config
-from tests.workflow_utils import copy_project, planned_jobs, snakemake
+from tests.workflow_utils import copy_project, planned_jobs, snakemake, tiny_config
+from tests.workflow_utils import merge as _merge
 
 EXAMPLE = ROOT / "data" / "example_ltca_150Nm_digitized.csv"
 

@@ -4,9 +4,10 @@ One small workflow runs to the end; then, for every leaf key of the schema (enum
 from pipeline/schema), a scratch copy gets that key changed to another valid value and a
 dry run (in-process, Snakemake API) must schedule exactly the rules declared to read it
 plus the rules downstream of them (pipeline/rerun.py); the same for a comment line
-appended to every project module. A failure names the key or module and the rules that
-rerun without reading it, or read it without rerunning: fix the command's ``PARAMS`` or
-the rule's ``dag_key`` (see pipeline/params.py). Also: docs/rerun.md is up to date.
+appended to every project module (tests/test_rerun_matrix_modules.py). A failure names
+the key or module and the rules that rerun without reading it, or read it without
+rerunning: fix the command's ``PARAMS`` or the rule's ``dag_key`` (see
+pipeline/params.py). Also: docs/rerun.md is up to date.
 """
 
 from __future__ import annotations
@@ -14,8 +15,6 @@ from __future__ import annotations
 import copy
 import os
 import shutil
-import subprocess
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -25,8 +24,16 @@ import yaml
 from pipeline import config as cfg
 from pipeline import params, rerun
 from tests.conftest import ROOT
-from tests.test_e2e import _merge, tiny_config
-from tests.workflow_utils import copy_project, snakemake, write_fitted_rig
+from tests.workflow_utils import (
+    check_unchanged,
+    copy_workflow,
+    merge,
+    prune_to_dag,
+    shared_workflow,
+    snakemake,
+    tiny_config,
+    write_fitted_rig,
+)
 
 #: The matrix workflow: the tiny config with one survey case and one value less in each
 #: list, so that every list can grow by a valid value.
@@ -177,21 +184,44 @@ def _changed_config(base: dict, key: str) -> dict:
     raise AssertionError(f"no valid new value for {key}: {errors}")
 
 
-@pytest.fixture(scope="module")
-def finished(tmp_path_factory) -> tuple[Path, dict]:
-    """A scratch project on which the matrix workflow has run to the end."""
-    config = _merge(tiny_config(), MATRIX)
-    work = copy_project(tmp_path_factory.mktemp("matrix"), config)
-    for name, src in (("rig_copy.yaml", "rig_table4.yaml"),
-                      ("published_copy.yaml", "published_results.yaml")):  # fmt: skip
-        shutil.copy2(work / "data" / src, work / "data" / name)
-    (work / "data" / "speed.csv").write_text("t_s,strain\n0,0\n")
-    (work / "data" / "reference.csv").write_text("t_s,strain\n0,0\n")
-    # the numba caches first, as make setup does (else every integrator job compiles)
-    env = dict(os.environ, PYTHONPATH=str(work))
-    subprocess.run([sys.executable, "-m", "pipeline.warm"], cwd=work, env=env, check=True)
-    snakemake(work, "--cores", "2", *rerun.TARGETS, timeout=2400)
-    shutil.copy2(work / "results" / "fem" / "force_approach.csv", work / "data" / "fa_copy.csv")
+def _build_matrix(tiny: Path):
+    """The build of the matrix workflow, from a copy of the finished tiny workflow ``tiny``:
+    the matrix config differs from the tiny one only in the cases and the studies, so the
+    geometry, FE, turn-table and linear-case jobs are up to date and only the rest runs.
+    The tiny run's files outside the matrix DAG (the other mesh laws') are deleted first,
+    so that a key that brings them back (a case added) plans their jobs as after a fresh
+    run of the matrix config."""
+
+    def build(work: Path) -> None:
+        copy_workflow(tiny, work)
+        config = merge(tiny_config(), MATRIX)
+        (work / "config.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
+        assert prune_to_dag(work, *rerun.TARGETS) > 0
+        for name, src in (("rig_copy.yaml", "rig_table4.yaml"),
+                          ("published_copy.yaml", "published_results.yaml")):  # fmt: skip
+            shutil.copy2(work / "data" / src, work / "data" / name)
+        (work / "data" / "speed.csv").write_text("t_s,strain\n0,0\n")
+        (work / "data" / "reference.csv").write_text("t_s,strain\n0,0\n")
+        snakemake(work, "--cores", "2", *rerun.TARGETS, timeout=2400)
+        shutil.copy2(work / "results/fem/force_approach.csv", work / "data" / "fa_copy.csv")
+
+    return build
+
+
+@pytest.fixture(scope="session")
+def matrix_workflow(session_root, tiny_workflow) -> Path:
+    """The finished matrix workflow, built once per session and shared (read only) by the
+    key matrix here and the module matrix (tests/test_rerun_matrix_modules.py), which
+    run on different workers."""
+    work = shared_workflow(session_root, "matrix", _build_matrix(tiny_workflow))
+    yield work
+    check_unchanged(work)
+
+
+@pytest.fixture
+def finished(matrix_workflow, tmp_path) -> tuple[Path, dict]:
+    """A private copy of the finished matrix workflow (its config and modules get edited)."""
+    work = copy_workflow(matrix_workflow, tmp_path / "matrix")
     SPECIAL["dynamics.mesh_tables.force_approach"] = str(work / "data" / "fa_copy.csv")
     full = cfg.validate(yaml.safe_load((work / "config.yaml").read_text()))
     return work, full
@@ -242,25 +272,6 @@ def test_every_config_key_reruns_exactly_its_readers(finished):
                 failures.append(failure)
     finally:
         (work / "config.yaml").write_text(original)
-    assert not failures, "\n".join(failures)
-
-
-@pytest.mark.slow
-def test_every_source_module_reruns_exactly_its_importers(finished):
-    work, _ = finished
-    failures = []
-    for module in rerun.source_modules(ROOT):
-        path = work / module
-        assert path.is_file(), f"{module} is not in the scratch copy"
-        text, stat = path.read_text(), path.stat()
-        path.write_text(text + "\n# an edit\n")
-        try:
-            failure = _compare(module, _dry(work))
-        finally:
-            path.write_text(text)
-            os.utime(path, ns=(stat.st_atime_ns, stat.st_mtime_ns))
-        if failure:
-            failures.append(failure)
     assert not failures, "\n".join(failures)
 
 

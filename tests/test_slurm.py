@@ -3,10 +3,11 @@
 ``scripts/slurm-single-node.sh`` (the README's recipe) installs Debian's
 ``slurm-wlm`` and ``munge`` when missing and starts munged, slurmctld and slurmd
 as root in a temporary state directory, without accounting storage. The tiny
-workflow then runs once locally and once with every job submitted by ``sbatch``;
-every result table must be identical. The daemons are stopped by their process
-ids in the fixture's teardown whatever the outcome (and by the script's watchdog
-if this process dies). Skips, saying why, where SLURM cannot be installed.
+workflow then runs with every job submitted by ``sbatch``, and locally (from a copy of
+the session's finished tiny workflow); every result table must be identical. The
+daemons are stopped by their process ids in the fixture's teardown whatever the outcome
+(and by the script's watchdog if this process dies). Skips, saying why, where SLURM
+cannot be installed.
 """
 
 from __future__ import annotations
@@ -17,16 +18,19 @@ import sys
 from pathlib import Path
 
 import pytest
+import yaml
 
 from tests.conftest import ROOT
-from tests.test_e2e import tiny_config
 from tests.workflow_utils import (
     SNAKEMAKE,
     cluster_submissions,
     copy_project,
+    copy_workflow,
+    dag_outputs,
     planned_jobs,
     rule_groups,
     snakemake,
+    tiny_config,
 )
 
 SCRIPT = ROOT / "scripts" / "slurm-single-node.sh"
@@ -84,7 +88,7 @@ def _tables(results: Path) -> dict[str, bytes]:
 
 
 @pytest.mark.slow
-def test_tiny_workflow_on_slurm_gives_the_local_tables(slurm_conf, tmp_path, monkeypatch):
+def test_tiny_workflow_on_slurm_gives_the_local_tables(slurm_conf, tmp_path, monkeypatch, request):
     config = tiny_config()
     # One mesh law: the cluster path does not depend on it, and it halves the job count
     # (35 jobs instead of 58), which keeps this test a few minutes.
@@ -96,7 +100,6 @@ def test_tiny_workflow_on_slurm_gives_the_local_tables(slurm_conf, tmp_path, mon
     sacct = subprocess.run(["sacct"], capture_output=True, text=True, timeout=30)
     assert "accounting storage is disabled" in sacct.stdout + sacct.stderr
 
-    local = copy_project(tmp_path / "local", config)
     remote = copy_project(tmp_path / "slurm", config)
     # the default target and the Poincare study (whose runs and maps travel in groups)
     targets = ("all", "poincare")
@@ -107,39 +110,46 @@ def test_tiny_workflow_on_slurm_gives_the_local_tables(slurm_conf, tmp_path, mon
     submitted = cluster_submissions(remote, *targets)
     grouped = sum(n for rule, n in jobs.items() if rule in rule_groups(remote))
     assert grouped >= 6 and submitted < sum(n for r, n in jobs.items() if r not in targets), jobs
-    # The local run goes on while the SLURM run waits between status checks.
-    log = tmp_path / "local.log"
+    # The local reference is made while the SLURM run waits between status checks.
+    log = tmp_path / "slurm.log"
     with log.open("w") as out:
-        local_run = subprocess.Popen(
-            [*SNAKEMAKE, "--cores", "2", *targets],
-            cwd=local,
-            env=dict(os.environ, PYTHONPATH=str(local)),
+        slurm_run = subprocess.Popen(
+            [
+                *SNAKEMAKE,
+                "--profile",
+                "profiles/slurm",
+                # A status check every few seconds instead of the plugin's 40 s: the
+                # jobs here take seconds. Everything else is the profile as users get it.
+                "--slurm-init-seconds-before-status-checks",
+                "3",
+                *targets,
+            ],
+            cwd=remote,
+            env=dict(os.environ, PYTHONPATH=str(remote)),
             stdout=out,
             stderr=subprocess.STDOUT,
         )
     try:
-        proc = snakemake(
-            remote,
-            "--profile",
-            "profiles/slurm",
-            # A status check every few seconds instead of the plugin's 40 s: the
-            # jobs here take seconds. Everything else is the profile as users get it.
-            "--slurm-init-seconds-before-status-checks",
-            "3",
-            *targets,
-            timeout=1500,
-        )
-        assert local_run.wait(timeout=1500) == 0, log.read_text()[-6000:]
+        # The local run: a copy of the session's finished tiny workflow (every mesh law)
+        # with this config, so only the jobs that read the cases and the Poincare study run.
+        local = copy_workflow(request.getfixturevalue("tiny_workflow"), tmp_path / "local")
+        (local / "config.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
+        snakemake(local, "--cores", "2", *targets, timeout=1500)
+        assert slurm_run.wait(timeout=1500) == 0, log.read_text()[-6000:]
     finally:
-        if local_run.poll() is None:
-            local_run.kill()
-            local_run.wait()
-    n_sbatch = proc.stdout.count("has been submitted with SLURM jobid")
-    assert n_sbatch == submitted, proc.stdout[-4000:]
-    assert "group job" in proc.stdout.lower(), proc.stdout[-4000:]
-    assert "Slurm accounting storage is disabled" not in proc.stdout
+        if slurm_run.poll() is None:
+            slurm_run.kill()
+            slurm_run.wait()
+    stdout = log.read_text()
+    n_sbatch = stdout.count("has been submitted with SLURM jobid")
+    assert n_sbatch == submitted, stdout[-4000:]
+    assert "group job" in stdout.lower(), stdout[-4000:]
+    assert "Slurm accounting storage is disabled" not in stdout
 
-    want, got = _tables(local / "results"), _tables(remote / "results")
+    # the local tables of this config's DAG (the copy also holds the other laws' tables)
+    outputs = dag_outputs(local, *targets)
+    want = {k: v for k, v in _tables(local / "results").items() if f"results/{k}" in outputs}
+    got = _tables(remote / "results")
     assert len(want) >= 20, sorted(want)
     assert sorted(got) == sorted(want)
     differ = [name for name in want if got[name] != want[name]]

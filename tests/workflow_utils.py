@@ -2,12 +2,16 @@
 
 from __future__ import annotations
 
+import contextlib
 import copy
+import fcntl
+import json
 import os
 import re
 import shutil
 import subprocess
 import sys
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import yaml
@@ -15,6 +19,21 @@ import yaml
 from tests.conftest import ROOT
 
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+
+
+def merge(base: dict, over: dict) -> dict:
+    """``base`` with the nested mapping ``over`` laid over it (a new dict)."""
+    out = copy.deepcopy(base)
+    for k, v in over.items():
+        out[k] = merge(out.get(k, {}), v) if isinstance(v, dict) else v
+    return out
+
+
+def tiny_config() -> dict:
+    """config.yaml with tests/data/tiny_overrides.yaml over it: the whole workflow in minutes."""
+    base = yaml.safe_load((ROOT / "config.yaml").read_text())
+    over = yaml.safe_load((ROOT / "tests" / "data" / "tiny_overrides.yaml").read_text())
+    return merge(base, over)
 
 
 def project_files() -> list[str]:
@@ -59,6 +78,72 @@ def copy_numba_cache(dest: Path) -> None:
             shutil.copy2(f, target / f.name)
 
 
+def copy_workflow(src: Path, dest: Path) -> Path:
+    """A private copy of a scratch project: results, Snakemake's metadata, numba cache.
+
+    ``cp -a`` keeps the modification times, so the copy is as finished as ``src`` (nothing
+    to rerun) and a test may change it without touching ``src``.
+    """
+    dest.parent.mkdir(parents=True, exist_ok=True)
+    subprocess.run(["cp", "-a", str(src), str(dest)], check=True)
+    return dest
+
+
+@contextlib.contextmanager
+def _file_lock(path: Path) -> Iterator[None]:
+    with open(path, "a") as fh:
+        fcntl.flock(fh, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(fh, fcntl.LOCK_UN)
+
+
+def _tree_state(work: Path) -> dict[str, list[int]]:
+    """Size and modification time of config.yaml and of every file under results/."""
+    files = [work / "config.yaml", *sorted((work / "results").rglob("*"))]
+    return {
+        str(f.relative_to(work)): [f.stat().st_size, f.stat().st_mtime_ns]
+        for f in files
+        if f.is_file()
+    }
+
+
+def shared_workflow(root: Path, name: str, build: Callable[[Path], None]) -> Path:
+    """``root/name``, built once by ``build(root/name)`` for all the workers of a session.
+
+    ``root`` is a folder every pytest-xdist worker of the session sees (the session's
+    base temporary folder): the first worker that asks builds the project under a file
+    lock, the others wait for it and then use the same folder. A build that failed is
+    not tried again by the next worker: it fails at once with the first one's error.
+    The project is read only for its users (copy it with :func:`copy_workflow` to change
+    it): :func:`check_unchanged` checks that none of them wrote into it.
+    """
+    work, state, failed = root / name, root / f"{name}.state.json", root / f"{name}.failed"
+    with _file_lock(root / f"{name}.lock"):
+        if failed.exists():
+            raise AssertionError(
+                f"the shared {name} workflow failed to build:\n{failed.read_text()}"
+            )
+        if not state.exists():
+            shutil.rmtree(work, ignore_errors=True)
+            try:
+                build(work)
+            except BaseException as exc:
+                failed.write_text(f"{type(exc).__name__}: {exc}"[-6000:])
+                raise
+            state.write_text(json.dumps(_tree_state(work)))
+    return work
+
+
+def check_unchanged(work: Path) -> None:
+    """Fail if a user of the shared project ``work`` changed its config or its results."""
+    before = json.loads((work.parent / f"{work.name}.state.json").read_text())
+    now = _tree_state(work)
+    changed = sorted(k for k in before.keys() | now.keys() if before.get(k) != now.get(k))
+    assert not changed, f"a test wrote into the shared workflow {work}: {changed[:10]}"
+
+
 def snakemake(workdir: Path, *args: str, timeout: float = 1200, check: bool = True):
     """Run Snakemake in ``workdir``; return the completed process (stdout+stderr merged)."""
     env = dict(os.environ, PYTHONPATH=str(workdir))
@@ -89,6 +174,31 @@ def planned_jobs(workdir: Path, *targets: str) -> dict[str, int]:
             break
         jobs[parts[0]] = int(parts[1])
     return jobs
+
+
+def dag_outputs(workdir: Path, *targets: str) -> set[str]:
+    """Output files of every job in the DAG of ``targets`` (``snakemake --summary``)."""
+    out = snakemake(workdir, "--summary", "--cores", "1", *targets).stdout
+    lines = out.split("output_file\t", 1)[1].splitlines()[1:]
+    return {line.split("\t", 1)[0] for line in lines if "\t" in line}
+
+
+def prune_to_dag(workdir: Path, *targets: str) -> int:
+    """Delete the files under results/ that no job in the DAG of ``targets`` writes.
+
+    A copy of a finished workflow given another config keeps the other config's results
+    (a mesh law no longer in ``dynamics.cases``); pruned, it is what a fresh run of the new
+    config leaves, so adding that law back plans its jobs again. Logs are kept. Returns the
+    number of files deleted.
+    """
+    keep = {Path(f) for f in dag_outputs(workdir, *targets)}
+    n = 0
+    for f in sorted((workdir / "results").rglob("*")):
+        rel = f.relative_to(workdir)
+        if f.is_file() and rel.parts[1] != "logs" and not ({rel, *rel.parents} & keep):
+            f.unlink()
+            n += 1
+    return n
 
 
 def rule_groups(root: Path = ROOT) -> dict[str, str]:
