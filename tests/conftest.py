@@ -109,23 +109,27 @@ def tiny_workflow(session_root):
     wf.check_unchanged(work)
 
 
-#: The long test files, in the order the workers start them. The first builds the shared
-#: tiny workflow (``tiny_workflow``); the second, the SLURM run, needs it only for its local
-#: reference, after its cluster run has started; the rerun matrix (its two halves share one
-#: workflow built from the tiny one) follows a file that needs neither, so that a worker
-#: seldom waits for a build the other one is doing. A worker takes a file's tests at once
-#: and the next file while it still has two tests or fewer to run.
+#: The long test files, in the order the workers take them. xdist's loadfile hands a worker
+#: the next file whenever it has two tests or fewer left, so the first worker gets
+#: test_e2e.py (8 tests), which builds the shared tiny workflow (``tiny_workflow``), and
+#: the second gets the SLURM test, the module half of the rerun matrix and the report
+#: rules at once: the SLURM run needs the tiny workflow only for its local reference,
+#: after its cluster run has started, and the module half builds (or waits for) the
+#: matrix workflow, whose key half the first worker runs after test_e2e.py, so the two
+#: halves run on the two workers.
 LONGEST = (
     "test_e2e.py",
     "test_slurm.py",
+    "test_rerun_matrix_modules.py",
     "test_report_rules.py",
     "test_rerun_matrix.py",
     "test_sweeps.py",
-    "test_rerun_matrix_modules.py",
     "test_fem_workflow.py",
     "test_mesh_tables.py",
+    "test_space_in_path.py",
     "test_report.py",
     "test_cluster.py",
+    "test_unknowns.py",
 )
 
 
