@@ -112,11 +112,11 @@ def tiny_workflow(session_root):
 #: The long test files, in the order the workers take them. xdist's loadfile hands a worker
 #: the next file whenever it has two tests or fewer left, so the first worker gets
 #: test_e2e.py (8 tests), which builds the shared tiny workflow (``tiny_workflow``), and
-#: the second gets the SLURM test, the module half of the rerun matrix and the report
-#: rules at once: the SLURM run needs the tiny workflow only for its local reference,
-#: after its cluster run has started, and the module half builds (or waits for) the
-#: matrix workflow, whose key half the first worker runs after test_e2e.py, so the two
-#: halves run on the two workers.
+#: the second gets the SLURM test and the module half of the rerun matrix at once (one
+#: test each): the SLURM run needs the tiny workflow only for its local reference, after
+#: its cluster run has started, and the module half builds (or waits for) the matrix
+#: workflow. The key half is a file of its own too, so that it need not follow the module
+#: half on the same worker; the short files fill whatever gap is left at the end.
 LONGEST = (
     "test_e2e.py",
     "test_slurm.py",
