@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 import matplotlib
+import pytest
 
 matplotlib.use("Agg")
 
@@ -77,17 +78,58 @@ def run_from_orbit(setup, model, response, f_mesh: float):
     )
 
 
-#: the longest test files, longest first (durations of a full run on two workers)
+@pytest.fixture(scope="session")
+def session_root(tmp_path_factory) -> Path:
+    """A temporary folder shared by every pytest-xdist worker of this session.
+
+    Each worker's base temporary folder lies in the session's (``.../pytest-N/popen-gw0``);
+    without xdist the session's own is used.
+    """
+    base = tmp_path_factory.getbasetemp()
+    return base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base
+
+
+@pytest.fixture(scope="session")
+def tiny_workflow(session_root):
+    """A scratch project on which the whole tiny workflow (tests/data/tiny_overrides.yaml,
+    the default target) ran once: built by the first worker that needs it, then shared.
+
+    Read only: a test that changes the project, its config or its results, works on a
+    copy (``workflow_utils.copy_workflow``); a test that wrote into it fails the session's
+    end of the worker that ran it (the sizes and times of results/ are checked).
+    """
+    from tests import workflow_utils as wf
+
+    def build(work: Path) -> None:
+        wf.copy_project(work, wf.tiny_config())
+        wf.snakemake(work, "--cores", "2", timeout=1500)
+
+    work = wf.shared_workflow(session_root, "tiny", build)
+    yield work
+    wf.check_unchanged(work)
+
+
+#: The long test files, in the order the workers take them. xdist's loadfile hands a worker
+#: the next file whenever it has two tests or fewer left, so the first worker gets
+#: test_e2e.py (8 tests), which builds the shared tiny workflow (``tiny_workflow``), and
+#: the second gets the SLURM test and the module half of the rerun matrix at once (one
+#: test each): the SLURM run needs the tiny workflow only for its local reference, after
+#: its cluster run has started, and the module half builds (or waits for) the matrix
+#: workflow. The key half is a file of its own too, so that it need not follow the module
+#: half on the same worker; the short files fill whatever gap is left at the end.
 LONGEST = (
     "test_e2e.py",
-    "test_rerun_matrix.py",
     "test_slurm.py",
-    "test_mesh_tables.py",
-    "test_sweeps.py",
+    "test_rerun_matrix_modules.py",
     "test_report_rules.py",
+    "test_rerun_matrix.py",
+    "test_sweeps.py",
     "test_fem_workflow.py",
+    "test_mesh_tables.py",
+    "test_space_in_path.py",
     "test_report.py",
     "test_cluster.py",
+    "test_unknowns.py",
 )
 
 
