@@ -153,6 +153,9 @@ def _study_point(args: argparse.Namespace) -> int:
     data = json.loads(Path(args.params[1:]).read_text() if args.params.startswith("@")
                       else args.params)  # fmt: skip
     analysis = data.pop("analysis")
+    # the study's points vary the deviations' grade on purpose (sweeps.unknowns.study_base):
+    # the ISO 6336 overlay's grade, which the config check holds equal to it, is no output here
+    data["analysis"] = {"iso6336": {"grade_differs_from_deviations": True}}
     config = _point_params(json.dumps(data))
     config["analysis"] = analysis
     fe = json.loads(Path(args.fe).read_text())["files"]
