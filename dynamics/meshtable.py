@@ -760,16 +760,20 @@ def _row_fail(path: str, column: str, i: int, phase: np.ndarray, what: str) -> M
     )
 
 
-def _check_stiffness_level(path: str, column: str, k: np.ndarray, pair: MeshPair) -> None:
+def _check_stiffness_level(
+    path: str, what: str, k: np.ndarray, pair: MeshPair, hint: str = "a stiffness in N/mm or MN/m?"
+) -> None:
+    """Refuse a mean stiffness ``k`` (N/m) outside :data:`STIFFNESS_PER_WIDTH` per mm of
+    the pair's face width; ``what`` opens the message (the column, the quantity)."""
     if pair.face_width_m is None:
         return
     per = float(np.mean(k)) / (pair.face_width_m * 1e3) * 1e-6  # N/(mm um)
     lo, hi = STIFFNESS_PER_WIDTH
     if not lo <= per <= hi:
         raise MeshTableError(
-            f"{path}: column {column!r}: mean {np.mean(k):.4g} N/m is {per:.4g} N/(mm um) per mm "
-            f"of the face width {pair.face_width_m * 1e3:g} mm ({pair.where}); a steel gear "
-            f"mesh is {lo:g} to {hi:g} N/(mm um) (a stiffness in N/mm or MN/m?)"
+            f"{path}: {what} {np.mean(k):.4g} N/m, {per:.4g} N/(mm um) per mm of the face "
+            f"width {pair.face_width_m * 1e3:g} mm ({pair.where}); a steel gear mesh is "
+            f"{lo:g} to {hi:g} N/(mm um) ({hint})"
         )
 
 
@@ -821,7 +825,7 @@ def check_ltca_physics(table: LtcaTable, pair: MeshPair) -> None:
                 f"{100 * SECANT_RTOL:g} % (the table states {law[i] * pair.base_radius_m:.4g} N m: "
                 "a table at another torque, or k_secant in N/mm, lste in mm?)",
             )  # fmt: skip
-        _check_stiffness_level(path, "k_secant_N_per_m", ks, pair)
+        _check_stiffness_level(path, "column 'k_secant_N_per_m': mean", ks, pair)
     if kt is not None:
         if ks is not None:
             ratio = kt / ks
@@ -834,7 +838,7 @@ def check_ltca_physics(table: LtcaTable, pair: MeshPair) -> None:
                     f"k_tangent_N_per_m {kt[i]:.6g} is {ratio[i]:.4g} x k_secant_N_per_m "
                     f"{ks[i]:.6g}; a contact's tangent is {lo:g} to {hi:g} x its secant",
                 )  # fmt: skip
-        _check_stiffness_level(path, "k_tangent_N_per_m", kt, pair)
+        _check_stiffness_level(path, "column 'k_tangent_N_per_m': mean", kt, pair)
         elastic = lste - (0.0 if e0 is None else e0)
         need = (1.0 - SECANT_RTOL) * F0 / kt
         bad = np.flatnonzero(elastic < need)
@@ -907,13 +911,11 @@ def check_force_approach_physics(fa: ForceApproachTable, pair: MeshPair) -> None
             )
     if pair.face_width_m is None:
         return
-    k = linear_from_force_approach(fa, F0).k_tangent_N_per_m
-    per = float(np.mean(k)) / (pair.face_width_m * 1e3) * 1e-6
-    lo, hi = STIFFNESS_PER_WIDTH
-    if not lo <= per <= hi:
-        raise MeshTableError(
-            f"{path}: columns 'mesh_force_N' / 'approach_um': the mean tangent stiffness at "
-            f"M / r_b = {F0:.6g} N is {np.mean(k):.4g} N/m, {per:.4g} N/(mm um) per mm of the "
-            f"face width {pair.face_width_m * 1e3:g} mm ({pair.where}); a steel gear mesh is "
-            f"{lo:g} to {hi:g} N/(mm um) (a force or an approach in another unit?)"
-        )
+    _check_stiffness_level(
+        path,
+        f"columns 'mesh_force_N' / 'approach_um': the mean tangent stiffness at M / r_b = "
+        f"{F0:.6g} N is",
+        linear_from_force_approach(fa, F0).k_tangent_N_per_m,
+        pair,
+        "a force or an approach in another unit?",
+    )
