@@ -30,6 +30,7 @@ sampled at ``n_fft`` phases.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -158,3 +159,105 @@ def periodic_response(
         v=v,
         c_mesh=float(P.c_mesh),
     )
+
+
+@dataclass(frozen=True)
+class PeriodicCurve:
+    """Steady-state figures of the periodic solution at each of ``f_mesh_Hz`` (SI units)."""
+
+    f_mesh_Hz: np.ndarray
+    max_force_N: np.ndarray  # peak of k (a - e) + c a' over the mesh period
+    approach_ptp_m: np.ndarray  # peak-to-peak of the approach a
+    min_compression_m: np.ndarray  # least a - e (< 0: the flanks would separate)
+
+
+def periodic_curve(
+    model: RigModel,
+    f_mesh_Hz: np.ndarray,
+    n_harmonics: int = 100,
+    n_fft: int = 4096,
+    n_points: int | None = None,
+    chunk: int = 16,
+    progress: Callable[[int], object] | None = None,
+) -> PeriodicCurve:
+    """:func:`periodic_response` at every frequency of ``f_mesh_Hz``, reduced to its peaks.
+
+    The same equations, solved the same way, with what does not depend on the frequency
+    computed once: the spline samples and their FFTs, the ripple matrix ``kappa_(n-m)``,
+    the static part ``D_0^-1 load``, and the phases of the ``n_points`` samples over a
+    period (default ``max(1024, 4 (2H + 1))``, as :meth:`PeriodicResponse.one_period`).
+    ``D_-n`` is the complex conjugate of ``D_n`` (real ``M``, ``C``, ``K``), so only
+    ``n >= 0`` is solved, ``chunk`` frequencies per batched solve; ``progress(k)`` is
+    called after each batch of ``k`` frequencies.
+    """
+    P = model.system
+    if model.law.model not in LINEAR_KERNEL:
+        raise ValueError(
+            f"harmonic balance needs a law linear in the compression {LINEAR_KERNEL}, "
+            f"got {model.law.model!r}"
+        )
+    if P.alpha != 0.0:
+        raise ValueError("harmonic balance needs a constant speed (alpha = 0)")
+    if n_fft <= 4 * n_harmonics:
+        raise ValueError(f"n_fft = {n_fft} must exceed 4 n_harmonics = {4 * n_harmonics}")
+    freqs = np.asarray(f_mesh_Hz, float)
+    if not np.all(freqs > 0.0):
+        raise ValueError(f"f_mesh_Hz must be > 0, got {freqs[~(freqs > 0.0)][0]}")
+    H = int(n_harmonics)
+    n_pts = n_points or max(1024, 4 * (2 * H + 1))
+    if n_pts <= 2 * (2 * H + 1):
+        raise ValueError(f"n_points = {n_pts} must exceed 2 (2H + 1)")
+    n = P.n
+    v = np.zeros(n)
+    for d, r in zip(P.mi, P.mr, strict=True):
+        v[int(d)] += float(r)
+    k_of, e_of = model.law.stiffness, model.law.excitation
+    tau = P.xi0 + np.arange(n_fft) / n_fft
+    k_tau = k_of(tau)
+    kk = np.fft.fft(k_tau) / n_fft
+    gg = np.fft.fft(k_tau * e_of(tau)) / n_fft
+    harm = np.arange(-H, H + 1)
+    g = gg[harm % n_fft]
+    T = kk[(harm[:, None] - harm[None, :]) % n_fft]  # kappa_(n - m): the ripple, no mean
+    np.fill_diagonal(T, 0.0)
+    eye = np.eye(2 * H + 1)
+    k_mean = kk[0].real
+    Cm = (model.C + P.c_mesh * np.outer(v, v)).astype(complex)
+    Km = (model.K + k_mean * np.outer(v, v)).astype(complex)
+    m_diag = np.diag(model.M)
+    # D_0 = Km: the static part of the response, the same at every speed
+    Dinv_load = np.linalg.solve(Km, np.asarray(P.load, float).astype(complex))
+    static_approach = v @ Dinv_load
+    # the samples over one period: xi0 + j / n_pts at t_j = j / (n_pts f)
+    xi = P.xi0 + np.arange(n_pts) / n_pts
+    k_xi, e_xi = k_of(xi), e_of(xi)
+    pos = np.arange(H + 1)  # n = 0..H, rows H..2H of the -H..H arrays
+    vb = np.broadcast_to(v.astype(complex), (chunk * (H + 1), n))[..., None]
+    spec = np.zeros(n_pts, complex)
+    out = {name: np.empty(len(freqs)) for name in ("F", "ptp", "smin")}
+    for lo in range(0, len(freqs), chunk):
+        fc = freqs[lo : lo + chunk]
+        hw = (2.0 * np.pi * fc[:, None] * pos[None, :]).reshape(-1)[:, None, None]
+        D = -(hw**2) * m_diag[None] + 1j * hw * Cm[None] + Km[None]
+        half = np.linalg.solve(D, vb[: len(hw)])[..., 0].reshape(len(fc), H + 1, n)
+        for j, f in enumerate(fc):
+            w = 2.0 * math.pi * f
+            Dinv_v = np.concatenate([half[j, :0:-1].conj(), half[j]])
+            hn = Dinv_v @ v
+            r = hn * g
+            r[H] += static_approach
+            A = np.linalg.solve(eye + hn[:, None] * T, r)
+            A_out = hn * (g - T @ A)
+            A_out[H] += static_approach
+            spec[harm % n_pts] = A_out
+            a = np.fft.ifft(spec).real * n_pts
+            spec[harm % n_pts] = 1j * w * harm * A_out
+            ad = np.fft.ifft(spec).real * n_pts
+            s = a - e_xi
+            i = lo + j
+            out["F"][i] = np.max(k_xi * s + P.c_mesh * ad)
+            out["ptp"][i] = np.ptp(a)
+            out["smin"][i] = np.min(s)
+        if progress is not None:
+            progress(len(fc))
+    return PeriodicCurve(freqs, out["F"], out["ptp"], out["smin"])

@@ -258,7 +258,7 @@ def periodic_kv(
 ) -> dict[str, np.ndarray]:
     """Steady-state K_V of the linear or paper model over the survey range, by harmonic balance.
 
-    One periodic solution (:func:`dynamics.harmonic.periodic_response`) per
+    One periodic solution (:func:`dynamics.harmonic.periodic_curve`) per
     ``periodic.resolution_Hz`` step from ``survey.mesh_frequency_start_Hz`` to
     ``..._end_Hz``: the endurance-run answer at every speed, without transients.
     Valid in permanent contact only: ``contact_kept`` is 0 (and ``kv`` then only
@@ -267,7 +267,7 @@ def periodic_kv(
     handle contact loss. The mesh phase follows the rigid rotation (the small
     feedback of gear 11's vibration on the phase is left out).
     """
-    from dynamics.harmonic import periodic_response
+    from dynamics.harmonic import periodic_curve
 
     sv, pc = params["survey"], params["periodic"]
     f_lo, f_hi = float(sv["mesh_frequency_start_Hz"]), float(sv["mesh_frequency_end_Hz"])
@@ -287,17 +287,15 @@ def periodic_kv(
         from tqdm import tqdm
 
         bar = tqdm(total=len(freqs), desc="periodic K_V", unit="speed", leave=False)
-    for i, f in enumerate(freqs):
-        pr = periodic_response(m, float(f), int(pc["n_harmonics"]))
-        t, a, F = pr.one_period(max(1024, 4 * len(pr.harmonics)))
-        s = a - m.law.excitation(pr.xi0 + f * t)
-        out["mesh_frequency_Hz"][i] = f
-        out["kv"][i] = float(np.max(F)) / F0
-        out["te_peak_to_peak_um"][i] = float(np.ptp(a)) * 1e6
-        out["min_compression_um"][i] = float(np.min(s)) * 1e6
-        out["contact_kept"][i] = float(np.min(s) >= 0.0)
-        if bar is not None:
-            bar.update()
+    curve = periodic_curve(
+        m, freqs, int(pc["n_harmonics"]), progress=None if bar is None else bar.update
+    )
+    s_min = curve.min_compression_m
+    out["mesh_frequency_Hz"][:] = freqs
+    out["kv"][:] = curve.max_force_N / F0
+    out["te_peak_to_peak_um"][:] = curve.approach_ptp_m * 1e6
+    out["min_compression_um"][:] = s_min * 1e6
+    out["contact_kept"][:] = (s_min >= 0.0).astype(float)
     if bar is not None:
         bar.close()
     return out

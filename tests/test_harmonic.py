@@ -115,6 +115,26 @@ def test_one_period_by_fft_matches_direct_evaluation(pair):
     assert np.allclose(F, pr.mesh_force(t), rtol=0, atol=1e-6 * m.static_force_N)
 
 
+@pytest.mark.parametrize("preload", ["twist", "torque"])
+def test_periodic_curve_is_the_periodic_response_at_every_speed(pair, preload):
+    """The curve's batched solve (n >= 0 only, frequency-independent parts once) gives the
+    peaks of :func:`periodic_response` at each speed, across a batch boundary."""
+    from dynamics.harmonic import periodic_curve
+
+    _, m = _model(pair, preload, 2000.0)
+    freqs = np.array([1400.0, 2640.0, 2755.0, 6533.0, 9800.0])
+    curve = periodic_curve(m, freqs, n_harmonics=60, chunk=3)
+    for i, f in enumerate(freqs):
+        pr = periodic_response(m, f, n_harmonics=60)
+        t, a, F = pr.one_period(1024)
+        s = a - pr.excitation(pr.xi0 + f * t)
+        assert curve.max_force_N[i] == pytest.approx(F.max(), rel=1e-12)
+        assert curve.approach_ptp_m[i] == pytest.approx(np.ptp(a), rel=1e-10)
+        assert curve.min_compression_m[i] == pytest.approx(s.min(), rel=1e-10)
+    with pytest.raises(ValueError, match="f_mesh_Hz"):
+        periodic_curve(m, np.array([100.0, 0.0]))
+
+
 def test_periodic_cli_writes_the_steady_state_kv_curve(pair, tmp_path):
     from dynamics.__main__ import main
     from formats.kv import PERIODIC_COLUMNS
