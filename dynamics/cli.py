@@ -332,7 +332,8 @@ def _cmd_steady_turn(args: argparse.Namespace) -> int:
     params = _params(args)
     n_periods = hunting_periods(args.geometry)
     turns = int(params["band"]["record_turns"])
-    for r, (f, i) in enumerate(runs):
+    # table by table, so each table's law is built once for all its speeds (turn_law)
+    for r, (f, i) in sorted(enumerate(runs), key=lambda run: run[1][1]):
         sd = dict(params["steady"])
         sd["transient_s"] = float(params["band"]["transient_s"])
         sd["record_s"] = max(float(sd["record_s"]), (turns + 0.01) * n_periods / f)

@@ -70,7 +70,7 @@ from dynamics.meshtable import (
     read_ltca_table,
 )
 from dynamics.rig import Rig, RigError, check_speed, check_test_gears, load_checked_rig
-from dynamics.turn import hunting_periods, load_turn_ltca
+from dynamics.turn import hunting_periods, turn_law
 from formats import ltca as ltca_file
 from formats import pair as pair_file
 from formats import turn_law as turn_file
@@ -171,7 +171,7 @@ def build_law(
     With ``pair`` every table is checked against the pair and the load first
     (:func:`dynamics.meshtable.check_ltca_physics`, ``check_force_approach_physics``).
     ``turn``: ``(path, N)`` of a turn mesh table over ``N`` mesh periods for the linear
-    and paper laws (:func:`dynamics.turn.load_turn_ltca`), at the configured torque.
+    and paper laws (:func:`dynamics.turn.turn_law`), at the configured torque.
     """
     torque = float(params["torque_Nm"])
     F0 = torque / base_radius_m
@@ -196,7 +196,7 @@ def build_law(
                 f"turn table {path} is at {named[0]:g} N m, not at dynamics.torque_Nm = {torque:g}"
             )
         note = f"turn table {path} ({n_periods} mesh periods)"
-        return make(load_turn_ltca(path, n_periods), F0, scale), note
+        return turn_law(path, n_periods, make, F0, scale), note
     if ltca and ltca_file.torque_of(ltca) in (None, torque):
         table = read_ltca_table(ltca)
         if pair is not None:

@@ -19,12 +19,15 @@ for segment, so the run reproduces the mesh-periodic one to the integrator's tol
 
 from __future__ import annotations
 
+import functools
 import math
+import os
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 
-from dynamics.meshtable import LtcaTable, MeshTableError
+from dynamics.meshtable import LtcaTable, MeshLaw, MeshTableError
 from formats import pair as pair_file
 from formats import table
 from formats import turn_law as turn_file
@@ -77,6 +80,29 @@ def load_turn_ltca(path: str | Path, n_periods: int) -> LtcaTable:
         str(path),
         data["k_secant_N_per_m"],
     )
+
+
+def turn_law(
+    path: str | Path,
+    n_periods: int,
+    make: Callable[[LtcaTable, float, float], MeshLaw],
+    static_force_N: float,
+    te_scale: float,
+) -> MeshLaw:
+    """``make(load_turn_ltca(path, n_periods), static_force_N, te_scale)``, built once per
+    process for a file as it is now.
+
+    A steady-turn job runs each realization's table at several speeds: reading the table
+    and fitting its splines is then paid once, not once per speed (the law is immutable).
+    """
+    st = os.stat(path)
+    return _turn_law(str(path), st.st_mtime_ns, st.st_size, n_periods, make,
+                     float(static_force_N), float(te_scale))  # fmt: skip
+
+
+@functools.lru_cache(maxsize=2)
+def _turn_law(path, _mtime_ns, _size, n_periods, make, static_force_N, te_scale):
+    return make(load_turn_ltca(path, n_periods), static_force_N, te_scale)
 
 
 def mesh_periods(phase: np.ndarray, n_periods: int) -> np.ndarray:

@@ -127,6 +127,29 @@ def test_runout_mesh_force_matches_the_linear_frequency_response(pair, tmp_path)
     assert 4.0 < abs(2.0 * np.mean(F * np.exp(-2j * np.pi * phase / 56))) / 10.0 < 6.0
 
 
+def test_turn_law_is_built_once_per_table_and_again_when_it_changes(tmp_path):
+    """A steady-turn job's speeds share a table's law; a rewritten table gets a new one."""
+    import os
+
+    from dynamics.meshtable import linear_law
+    from dynamics.turn import turn_law as law_of
+
+    cols = tiled_table(FE_LTCA, 56, 56)
+    path = tmp_path / turn_law.name(150.0, 1)
+    turn_law.write(path, cols)
+    first = law_of(path, 56, linear_law, F0, 1.0)
+    assert law_of(path, 56, linear_law, F0, 1.0) is first
+    assert law_of(path, 56, linear_law, F0, 2.0) is not first  # another TE scale
+    cols["lste_um"] = cols["lste_um"] + 1.0
+    turn_law.write(path, cols)
+    st = path.stat()
+    os.utime(path, ns=(st.st_atime_ns, st.st_mtime_ns + 1_000_000))
+    again = law_of(path, 56, linear_law, F0, 1.0)
+    assert again is not first
+    xi = np.linspace(0.0, 1.0, 7, endpoint=False)
+    assert np.allclose(again.lste(xi) - first.lste(xi), 1e-6, rtol=0, atol=1e-12)
+
+
 def test_a_turn_table_of_the_wrong_span_is_refused(pair, tmp_path):
     cols = tiled_table(FE_LTCA, 56, 56)
     short = {c: v[: 55 * 64] for c, v in cols.items()}
