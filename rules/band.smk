@@ -21,6 +21,7 @@ rule dynamics_turn_steady:
         p=cfg_params("dynamics.cli:steady-turn", "dynamics", **dyn_preload([DYN_MODEL])),
         cases=lambda wc: " ".join(f"{wc.devset}_r{k}" for k in DEV_FIRST_KS),
         freqs=" ".join(BAND_BASE_FREQS),
+    priority: priority("dynamics_turn_steady")
     threads: 1
     resources:
         mem_mb=1000,
@@ -51,6 +52,7 @@ if DEV_REST_KS:
             p=cfg_params("dynamics.cli:steady-turn", "dynamics", **dyn_preload([DYN_MODEL])),
             cases=" ".join(f"{DEV_SET}_r{k}" for k in DEV_REST_KS),
             freqs=" ".join(BAND_BASE_FREQS),
+        priority: priority("dynamics_turn_steady_rest")
         threads: 1
         resources:
             mem_mb=1000,
@@ -112,6 +114,7 @@ rule dynamics_turn_survey:
             mesh_model=lambda wc: wc.dyncase,
             **dyn_preload([DYN_MODEL]),
         ),
+    priority: priority("dynamics_turn_survey")
     threads: 1
     resources:
         mem_mb=2000,
@@ -141,6 +144,7 @@ rule analysis_band:
         survey_nominal=lambda wc, input: optional("--survey-nominal", [input.survey_nominal])
         if "survey_nominal" in input.keys()
         else "",
+    priority: priority("analysis_band")
     threads: 1
     resources:
         mem_mb=2000,
@@ -167,6 +171,7 @@ rule analysis_orders:
         png=f"{BAND_ANALYSIS}/{{devset}}/orders_{{dynfreq}}Hz.png",
     params:
         p=cfg_params("report.cli:orders", "dynamics"),
+    priority: priority("analysis_orders")
     threads: 1
     resources:
         mem_mb=1000,
@@ -189,6 +194,7 @@ rule analysis_band_figure:
         f"{BAND_ANALYSIS}/kv_band.png",
     params:
         bands=lambda wc, input: labelled(BAND_DEVSETS, input.bands),
+    priority: priority("analysis_band_figure")
     threads: 1
     resources:
         mem_mb=1000,

@@ -1151,3 +1151,67 @@ ALL_TARGETS = (
     + BAND_TARGETS
     + REPRO_TARGETS
 )
+
+
+# ==================================================================== scheduling
+# Of the jobs that are ready, Snakemake starts those of highest priority first; it knows
+# nothing of how long they take. A rule's priority is the longest chain of job times (s)
+# from the start of its job to the end of the default workflow, measured on a cold run
+# (benchmarks/cold_run.py prints the chain): the long chains (geometry -> FE -> the
+# dynamics' FE table -> the surveys; the default deviation set's turn tables -> their
+# steady runs and surveys) start first, the short leaves (figures, reports) fill the gaps,
+# and the two cores stay busy to the end. A pair (main, other): the job on the dynamics'
+# FE table or the default deviation set, and the other torques or sets. Priorities only
+# order the jobs: they change no output and make nothing rerun.
+PRIORITY = {
+    "geometry_build": 54,
+    "dynamics_warm": 52,
+    "fem_condense": 45,
+    "geometry_deviations_rest": 37,
+    "geometry_deviations": (36, 15),
+    "fem_turn_rest": 36,
+    "fem_turn": (35, 14),
+    "fem_sweep_chunk": (33, 17),
+    "dynamics_turn_survey": 31,
+    "dynamics_turn_steady_rest": 31,
+    "fem_gather": (30, 15),
+    "dynamics_survey": 29,
+    "fem_force_approach": 28,
+    "dynamics_turn_steady": (21, 11),
+    "dynamics_steady": 15,
+    "fem_gauges": (14, 9),
+    "dynamics_modal": 13,
+    "analysis_band": (13, 5),
+    "dynamics_periodic": 9,
+    "analysis_frf": 9,
+    "fem_summary": 8,
+    "geometry_figure": 7,
+    "dynamics_steady_case": 7,
+    "analysis_kv": 7,
+    "analysis_gauges": 7,
+    "fem_stiffness_reference": 6,
+    "fem_figures": 4,
+    "dynamics_case_comparison": 4,
+    "dynamics_campbell": 4,
+    "analysis_waterfall": 4,
+    "analysis_orders": 4,
+    "report_summary": 3,
+    "dynamics_modal_frf": 3,
+    "dynamics_kv_figure": 2,
+    "analysis_band_figure": 2,
+}
+
+
+def priority(rule):
+    """``priority:`` of ``rule`` from :data:`PRIORITY` (per torque or deviation set)."""
+    p = PRIORITY[rule]
+    if not isinstance(p, tuple):
+        return p
+    main, other = p
+
+    def of_job(wildcards):
+        if "devset" in wildcards.keys():
+            return main if wildcards.devset == DEV_SET else other
+        return main if os.path.basename(DYN_LTCA) == ltca_file.name(float(wildcards.torque)) else other
+
+    return of_job

@@ -20,7 +20,7 @@ rule dynamics_warm:
         code=code("dynamics.cli:warm"),
     output:
         DYN_WARM,
-    priority: 50
+    priority: priority("dynamics_warm")
     threads: 1
     resources:
         mem_mb=1000,
@@ -49,6 +49,7 @@ rule dynamics_survey:
             **dyn_preload(DYN_CASES, lambda wc: wc.dyncase),
         ),
         tables=lambda wc, input: dyn_table_args(input),
+    priority: priority("dynamics_survey")
     threads: 1
     resources:
         mem_mb=2000,
@@ -74,6 +75,7 @@ rule dynamics_steady:
     params:
         p=cfg_params("dynamics.cli:steady", "dynamics", **dyn_preload([DYN_MODEL])),
         tables=lambda wc, input: dyn_table_args(input),
+    priority: priority("dynamics_steady")
     threads: 1
     resources:
         mem_mb=1000,
@@ -105,6 +107,7 @@ rule dynamics_steady_case:
             **dyn_preload(DYN_CASES, lambda wc: wc.dyncase),
         ),
         tables=lambda wc, input: dyn_table_args(input),
+    priority: priority("dynamics_steady_case")
     threads: 1
     resources:
         mem_mb=1000,
@@ -131,6 +134,7 @@ rule dynamics_periodic:
         p=cfg_params(
             "dynamics.cli:periodic", "dynamics", **dyn_preload(DYN_PERIODIC_CASES, lambda wc: wc.pcase)
         ),
+    priority: priority("dynamics_periodic")
     threads: 1
     resources:
         mem_mb=1000,
@@ -327,6 +331,7 @@ rule dynamics_case_comparison:
         quasi=lambda wc, input: labelled(DYN_CASES, input.quasi),
         sens=lambda wc, input: comparison_sens_args(input),
         **COMPARISON_PRELOAD_PARAMS,
+    priority: priority("dynamics_case_comparison")
     threads: 1
     resources:
         mem_mb=500,
@@ -353,6 +358,7 @@ rule dynamics_kv_figure:
             category="Rig dynamics",
             caption="../report/captions/dynamics_kv.rst",
         ),
+    priority: priority("dynamics_kv_figure")
     threads: 1
     resources:
         mem_mb=1000,

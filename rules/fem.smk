@@ -13,6 +13,7 @@ rule fem_condense:
         f"{RESULTS}/fem/compliance.npz",
     params:
         p=cfg_params("fem.cli:condense", "fem"),
+    priority: priority("fem_condense")
     threads: 1
     resources:
         mem_mb=3000,
@@ -34,6 +35,7 @@ rule fem_sweep_chunk:
         p=cfg_params("fem.cli:sweep", "fem"),
     group:
         "fem_torque"
+    priority: priority("fem_sweep_chunk")
     threads: 1
     resources:
         mem_mb=1000,
@@ -61,6 +63,7 @@ rule fem_gather:
         npz=f"{RESULTS}/fem/ltca_{{torque}}Nm.npz",
     group:
         "fem_torque"
+    priority: priority("fem_gather")
     threads: 1
     resources:
         mem_mb=1000,
@@ -84,6 +87,7 @@ rule fem_turn:
         [f"{RESULTS}/fem/turn/{{devset}}/ltca_{DEV_TORQUE}Nm_r{k}.csv" for k in DEV_FIRST_KS],
     params:
         p=cfg_params("fem.cli:turn", "fem"),
+    priority: priority("fem_turn")
     threads: 1
     resources:
         mem_mb=1000,
@@ -109,6 +113,7 @@ if DEV_REST_KS:
             [turn_table(DEV_SET, k) for k in DEV_REST_KS],
         params:
             p=cfg_params("fem.cli:turn", "fem"),
+        priority: priority("fem_turn_rest")
         threads: 1
         resources:
             mem_mb=1000,
@@ -132,6 +137,7 @@ rule fem_gauges:
         p=cfg_params("fem.cli:gauges", "fem"),
     group:
         "fem_torque"
+    priority: priority("fem_gauges")
     threads: 1
     resources:
         mem_mb=1000,
@@ -152,6 +158,7 @@ rule fem_force_approach:
         f"{RESULTS}/fem/force_approach.csv",
     params:
         p=cfg_params("fem.cli:force-approach", "fem"),
+    priority: priority("fem_force_approach")
     threads: 1
     resources:
         mem_mb=1000,
@@ -224,6 +231,7 @@ rule fem_summary:
     params:
         p=cfg_params("fem.cli:summary", "fem"),
         cal=lambda wc, input: optional("--calibration", input.calibration),
+    priority: priority("fem_summary")
     threads: 1
     resources:
         mem_mb=1000,
@@ -245,6 +253,7 @@ rule fem_stiffness_reference:
         json=f"{RESULTS}/fem/stiffness_reference.json",
     params:
         p=cfg_params("fem.cli:preview", "fem"),
+    priority: priority("fem_stiffness_reference")
     threads: 1
     resources:
         mem_mb=500,
@@ -277,6 +286,7 @@ rule fem_figures:
     params:
         p=cfg_params("fem.cli:figures", "fem"),
         out_dir=f"{RESULTS}/fem/figures",
+    priority: priority("fem_figures")
     threads: 1
     resources:
         mem_mb=1500,

@@ -15,6 +15,7 @@ rule geometry_build:
         out_dir=GEOM,
     group:
         "geometry"
+    priority: priority("geometry_build")
     threads: 1
     resources:
         mem_mb=1000,
@@ -39,6 +40,7 @@ rule geometry_figure:
         p=cfg_params("geometry.__main__:figure", "geometry"),
     group:
         "geometry"
+    priority: priority("geometry_figure")
     threads: 1
     resources:
         mem_mb=1000,
@@ -61,6 +63,7 @@ rule geometry_deviations:
     params:
         p=cfg_params("geometry.__main__:deviations", "geometry"),
         ks=" ".join(map(str, DEV_FIRST_KS)),
+    priority: priority("geometry_deviations")
     threads: 1
     resources:
         mem_mb=500,
@@ -85,6 +88,7 @@ if DEV_REST_KS:
         params:
             p=cfg_params("geometry.__main__:deviations", "geometry"),
             ks=" ".join(map(str, DEV_REST_KS)),
+        priority: priority("geometry_deviations_rest")
         threads: 1
         resources:
             mem_mb=500,

@@ -25,6 +25,7 @@ rule dynamics_modal:
     params:
         p=cfg_params("dynamics.cli:modal-table", "dynamics"),
         ltca=lambda wc, input: optional("--ltca", input.ltca),
+    priority: priority("dynamics_modal")
     threads: 1
     resources:
         mem_mb=1000,
@@ -55,6 +56,7 @@ rule dynamics_campbell:
         f_start=cfg_value("dynamics.cli:campbell", "dynamics.survey.mesh_frequency_start_Hz"),
         f_end=cfg_value("dynamics.cli:campbell", "dynamics.survey.mesh_frequency_end_Hz"),
         pair=lambda wc, input: optional("--pair", input.pair),
+    priority: priority("dynamics_campbell")
     threads: 1
     resources:
         mem_mb=1000,
@@ -82,6 +84,7 @@ rule dynamics_modal_frf:
         p=cfg_params("dynamics.cli:modal-frf", "dynamics"),
         f_start=cfg_value("dynamics.cli:modal-frf", "dynamics.survey.mesh_frequency_start_Hz"),
         f_end=cfg_value("dynamics.cli:modal-frf", "dynamics.survey.mesh_frequency_end_Hz"),
+    priority: priority("dynamics_modal_frf")
     threads: 1
     resources:
         mem_mb=1000,

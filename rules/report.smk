@@ -44,6 +44,7 @@ rule analysis_kv:
         kv=lambda wc, input: labelled(DYN_CASES, input.kv),
         survey=lambda wc, input: labelled(DYN_CASES, input.survey),
         band=lambda wc, input: ("--band " + labelled([BAND_DEVSET], input.band)) if input.band else "",
+    priority: priority("analysis_kv")
     threads: 1
     resources:
         mem_mb=2000,
@@ -86,6 +87,7 @@ rule analysis_frf:
         case="[a-z]+",
     params:
         p=cfg_params("report.cli:frf", "analysis"),
+    priority: priority("analysis_frf")
     threads: 1
     resources:
         mem_mb=3000,
@@ -118,6 +120,7 @@ rule analysis_waterfall:
         case="[a-z]+",
     params:
         p=cfg_params("report.cli:waterfall", "analysis"),
+    priority: priority("analysis_waterfall")
     threads: 1
     resources:
         mem_mb=3000,
@@ -251,6 +254,7 @@ rule analysis_gauges:
     params:
         p=cfg_params("report.cli:gauges", "analysis"),
         user=GAUGES_MEASURED_ARGS,
+    priority: priority("analysis_gauges")
     threads: 1
     resources:
         mem_mb=gauges_mem_mb,
@@ -311,6 +315,7 @@ rule report_summary:
             "--band " + labelled(BAND_DEVSETS, input.band) if BAND_DEVSETS else ""
         ),
         unknowns=lambda wc, input: optional("--unknowns", input.unknowns),
+    priority: priority("report_summary")
     threads: 1
     resources:
         mem_mb=1000,
