@@ -151,7 +151,9 @@ def _flank_radius_newton(gear, radius, side, u0, centre=None, theta=0.0, name="a
         df = (dist(u + h, th) - dist(u - h, th)) / (2 * h)
         step = f / df
         u = u - step
-        if np.max(np.abs(step)) < 1e-15:
+        # converged to round-off: the steps of a roll angle of ~1 rad then stall at
+        # ~1.5e-15 (the difference quotient's noise) and never reach 1e-15
+        if np.max(np.abs(step)) < 1e-13:
             break
     return u
 
