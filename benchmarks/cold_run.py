@@ -282,10 +282,18 @@ def run_log(work: Path) -> Path:
 
 
 def critical_path(
-    jobs: list[dict], spans: dict[str, float]
+    jobs: list[dict], spans: dict[str, float], skip: str | None = None
 ) -> tuple[float, list[tuple[str, float]]]:
-    """Longest chain of job wall times through the DAG: (seconds, [(rule, s) along it])."""
-    wall = {j["id"]: max((spans.get(lg, 0.0) for lg in j["log"]), default=0.0) for j in jobs}
+    """Longest chain of job wall times through the DAG: (seconds, [(rule, s) along it]).
+
+    ``skip``: a rule whose jobs count 0 s (the path the DAG would have without them).
+    """
+    wall = {
+        j["id"]: 0.0
+        if j["rule"] == skip
+        else max((spans.get(lg, 0.0) for lg in j["log"]), default=0.0)
+        for j in jobs
+    }
     by_id = {j["id"]: j for j in jobs}
     best: dict[int, tuple[float, int | None]] = {}
 
@@ -301,6 +309,41 @@ def critical_path(
         chain.append((by_id[i]["rule"], wall[i]))
         i = best[i][1]
     return best[end][0], chain[::-1]
+
+
+def run_critical_path(project: Path, results: Path, python: str | Path) -> float:
+    """Print the critical path of the finished run in ``project`` and the compile's share.
+
+    The share is what the numba compilation (the ``dynamics_warm`` job) adds to the
+    critical path: the path's length minus the length it would have if the job took no
+    time, i.e. how long the integrator jobs' chains wait for it. ``results``: the folder
+    holding ``results/dynamics/numba_warm.json``. Returns the path's length (s).
+    """
+    env = {k: v for k, v in os.environ.items() if k not in ("VIRTUAL_ENV",)}
+    dag = subprocess.run(
+        [str(python), str(project / "benchmarks/cold_run.py"), "--dag-json", str(project)],
+        cwd=project, env=dict(env, PYTHONPATH=str(project)), check=True,
+        capture_output=True, text=True,
+    ).stdout  # fmt: skip
+    jobs, spans = json.loads(dag.splitlines()[-1]), job_spans(run_log(project))
+    path_s, chain = critical_path(jobs, spans)
+    without, _ = critical_path(jobs, spans, skip="dynamics_warm")
+    print(
+        f"critical path of the DAG (job wall times): {path_s:.1f} s = "
+        + " + ".join(f"{r} {w:.1f}" for r, w in chain if w > 0)
+    )
+    warm_s = next(
+        (max(spans.get(lg, 0.0) for lg in j["log"]) for j in jobs if j["rule"] == "dynamics_warm"),
+        0.0,
+    )
+    stamp = results / "results/dynamics/numba_warm.json"
+    compiled = json.loads(stamp.read_text())["wall_s"] if stamp.exists() else float("nan")
+    print(
+        f"numba compilation (dynamics_warm): {compiled:.1f} s in the job ({warm_s:.0f} s as a "
+        f"job), {path_s - without:.1f} s of it on the critical path (the path without it: "
+        f"{without:.1f} s; goal <= 15 s)"
+    )
+    return path_s
 
 
 def _children_cpu() -> float:
@@ -328,30 +371,50 @@ def fresh_clone(branch: str, cores: int, keep: str | None) -> None:
                    env=env_run, check=True, capture_output=True)  # fmt: skip
     run_wall, run_cpu = time.perf_counter() - t, _children_cpu() - c
     total = job_table(times, {}, cores)
-    dag = subprocess.run(
-        [str(dest / ".venv/bin/python"), str(dest / "benchmarks/cold_run.py"), "--dag-json",
-         str(dest)], cwd=dest, env=dict(env, PYTHONPATH=str(dest)), check=True,
-        capture_output=True, text=True,
-    ).stdout  # fmt: skip
-    path_s, chain = critical_path(json.loads(dag.splitlines()[-1]), job_spans(run_log(dest)))
-    warm = json.loads((dest / "results/dynamics/numba_warm.json").read_text())
     print(
         f"default workflow: {run_wall:.1f} s wall (load average before {load:.1f}), "
         f"{run_cpu:.1f} s CPU of Snakemake and its jobs, jobs' CPU sum {total:.1f} s"
     )
-    print(
-        f"critical path of the DAG (job wall times): {path_s:.1f} s = "
-        + " + ".join(f"{r} {w:.1f}" for r, w in chain if w > 0)
-    )
+    path_s = run_critical_path(dest, dest, dest / ".venv/bin/python")
     print(f"wall / critical path = {run_wall / max(path_s, 1e-9):.2f}; wall / (CPU sum / "
           f"{cores}) = {run_wall / (total / cores):.2f}")  # fmt: skip
-    on_path = sum(w for r, w in chain if r == "dynamics_warm")
-    print(f"numba compilation (dynamics_warm): {warm['wall_s']:.1f} s in the job, "
-          f"{on_path:.1f} s of it on the critical path")  # fmt: skip
     print(
         f"make run from a fresh clone: {setup_wall + run_wall:.1f} s wall "
         f"(install {setup_wall:.1f} + workflow {run_wall:.1f}); targets 240 s and 120 s"
     )
+
+
+def finished(folders: list[str], cores: int) -> None:
+    """Per job kind CPU of finished runs side by side, and each run's critical path."""
+    tables = []
+    for folder in folders:
+        work = Path(folder).resolve()
+        print(f"== {work}")
+        tables.append(kind_cpu(work / "job_times.tsv"))
+        total = job_table(work / "job_times.tsv", {}, cores)
+        py = work / ".venv/bin/python"
+        run_critical_path(work, work, py if py.exists() else sys.executable)
+        print(f"jobs' CPU sum {total:.1f} s: floor on {cores} cores {total / cores:.1f} s")
+    if len(tables) > 1:
+        first, last = tables[0], tables[-1]
+        print(f"{'job kind':28s} {'before':>12s} {'after':>12s} {'ratio':>6s}")
+        for kind in sorted(set(first) | set(last), key=lambda k: -first.get(k, (0, 0.0))[1]):
+            (n0, c0), (n1, c1) = first.get(kind, (0, 0.0)), last.get(kind, (0, 0.0))
+            ratio = f"{c1 / c0:6.2f}" if c0 else ""
+            print(f"{kind:28s} {n0:3d} {c0:7.1f} s {n1:3d} {c1:7.1f} s {ratio}")
+        t0, t1 = sum(c for _, c in first.values()), sum(c for _, c in last.values())
+        print(f"{'all jobs':28s}     {t0:7.1f} s     {t1:7.1f} s {t1 / t0:6.2f}")
+
+
+def kind_cpu(times: Path) -> dict[str, tuple[int, float]]:
+    """``{job kind: (jobs, CPU s summed)}`` of a GNU time record of a run."""
+    out: dict[str, tuple[int, float]] = {}
+    for line in times.read_text().splitlines():
+        parts = line.split("\t", 4)
+        if len(parts) == 5 and not parts[0].startswith("Command"):
+            n, c = out.get(_kind(parts[4]), (0, 0.0))
+            out[_kind(parts[4])] = (n + 1, c + float(parts[1]) + float(parts[2]))
+    return out
 
 
 def compile_baseline(commit: str, repeats: int = 3) -> None:
@@ -412,9 +475,19 @@ def main() -> int:
     ap.add_argument("--branch", default="perf", help="branch to clone (--fresh-clone)")
     ap.add_argument("--compile-baseline", metavar="COMMIT", help="compile time against COMMIT")
     ap.add_argument("--dag-json", metavar="DIR", help=argparse.SUPPRESS)
+    ap.add_argument(
+        "--finished",
+        metavar="DIR",
+        nargs="+",
+        help="only print the job table, critical path and compile share of finished runs "
+        "(project folders run with GEAR_RIG_MEASURE_TO=DIR/job_times.tsv), first = before",
+    )
     args = ap.parse_args()
     if args.dag_json:
         print(json.dumps(dag_jobs(Path(args.dag_json).resolve())))
+        return 0
+    if args.finished:
+        finished(args.finished, args.cores)
         return 0
     if args.fresh_clone:
         fresh_clone(args.branch, args.cores, args.keep)
