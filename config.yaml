@@ -53,7 +53,7 @@ dynamics:
   mesh_damping_ratio: null           # null = the rig file's 0.05
   survey: {mesh_frequency_start_Hz: 1400, mesh_frequency_end_Hz: 9800, ramp_duration_s: 15, rtol: 1.0e-6}
   steady: {mesh_frequencies_Hz: [6533], rtol: 1.0e-6, transient_s: 0.2, record_s: 0.2}  # 1e-3 (paper): TE p-p off by ~0.7 um; K_V settled after 0.1 s
-  periodic: {resolution_Hz: 5.0, n_harmonics: 100}   # steady-state K_V curve by harmonic balance (linear law)
+  periodic: {resolution_Hz: 5.0, n_harmonics: 50}    # steady-state K_V curve by harmonic balance (linear and paper laws)
   band: {survey_realizations: 2, record_turns: 2, transient_s: 0.25, neighbour_grades: true, neighbour_realizations: 5, lower_percentile: 5.0, upper_percentile: 95.0, max_orders: 120, gauge_teeth: [0, 1, 2]}   # K_V band over deviation realizations (geometry.deviations)
   modal:
     k_mesh_cases_N_per_m: [30800000.0]   # plus FE min/midrange/max per torque

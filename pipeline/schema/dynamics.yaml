@@ -234,10 +234,10 @@ properties:
         default: 5.0
       n_harmonics:
         type: integer
-        description: "mesh harmonics kept in the periodic response (-)"
+        description: "mesh harmonics kept in the periodic response (-); 50 moves K_V by < 3e-8 against 100 or 200 on the default FE table"
         minimum: 8
         maximum: 1000
-        default: 100
+        default: 50
   modal:
     type: object
     description: "undamped free-free modal analysis of the rig and its Campbell diagram"
