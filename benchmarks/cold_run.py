@@ -233,6 +233,7 @@ def dag_jobs(work: Path) -> list[dict]:
             wf._prepare_dag(forceall=True, ignore_incomplete=True, lock_warn_only=True, nolock=True)
             wf._build_dag()
             dag = wf.dag
+            dag.update_priority()
             jobs = list(dag.jobs)
             ids = {j: i for i, j in enumerate(jobs)}
             return [
@@ -242,6 +243,7 @@ def dag_jobs(work: Path) -> list[dict]:
                     "output": [str(f) for f in j.output],
                     "log": [str(f) for f in j.log],
                     "after": sorted(ids[d] for d in dag.dependencies[j] if d in ids),
+                    "priority": float(dag.priority(j)) if j in dag._priority else 0.0,
                 }
                 for j in jobs
             ]
@@ -311,18 +313,53 @@ def critical_path(
     return best[end][0], chain[::-1]
 
 
-def run_critical_path(project: Path, results: Path, python: str | Path) -> float:
+def replay(jobs: list[dict], wall: dict[int, float], cores: int, prio, seed: int) -> float:
+    """Makespan of a list schedule of the DAG on ``cores``: a free core takes the ready job
+    of highest ``prio(job)`` (ties in a random order of ``seed``), as Snakemake does."""
+    import heapq
+    import random
+
+    tie = {j["id"]: random.Random(seed * 100003 + j["id"]).random() for j in jobs}
+    waits = {j["id"]: set(j["after"]) for j in jobs}
+    children: dict[int, list[int]] = {j["id"]: [] for j in jobs}
+    for j in jobs:
+        for a in j["after"]:
+            children[a].append(j["id"])
+    by_id = {j["id"]: j for j in jobs}
+    ready = [i for i, w in waits.items() if not w]
+    running: list[tuple[float, int]] = []
+    t, done = 0.0, 0
+    while done < len(jobs):
+        ready.sort(key=lambda i: (-prio(by_id[i]), tie[i]))
+        while ready and len(running) < cores:
+            i = ready.pop(0)
+            heapq.heappush(running, (t + wall[i], i))
+        t, i = heapq.heappop(running)
+        done += 1
+        for c in children[i]:
+            waits[c].discard(i)
+            if not waits[c]:
+                ready.append(c)
+    return t
+
+
+def run_critical_path(
+    project: Path, results: Path, python: str | Path, dag_from: Path | None = None
+) -> float:
     """Print the critical path of the finished run in ``project`` and the compile's share.
 
     The share is what the numba compilation (the ``dynamics_warm`` job) adds to the
     critical path: the path's length minus the length it would have if the job took no
     time, i.e. how long the integrator jobs' chains wait for it. ``results``: the folder
-    holding ``results/dynamics/numba_warm.json``. Returns the path's length (s).
+    holding ``results/dynamics/numba_warm.json``; ``dag_from``: the project whose DAG and
+    priorities are replayed with these job times (default ``project``). Returns the
+    path's length (s).
     """
+    src = dag_from or project
     env = {k: v for k, v in os.environ.items() if k not in ("VIRTUAL_ENV",)}
     dag = subprocess.run(
-        [str(python), str(project / "benchmarks/cold_run.py"), "--dag-json", str(project)],
-        cwd=project, env=dict(env, PYTHONPATH=str(project)), check=True,
+        [str(python), str(src / "benchmarks/cold_run.py"), "--dag-json", str(src)],
+        cwd=src, env=dict(env, PYTHONPATH=str(src)), check=True,
         capture_output=True, text=True,
     ).stdout  # fmt: skip
     jobs, spans = json.loads(dag.splitlines()[-1]), job_spans(run_log(project))
@@ -338,6 +375,14 @@ def run_critical_path(project: Path, results: Path, python: str | Path) -> float
     )
     stamp = results / "results/dynamics/numba_warm.json"
     compiled = json.loads(stamp.read_text())["wall_s"] if stamp.exists() else float("nan")
+    wall = {j["id"]: max((spans.get(lg, 0.0) for lg in j["log"]), default=0.0) for j in jobs}
+    with_p = [replay(jobs, wall, 2, lambda j: j.get("priority", 0.0), s) for s in range(10)]
+    no_p = [replay(jobs, wall, 2, lambda j: 0.0, s) for s in range(10)]
+    print(
+        f"these job times replayed on 2 cores (10 orders of equal priorities): "
+        f"{min(with_p):.0f}-{max(with_p):.0f} s with the rules' priorities, "
+        f"{min(no_p):.0f}-{max(no_p):.0f} s without; floor {sum(wall.values()) / 2:.0f} s"
+    )
     print(
         f"numba compilation (dynamics_warm): {compiled:.1f} s in the job ({warm_s:.0f} s as a "
         f"job), {path_s - without:.1f} s of it on the critical path (the path without it: "
@@ -384,7 +429,7 @@ def fresh_clone(branch: str, cores: int, keep: str | None) -> None:
     )
 
 
-def finished(folders: list[str], cores: int) -> None:
+def finished(folders: list[str], cores: int, dag_from: str | None = None) -> None:
     """Per job kind CPU of finished runs side by side, and each run's critical path."""
     tables = []
     for folder in folders:
@@ -393,7 +438,8 @@ def finished(folders: list[str], cores: int) -> None:
         tables.append(kind_cpu(work / "job_times.tsv"))
         total = job_table(work / "job_times.tsv", {}, cores)
         py = work / ".venv/bin/python"
-        run_critical_path(work, work, py if py.exists() else sys.executable)
+        src = Path(dag_from).resolve() if dag_from else None
+        run_critical_path(work, work, py if py.exists() else sys.executable, src)
         print(f"jobs' CPU sum {total:.1f} s: floor on {cores} cores {total / cores:.1f} s")
     if len(tables) > 1:
         first, last = tables[0], tables[-1]
@@ -482,12 +528,17 @@ def main() -> int:
         help="only print the job table, critical path and compile share of finished runs "
         "(project folders run with GEAR_RIG_MEASURE_TO=DIR/job_times.tsv), first = before",
     )
+    ap.add_argument(
+        "--dag-from",
+        metavar="DIR",
+        help="with --finished: replay the job times on this project's DAG and priorities",
+    )
     args = ap.parse_args()
     if args.dag_json:
         print(json.dumps(dag_jobs(Path(args.dag_json).resolve())))
         return 0
     if args.finished:
-        finished(args.finished, args.cores)
+        finished(args.finished, args.cores, args.dag_from)
         return 0
     if args.fresh_clone:
         fresh_clone(args.branch, args.cores, args.keep)
