@@ -210,10 +210,13 @@ def _cmd_steady(args: argparse.Namespace) -> int:
     from formats import steady as steady_file
     from pipeline.cli import check_in_section
 
-    params = _params(args)
-    check_in_section(  # the rules of a configured steady frequency (speed limit, sampling)
-        params, "dynamics", "steady.mesh_frequencies_Hz", args.frequency_Hz, "--frequency-Hz"
-    )
+    # steady-turn passes its runs' section parsed and checked once per speed
+    params = getattr(args, "parsed", None)
+    if params is None:
+        params = _params(args)
+        check_in_section(  # the rules of a configured steady frequency (speed limit, sampling)
+            params, "dynamics", "steady.mesh_frequencies_Hz", args.frequency_Hz, "--frequency-Hz"
+        )
     res = steady(
         params,
         args.ltca,
@@ -332,16 +335,25 @@ def _cmd_steady_turn(args: argparse.Namespace) -> int:
     params = _params(args)
     n_periods = hunting_periods(args.geometry)
     turns = int(params["band"]["record_turns"])
+    from pipeline.cli import check_in_section
+
+    checked: dict[float, dict[str, Any]] = {}
     # table by table, so each table's law is built once for all its speeds (turn_law)
     for r, (f, i) in sorted(enumerate(runs), key=lambda run: run[1][1]):
-        sd = dict(params["steady"])
-        sd["transient_s"] = float(params["band"]["transient_s"])
-        sd["record_s"] = max(float(sd["record_s"]), (turns + 0.01) * n_periods / f)
         steady = argparse.Namespace(**vars(args))
         steady.command = "steady"
-        steady.params = json.dumps(
-            {**{k: v for k, v in params.items() if k != "band"}, "steady": sd}
-        )
+        if f not in checked:  # the steady command's checks, once per speed
+            sd = dict(params["steady"])
+            sd["transient_s"] = float(params["band"]["transient_s"])
+            sd["record_s"] = max(float(sd["record_s"]), (turns + 0.01) * n_periods / f)
+            steady.params = json.dumps(
+                {**{k: v for k, v in params.items() if k != "band"}, "steady": sd}
+            )
+            checked[f] = _params(steady)
+            check_in_section(
+                checked[f], "dynamics", "steady.mesh_frequencies_Hz", f, "--frequency-Hz"
+            )
+        steady.parsed = checked[f]
         steady.turn_table = tables[i]
         steady.frequency_Hz = f
         steady.out_json = args.out_json[r]
