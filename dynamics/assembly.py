@@ -74,11 +74,11 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
 
 from dynamics.equations import System, make_system
 from dynamics.meshtable import MeshLaw
 from dynamics.rig import Rig, assemble, equivalent_mass, loop_ratios
+from dynamics.roots import brentq
 from dynamics.statics import (
     bordered_static,
     branch_rigid_mode,

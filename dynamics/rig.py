@@ -623,10 +623,11 @@ def disk_width_mm(element: Element) -> float:
 
 def natural_frequencies_hz(rig: Rig) -> np.ndarray:
     """The free-free natural frequencies (Hz) of ``rig`` without its rigid-body mode."""
-    import scipy.linalg
-
     mats = assemble(rig)
-    omega2 = scipy.linalg.eigh(mats.K, mats.M, eigvals_only=True)
+    # K x = w^2 M x as the symmetric L^-1 K L^-T (M = L L^T): NumPy's LAPACK, so the
+    # plausibility check of every run does not import scipy.linalg
+    L_inv = np.linalg.inv(np.linalg.cholesky(mats.M))
+    omega2 = np.linalg.eigvalsh(L_inv @ mats.K @ L_inv.T)
     return np.sqrt(np.clip(omega2[1:], 0.0, None)) / (2.0 * math.pi)
 
 
@@ -709,10 +710,11 @@ def loop_forces(rig: Rig, torque_Nm: float) -> np.ndarray:
     The self-stress state of the loop (no external load) with ``M / r_b`` in the test
     mesh: connections off the loop carry none.
     """
-    import scipy.linalg
-
     B = np.array([coupling_vector(rig, c) for c in rig.connections])
-    null = scipy.linalg.null_space(B.T)
+    # the null space of B^T as scipy.linalg.null_space finds it (SVD, its rank cut-off)
+    _, sv, vh = np.linalg.svd(B.T, full_matrices=True)
+    tol = np.amax(sv, initial=0.0) * np.finfo(float).eps * max(B.T.shape)
+    null = vh[int(np.sum(sv > tol)) :].T
     i = rig.test_mesh_index
     s = null[:, int(np.argmax(np.abs(null[i])))] if null.shape[1] else np.zeros(len(B))
     if not s[i]:

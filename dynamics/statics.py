@@ -12,9 +12,9 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.optimize import brentq
 
 from dynamics.meshtable import MeshLaw
+from dynamics.roots import brentq
 
 if TYPE_CHECKING:
     from dynamics.equations import System

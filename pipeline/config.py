@@ -128,11 +128,16 @@ def load_schema() -> dict[str, Any]:
     return copy.deepcopy(_schema())
 
 
+#: The schema files are the project's own (no user input): libyaml's parser, where PyYAML
+#: has it, reads them to the same data in a tenth of the time (every job reads them).
+_SCHEMA_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
 @functools.cache
 def _schema() -> dict[str, Any]:
     properties = {}
     for path in sorted(SCHEMA_DIR.glob("*.yaml")):
-        properties[path.stem] = yaml.safe_load(path.read_text())
+        properties[path.stem] = yaml.load(path.read_text(), Loader=_SCHEMA_LOADER)  # noqa: S506
     return {
         "$schema": "https://json-schema.org/draft/2020-12/schema",
         "title": "gear test-rig workflow configuration",
