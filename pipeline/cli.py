@@ -199,7 +199,8 @@ def check_in_section(params: dict[str, Any], section: str, key: str, value: Any,
 
     The single-key rule first (:func:`check_arg`), then the whole section with the
     value in place, through the stage's cross-key checks too (for example a mesh
-    frequency above the rig's speed limit). ``params`` is not changed.
+    frequency above the rig's speed limit; the other sections are not given, so their
+    checks are not run). ``params`` is not changed.
     """
     import copy
 
@@ -217,6 +218,6 @@ def check_in_section(params: dict[str, Any], section: str, key: str, value: Any,
         target = target.setdefault(part, {})
     target[leaf] = [value] if is_list else value
     try:
-        cfg.validate({section: trial})
+        cfg.validate({section: trial}, sections=(section,))
     except cfg.ConfigError as err:
         raise cfg.ConfigError(f"argument {arg} = {value!r} is not allowed: {err}") from None

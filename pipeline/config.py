@@ -250,12 +250,17 @@ def _read_exponent_numbers(config: dict[str, Any]) -> None:
 
 
 def validate(
-    config: dict[str, Any], run_stage_checks: bool = True, check_files: bool = False
+    config: dict[str, Any],
+    run_stage_checks: bool = True,
+    check_files: bool = False,
+    sections: tuple[str, ...] = SECTIONS,
 ) -> dict[str, Any]:
     """Fill defaults into ``config`` in place and check it; return it.
 
     ``check_files`` also runs each stage's ``check_files`` on the input files its
-    section names (the workflow does so once, before any job).
+    section names (the workflow does so once, before any job). ``sections``: the
+    sections whose stage checks run (a stage's own section: the others hold only their
+    defaults then, and their checks would import those stages for nothing).
 
     Raises
     ------
@@ -280,7 +285,7 @@ def validate(
         raise ConfigError("invalid config:\n  " + "\n  ".join(_describe(e) for e in errors))
     if run_stage_checks:
         across, between = [], []
-        for section in SECTIONS:
+        for section in (s for s in SECTIONS if s in sections):
             module = _CHECKS.get(section, f"{section}.checks")
             try:
                 checks = importlib.import_module(module)
