@@ -10,12 +10,11 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from report.frf import Frf, IdentifiedMode, PoleTable  # noqa: E402
-from report.poincare import PoincareMap  # noqa: E402
-from report.waterfall import Waterfall  # noqa: E402
-
-if TYPE_CHECKING:
+if TYPE_CHECKING:  # annotations only: report.frf imports scipy.signal (~1 s of start-up)
+    from report.frf import Frf, IdentifiedMode, PoleTable
     from report.gauges import MeasuredGauge
+    from report.poincare import PoincareMap
+    from report.waterfall import Waterfall
 
 #: Dangerous speeds (survey peaks of the first mesh model) marked on the K_V figure.
 N_DANGEROUS = 4
