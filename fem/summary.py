@@ -7,8 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from fem.sweep import stiffness_stats
-from fem.table import with_table
+from fem.table import stiffness_stats, with_table
 from formats import gauges as gauges_file
 from formats.labels import number
 from pipeline.cli import load_npz

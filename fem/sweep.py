@@ -9,7 +9,7 @@ import numpy as np
 from tqdm import tqdm
 
 from fem.gears import GearModel, setup_position, solve_position
-from fem.table import secant_stiffness
+from fem.table import stiffness_stats  # noqa: F401 (re-exported: callers import it from here)
 from formats import ltca as ltca_file
 from geometry.kinematics import gear_angles
 
@@ -149,19 +149,6 @@ def ltca_table(res: dict, rb: float) -> str:
         row += [f"{s:.6f}" for s in res["share"][i]]
         buf.write(",".join(row) + "\n")
     return buf.getvalue()
-
-
-def stiffness_stats(res: dict, rb: float) -> dict:
-    k = secant_stiffness(res, rb) / 1e6
-    lste = rb * res["q"] * 1e6
-    return {
-        "k_midrange_MN_per_m": float((k.max() + k.min()) / 2),
-        "k_min_MN_per_m": float(k.min()),
-        "k_max_MN_per_m": float(k.max()),
-        "k_mean_MN_per_m": float(k.mean()),
-        "lste_pp_um": float(lste.max() - lste.min()),
-        "lste_mean_um": float(lste.mean()),
-    }
 
 
 def gauge_signal(res: dict, teeth: int, count: int) -> tuple[np.ndarray, np.ndarray]:

@@ -57,3 +57,21 @@ def secant_stiffness(res: dict, rb: float) -> np.ndarray:
     if "ksec" in res:
         return np.asarray(res["ksec"], float)
     return float(res["torque_Nm"]) / (rb**2 * res["q"])
+
+
+def stiffness_stats(res: dict, rb: float) -> dict:
+    """Stiffness (MN/m) and loaded transmission error (um) figures of a sweep's results.
+
+    Here, beside the table reader, rather than in :mod:`fem.sweep`: the summary job reads
+    finished results and needs none of the FE solver's imports.
+    """
+    k = secant_stiffness(res, rb) / 1e6
+    lste = rb * res["q"] * 1e6
+    return {
+        "k_midrange_MN_per_m": float((k.max() + k.min()) / 2),
+        "k_min_MN_per_m": float(k.min()),
+        "k_max_MN_per_m": float(k.max()),
+        "k_mean_MN_per_m": float(k.mean()),
+        "lste_pp_um": float(lste.max() - lste.min()),
+        "lste_mean_um": float(lste.mean()),
+    }
