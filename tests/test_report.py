@@ -269,3 +269,17 @@ def test_summary_with_no_campbell_crossing_in_the_survey_range(tmp_path):
         campbell=cross,
     )
     assert "## Dangerous speeds" in text
+
+
+def test_prominent_peaks_are_scipys_find_peaks():
+    """The survey-peak finder against scipy.signal.find_peaks(prominence=...): random
+    walks rounded to make plateaus, every length from 1, several prominences."""
+    from scipy.signal import find_peaks
+
+    from report.kv import prominent_peaks
+
+    rng = np.random.default_rng(3)
+    for _ in range(1500):
+        x = np.round(rng.normal(size=int(rng.integers(1, 300))).cumsum(), int(rng.integers(0, 3)))
+        p = float(rng.choice([0.0, 0.01, 0.5, 1.0, 3.0]))
+        assert np.array_equal(prominent_peaks(x, p), find_peaks(x, prominence=p)[0])
