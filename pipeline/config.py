@@ -219,11 +219,16 @@ def _wants_number(schema: Any) -> bool:
     return "number" in kinds
 
 
-def _read_exponent_numbers(config: dict[str, Any]) -> None:
-    """Turn texts like ``'1e-6'`` into numbers where the schema wants a number (with a note)."""
+def _read_exponent_numbers(config: dict[str, Any]) -> list[jsonschema.ValidationError]:
+    """Turn texts like ``'1e-6'`` into numbers where the schema wants a number (with a note).
+
+    Returns the schema errors of the last pass, the one that fixed nothing (the config's
+    remaining errors: :func:`validate` reports them without a pass of its own).
+    """
     for _ in range(1000):  # each pass fixes every such text the validator reports
         fixed = False
-        for err in _Validator(_schema()).iter_errors(config):
+        errors = list(_Validator(_schema()).iter_errors(config))
+        for err in errors:
             value = err.instance
             if not (
                 err.validator == "type"
@@ -246,7 +251,8 @@ def _read_exponent_numbers(config: dict[str, Any]) -> None:
                 file=sys.stderr,
             )
         if not fixed:
-            return
+            return errors
+    return list(_Validator(_schema()).iter_errors(config))
 
 
 def validate(
@@ -269,7 +275,7 @@ def validate(
     """
     if not isinstance(config, dict):
         raise ConfigError(f"the config must be a mapping of sections, got {type(config).__name__}")
-    _read_exponent_numbers(config)
+    errors = _read_exponent_numbers(config)
     bad = list(_non_finite(config))
     if bad:
         raise ConfigError(
@@ -278,9 +284,7 @@ def validate(
                 f"config key {k} = {v!r} is not allowed: must be a finite number" for k, v in bad
             )
         )
-    errors = sorted(
-        _Validator(_schema()).iter_errors(config), key=lambda e: [str(p) for p in e.absolute_path]
-    )
+    errors.sort(key=lambda e: [str(p) for p in e.absolute_path])
     if errors:
         raise ConfigError("invalid config:\n  " + "\n  ".join(_describe(e) for e in errors))
     if run_stage_checks:
