@@ -78,7 +78,6 @@ import numpy as np
 from dynamics.equations import System, make_system
 from dynamics.meshtable import MeshLaw
 from dynamics.rig import Rig, assemble, equivalent_mass, loop_ratios
-from dynamics.roots import brentq
 from dynamics.statics import (
     bordered_static,
     branch_rigid_mode,
@@ -86,6 +85,7 @@ from dynamics.statics import (
     rest_contact_mode,
     static_state,
 )
+from pipeline.roots import brentq
 
 
 @dataclass

@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from dynamics.meshtable import MeshLaw
-from dynamics.roots import brentq
+from pipeline.roots import brentq
 
 if TYPE_CHECKING:
     from dynamics.equations import System

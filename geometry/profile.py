@@ -72,9 +72,9 @@ def roll_of_point(gear: Gear, xy, side: str = "right", relieved: bool = True) ->
 
 def tip_corner_roll(gear: Gear) -> float:
     """Roll parameter at which the relieved flank reaches the tip circle."""
-    # imported here: scipy.optimize costs ~0.4 s, and importing the geometry package
-    # (the Snakefile's config checks, every stage's pair reader) must not pay it
-    from scipy.optimize import brentq
+    # scipy.optimize's brentq, iterate for iterate, without its ~0.4 s import in every
+    # job that builds a flank (pipeline/roots.py)
+    from pipeline.roots import brentq
 
     ua = gear.tip_roll_rad
     if not gear.relief.active:

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq as scipy_brentq
 
-from dynamics.roots import RTOL, RootError, brentq
+from pipeline.roots import RTOL, RootError, brentq
 
 
 def _functions(rng: np.random.Generator):

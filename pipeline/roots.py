@@ -1,13 +1,16 @@
 """A bracketed scalar root: Brent's method as ``scipy.optimize.brentq`` runs it.
 
-The static states of a run (:mod:`dynamics.statics`, :mod:`dynamics.assembly`) need a
-few one-dimensional roots; importing ``scipy.optimize`` for them cost a dynamics job
-more than its whole steady integration. :func:`brentq` is the same algorithm, step for
-step (Brent 1973, "Algorithms for minimization without derivatives", chapter 4, in
-the form of SciPy's ``Zeros/brentq.c``: inverse quadratic extrapolation from the
-three last points, a secant step when two coincide, bisection when a step would not
-shrink the bracket fast enough), in plain floats, so its iterates and its root are
-SciPy's to the bit (tests/test_run_setup.py).
+The tooth flanks' tip corner (:mod:`geometry.profile`) and the static states of a run
+(:mod:`dynamics.statics`, :mod:`dynamics.assembly`) need a few one-dimensional roots;
+importing ``scipy.optimize`` for them cost a dynamics job more than its whole steady
+integration. It sits here, below every stage, as a numerical helper they all may import.
+
+:func:`brentq` is the same algorithm, step for step (Brent 1973, "Algorithms for
+minimization without derivatives", chapter 4, in the form of SciPy's
+``Zeros/brentq.c``: inverse quadratic extrapolation from the three last points, a
+secant step when two coincide, bisection when a step would not shrink the bracket fast
+enough), in plain floats, so its iterates and its root are SciPy's to the bit
+(tests/test_roots.py).
 """
 
 from __future__ import annotations
