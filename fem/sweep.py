@@ -4,14 +4,20 @@ from __future__ import annotations
 
 import io
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 from tqdm import tqdm
 
-from fem.gears import GearModel, setup_position, solve_position
 from fem.table import stiffness_stats  # noqa: F401 (re-exported: callers import it from here)
 from formats import ltca as ltca_file
 from geometry.kinematics import gear_angles
+
+if TYPE_CHECKING:
+    from fem.gears import GearModel
+
+# The solver (fem.gears: scikit-fem, the contact model) is imported by the functions that
+# solve: the table, gauge and merge jobs import this module for its post-processing only.
 
 
 def phases(n: int) -> np.ndarray:
@@ -38,6 +44,8 @@ def run_positions(
     strain of the gauge on tooth 0 if the pressure of pair ``j`` were applied
     on tooth ``k`` (``gauge_jk[position, j, k]``).
     """
+    from fem.gears import setup_position, solve_position
+
     rb = model.rb
     pairs = model.pairs
     npair = len(pairs)
@@ -186,6 +194,8 @@ def force_approach(
     """Rows ``(mesh_phase, mesh_force_N, approach_um)`` of force_approach.csv
     (:mod:`formats.force_approach`) at phases ``xis`` and torques ``torques`` (N m; 0
     gives the unloaded approach e0)."""
+    from fem.gears import setup_position, solve_position
+
     rb = model.rb
     rows = []
     for xi in tqdm(xis, desc="force-approach", disable=not progress):
@@ -220,6 +230,8 @@ def single_pair_stiffness(model: GearModel, torque_Nm: float) -> tuple[float, in
     bodies, ``k = M / (rb^2 q)`` as in the ltca tables (the rigid gap at the
     contact point is zero up to the contact grid, < 0.1 um).
     """
+    from fem.gears import setup_position, solve_position
+
     prob = setup_position(model, pitch_point_phase(model.pair))
     res = solve_position(model, prob, torque_Nm)
     total = sum(res.pair_force_N.values())
