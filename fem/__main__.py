@@ -6,5 +6,6 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
 from fem.cli import main  # noqa: E402
+from pipeline.process import exit_now  # noqa: E402
 
-raise SystemExit(main())
+exit_now(main())

@@ -1,8 +1,9 @@
 """``python -m report <subcommand> --help``."""
 
-import sys
 
 from report.cli import main
 
 if __name__ == "__main__":
-    sys.exit(main())
+    from pipeline.process import exit_now
+
+    exit_now(main())

@@ -1,3 +1,4 @@
+from pipeline.process import exit_now
 from sweeps.cli import main
 
-raise SystemExit(main())
+exit_now(main())
