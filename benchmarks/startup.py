@@ -228,6 +228,7 @@ def main() -> int:
             f"{'job kind':38s} {'wall s':>7s} {'CPU s':>6s} {'base wall':>9s} {'base CPU':>8s} "
             f"{'CPU ratio':>9s}"
         )
+        whole: dict[str, dict[str, float]] = {}
         for label in (label for label, _, _ in JOBS if label in commands):
             cmd = _portable(commands[label])
             found: dict[str, list[tuple[float, float]]] = {k: [] for k in trees}
@@ -239,6 +240,7 @@ def main() -> int:
                 for v in found.values()
             )
             print(f"{label:38s} {w:7.2f} {c:6.2f} {bw:9.2f} {bc:8.2f} {c / bc:9.2f}")
+            whole[label] = {"this tree": c, args.baseline: bc}
         steady = commands.get(JOBS[0][0])
         if steady:
             cmd = _portable(steady)
@@ -262,6 +264,13 @@ def main() -> int:
             for name in names:
                 row = [statistics.median(p.get(name, 0.0) for p in phases[k]) for k in trees]
                 print(f"   {name:26s} " + " ".join(f"{x:12.3f}" for x in row))
+            # what the whole command costs beyond its work in process: the interpreter's
+            # start (python -c pass) and its end (the teardown after main returns)
+            row = [
+                whole[JOBS[0][0]][k] - statistics.median(p["total in process"] for p in phases[k])
+                for k in trees
+            ]
+            print(f"   {'start + teardown':26s} " + " ".join(f"{x:12.3f}" for x in row))
     finally:
         shutil.rmtree(scratch, ignore_errors=True)
     return 0
