@@ -1,6 +1,5 @@
 """``python -m report <subcommand> --help``."""
 
-
 from report.cli import main
 
 if __name__ == "__main__":
