@@ -74,7 +74,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
 
 from dynamics.equations import System, make_system
 from dynamics.meshtable import MeshLaw
@@ -86,6 +85,7 @@ from dynamics.statics import (
     rest_contact_mode,
     static_state,
 )
+from pipeline.roots import brentq
 
 
 @dataclass

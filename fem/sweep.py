@@ -4,14 +4,20 @@ from __future__ import annotations
 
 import io
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 from tqdm import tqdm
 
-from fem.gears import GearModel, setup_position, solve_position
-from fem.table import secant_stiffness
+from fem.table import stiffness_stats  # noqa: F401 (re-exported: callers import it from here)
 from formats import ltca as ltca_file
 from geometry.kinematics import gear_angles
+
+if TYPE_CHECKING:
+    from fem.gears import GearModel
+
+# The solver (fem.gears: scikit-fem, the contact model) is imported by the functions that
+# solve: the table, gauge and merge jobs import this module for its post-processing only.
 
 
 def phases(n: int) -> np.ndarray:
@@ -38,6 +44,8 @@ def run_positions(
     strain of the gauge on tooth 0 if the pressure of pair ``j`` were applied
     on tooth ``k`` (``gauge_jk[position, j, k]``).
     """
+    from fem.gears import setup_position, solve_position
+
     rb = model.rb
     pairs = model.pairs
     npair = len(pairs)
@@ -151,19 +159,6 @@ def ltca_table(res: dict, rb: float) -> str:
     return buf.getvalue()
 
 
-def stiffness_stats(res: dict, rb: float) -> dict:
-    k = secant_stiffness(res, rb) / 1e6
-    lste = rb * res["q"] * 1e6
-    return {
-        "k_midrange_MN_per_m": float((k.max() + k.min()) / 2),
-        "k_min_MN_per_m": float(k.min()),
-        "k_max_MN_per_m": float(k.max()),
-        "k_mean_MN_per_m": float(k.mean()),
-        "lste_pp_um": float(lste.max() - lste.min()),
-        "lste_mean_um": float(lste.mean()),
-    }
-
-
 def gauge_signal(res: dict, teeth: int, count: int) -> tuple[np.ndarray, np.ndarray]:
     """Gauge readings over one full turn of gear a by superposition.
 
@@ -199,6 +194,8 @@ def force_approach(
     """Rows ``(mesh_phase, mesh_force_N, approach_um)`` of force_approach.csv
     (:mod:`formats.force_approach`) at phases ``xis`` and torques ``torques`` (N m; 0
     gives the unloaded approach e0)."""
+    from fem.gears import setup_position, solve_position
+
     rb = model.rb
     rows = []
     for xi in tqdm(xis, desc="force-approach", disable=not progress):
@@ -233,6 +230,8 @@ def single_pair_stiffness(model: GearModel, torque_Nm: float) -> tuple[float, in
     bodies, ``k = M / (rb^2 q)`` as in the ltca tables (the rigid gap at the
     contact point is zero up to the contact grid, < 0.1 um).
     """
+    from fem.gears import setup_position, solve_position
+
     prob = setup_position(model, pitch_point_phase(model.pair))
     res = solve_position(model, prob, torque_Nm)
     total = sum(res.pair_force_N.values())

@@ -128,11 +128,16 @@ def load_schema() -> dict[str, Any]:
     return copy.deepcopy(_schema())
 
 
+#: The schema files are the project's own (no user input): libyaml's parser, where PyYAML
+#: has it, reads them to the same data in a tenth of the time (every job reads them).
+_SCHEMA_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
 @functools.cache
 def _schema() -> dict[str, Any]:
     properties = {}
     for path in sorted(SCHEMA_DIR.glob("*.yaml")):
-        properties[path.stem] = yaml.safe_load(path.read_text())
+        properties[path.stem] = yaml.load(path.read_text(), Loader=_SCHEMA_LOADER)  # noqa: S506
     return {
         "$schema": "https://json-schema.org/draft/2020-12/schema",
         "title": "gear test-rig workflow configuration",
@@ -214,11 +219,16 @@ def _wants_number(schema: Any) -> bool:
     return "number" in kinds
 
 
-def _read_exponent_numbers(config: dict[str, Any]) -> None:
-    """Turn texts like ``'1e-6'`` into numbers where the schema wants a number (with a note)."""
+def _read_exponent_numbers(config: dict[str, Any]) -> list[jsonschema.ValidationError]:
+    """Turn texts like ``'1e-6'`` into numbers where the schema wants a number (with a note).
+
+    Returns the schema errors of the last pass, the one that fixed nothing (the config's
+    remaining errors: :func:`validate` reports them without a pass of its own).
+    """
     for _ in range(1000):  # each pass fixes every such text the validator reports
         fixed = False
-        for err in _Validator(_schema()).iter_errors(config):
+        errors = list(_Validator(_schema()).iter_errors(config))
+        for err in errors:
             value = err.instance
             if not (
                 err.validator == "type"
@@ -241,16 +251,22 @@ def _read_exponent_numbers(config: dict[str, Any]) -> None:
                 file=sys.stderr,
             )
         if not fixed:
-            return
+            return errors
+    return list(_Validator(_schema()).iter_errors(config))
 
 
 def validate(
-    config: dict[str, Any], run_stage_checks: bool = True, check_files: bool = False
+    config: dict[str, Any],
+    run_stage_checks: bool = True,
+    check_files: bool = False,
+    sections: tuple[str, ...] = SECTIONS,
 ) -> dict[str, Any]:
     """Fill defaults into ``config`` in place and check it; return it.
 
     ``check_files`` also runs each stage's ``check_files`` on the input files its
-    section names (the workflow does so once, before any job).
+    section names (the workflow does so once, before any job). ``sections``: the
+    sections whose stage checks run (a stage's own section: the others hold only their
+    defaults then, and their checks would import those stages for nothing).
 
     Raises
     ------
@@ -259,7 +275,7 @@ def validate(
     """
     if not isinstance(config, dict):
         raise ConfigError(f"the config must be a mapping of sections, got {type(config).__name__}")
-    _read_exponent_numbers(config)
+    errors = _read_exponent_numbers(config)
     bad = list(_non_finite(config))
     if bad:
         raise ConfigError(
@@ -268,14 +284,12 @@ def validate(
                 f"config key {k} = {v!r} is not allowed: must be a finite number" for k, v in bad
             )
         )
-    errors = sorted(
-        _Validator(_schema()).iter_errors(config), key=lambda e: [str(p) for p in e.absolute_path]
-    )
+    errors.sort(key=lambda e: [str(p) for p in e.absolute_path])
     if errors:
         raise ConfigError("invalid config:\n  " + "\n  ".join(_describe(e) for e in errors))
     if run_stage_checks:
         across, between = [], []
-        for section in SECTIONS:
+        for section in (s for s in SECTIONS if s in sections):
             module = _CHECKS.get(section, f"{section}.checks")
             try:
                 checks = importlib.import_module(module)
