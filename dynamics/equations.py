@@ -166,7 +166,11 @@ def make_system(
 # - ``fa_table``: ``(2, n_s, n_seg, degree + 1)``, the force-approach law of the
 #   nonlinear mesh model: F(xi, s_j) (row 0) and dF/ds (row 1) at the approach nodes
 #   s_j = j s_step, each a periodic spline in xi;
-# - ``kc_dense``: ``[K | C]``, dense and row-major, ``(n, 2 n)``.
+# - ``kc_band``: ``[K | C]`` and the loads divided by the inertias, flat: seven rows of
+#   ``n`` (the sub-, main and super-diagonal of ``J^-1 K``, the same of ``J^-1 C``, then
+#   ``J^-1 load``), followed by the values of the entries off the three diagonals, whose
+#   (row, column of ``[q | q']``) pairs are in ``ints`` at ``ints[I_EX]``, ``ints[I_NEX]``
+#   of them (the rig is a chain: two such entries per matrix where the loop closes).
 #
 # Passing a namedtuple of ~20 arrays costs a reference-count update per array per
 # call, which dominated the right-hand side (the non-inlined kernels below are also
@@ -183,13 +187,13 @@ _FAST = {"reassoc", "contract"}
 
 I_N, I_CONTACT, I_MODEL, I_PIDX, I_MI0, I_MI1 = 0, 1, 2, 3, 4, 5
 I_KP, I_KI, I_CP, I_CI, I_MINV, I_LOAD, I_KD, I_CD = 6, 7, 8, 9, 10, 11, 12, 13
-# 14, 15: unused (formerly a sparse layout of K and C)
+I_NEX, I_EX = 14, 15  # off-band entries of [K | C] (see kc_band above)
 F_CMESH, F_HB, F_X0, F_SSTEP, F_XI0, F_F0, F_ALPHA, F_PGAIN, F_MR0, F_MR1 = range(10)
 _HEAD = 16
 
 
 def pack(P: System) -> tuple[np.ndarray, ...]:
-    """The compiled-code form ``(floats, ints, splines, fa_table, kc_dense)`` of a System."""
+    """The compiled-code form ``(floats, ints, splines, fa_table, kc_band)`` of a System."""
     n = P.n
     floats = [np.zeros(_HEAD)]
     ints = [np.zeros(_HEAD, np.int64)]
@@ -227,10 +231,11 @@ def pack(P: System) -> tuple[np.ndarray, ...]:
         raise ValueError("e(xi) and k(xi) must share one phase grid")
     splines = np.ascontiguousarray(np.stack([P.ecoef, P.kcoef]))
     fa_table = np.ascontiguousarray(np.stack([P.fnodes, P.dnodes]))
-    # [K | C] as one dense, row-major (n, 2n) array: each row's force is then a
-    # contiguous dot product that the compiler vectorises. (A padded sparse layout with
-    # 4 entries per row does 1/8 of the multiplications but gathers through an index
-    # array; measured ~1.6x slower per right-hand side on this 16-coordinate rig.)
+    # [K | C] / J as three diagonals each plus a list of the few other entries: the rows
+    # of the chain couple only neighbours, so a right-hand side does ~100 multiply-adds
+    # instead of the 2 n^2 of a dense product, in loops over contiguous, equally offset
+    # slices that the compiler vectorises (no index arrays in the loop; a padded sparse
+    # layout that gathered through column indices was slower than the dense product).
     K = np.zeros((n, n))
     Cm = np.zeros((n, n))
     for i in range(n):
@@ -238,8 +243,23 @@ def pack(P: System) -> tuple[np.ndarray, ...]:
             K[i, P.ki[jj]] += P.kd[jj]
         for jj in range(P.cp[i], P.cp[i + 1]):
             Cm[i, P.ci[jj]] += P.cd[jj]
-    kc_dense = np.ascontiguousarray(np.hstack([K, Cm]))
-    return np.concatenate(floats), np.concatenate(ints), splines, fa_table, kc_dense
+    minv = np.asarray(P.minv, float)
+    band = np.zeros((7, n))
+    extra_at, extra_value = [], []
+    for i in range(n):
+        for A, first, col0 in ((K, 0, 0), (Cm, 3, n)):
+            for j in np.nonzero(A[i])[0]:
+                if abs(int(j) - i) <= 1:
+                    band[first + 1 + int(j) - i, i] = A[i, j] * minv[i]
+                else:
+                    extra_at += [i, col0 + int(j)]
+                    extra_value.append(A[i, j] * minv[i])
+    band[6] = np.asarray(P.load, float) * minv
+    head_i[I_NEX] = len(extra_value)
+    head_i[I_EX] = io
+    ints.append(np.asarray(extra_at, np.int64))
+    kc_band = np.concatenate([band.ravel(), np.asarray(extra_value, float)])
+    return np.concatenate(floats), np.concatenate(ints), splines, fa_table, kc_band
 
 
 @njit(cache=True, forceinline=True)
@@ -334,7 +354,7 @@ def phase_dof(ints):
 
 
 @njit(cache=True, forceinline=True)
-def mesh_g(floats, ints, splines, fa_table, kc_dense, xi, s):
+def mesh_g(floats, ints, splines, fa_table, kc_band, xi, s):
     """Contact force ``G(xi, s)`` of the drive flank, smoothly extended to ``s < 0``."""
     x0 = floats[F_X0]
     if ints[I_MODEL] == 0:
@@ -367,7 +387,7 @@ def mesh_g(floats, ints, splines, fa_table, kc_dense, xi, s):
 
 
 @njit(cache=True, forceinline=True)
-def mesh_phase(t, y, floats, ints, splines, fa_table, kc_dense):
+def mesh_phase(t, y, floats, ints, splines, fa_table, kc_band):
     """Mesh phase (cycles, not wrapped) from the rigid schedule and gear 11's vibration."""
     return (
         floats[F_XI0]
@@ -377,12 +397,12 @@ def mesh_phase(t, y, floats, ints, splines, fa_table, kc_dense):
 
 
 @njit(cache=True, forceinline=True)
-def mesh_eval(t, y, mode, floats, ints, splines, fa_table, kc_dense):
+def mesh_eval(t, y, mode, floats, ints, splines, fa_table, kc_band):
     """``(F, s, e, xi)``: mesh force in ``mode``, compression, excitation, phase."""
     n = ints[I_N]
     m0, m1 = ints[I_MI0], ints[I_MI1]
     r0, r1 = floats[F_MR0], floats[F_MR1]
-    xi = mesh_phase(t, y, floats, ints, splines, fa_table, kc_dense)
+    xi = mesh_phase(t, y, floats, ints, splines, fa_table, kc_band)
     ie, ue = _seg(splines.shape[1], floats[F_X0], xi)
     e = _poly3(splines, 0, ie, ue)
     s = r0 * y[m0] + r1 * y[m1] - e
@@ -397,15 +417,15 @@ def mesh_eval(t, y, mode, floats, ints, splines, fa_table, kc_dense):
         # linear law: k(xi) shares the grid of e(xi), reuse its segment
         G = _poly3(splines, 1, ie, ue) * sc
     else:
-        G = mesh_g(floats, ints, splines, fa_table, kc_dense, xi, sc)
+        G = mesh_g(floats, ints, splines, fa_table, kc_band, xi, sc)
     return sign * G + damper, s, e, xi
 
 
 @njit(cache=True, forceinline=True)
-def compression_rate(t, y, dy, floats, ints, splines, fa_table, kc_dense):
+def compression_rate(t, y, dy, floats, ints, splines, fa_table, kc_band):
     """``ds/dt`` from the state and its derivative (for event bracketing)."""
     n = ints[I_N]
-    xi = mesh_phase(t, y, floats, ints, splines, fa_table, kc_dense)
+    xi = mesh_phase(t, y, floats, ints, splines, fa_table, kc_band)
     aw = floats[F_MR0] * y[n + ints[I_MI0]] + floats[F_MR1] * y[n + ints[I_MI1]]
     xid = floats[F_F0] + floats[F_ALPHA] * t + floats[F_PGAIN] * dy[ints[I_PIDX]]
     n_sp, m = splines.shape[1], splines.shape[2]
@@ -417,47 +437,84 @@ def compression_rate(t, y, dy, floats, ints, splines, fa_table, kc_dense):
 
 
 @njit(cache=True, fastmath=_FAST, forceinline=True)
-def _row_force(i, y, floats, ints, kc_dense):
-    """``load_i - ([K | C] y)_i`` of row ``i`` (dense row-major ``kc_dense``, see :func:`pack`)."""
-    acc = 0.0
-    for j in range(kc_dense.shape[1]):
-        acc += kc_dense[i, j] * y[j]
-    return floats[ints[I_LOAD] + i] - acc
+def _band_row(i, y, ints, kc_band):
+    """``(J^-1 (load - [K | C] y))_i`` of one row from the band of :func:`pack`, any ``i``."""
+    n = ints[I_N]
+    acc = kc_band[6 * n + i] - kc_band[n + i] * y[i] - kc_band[4 * n + i] * y[n + i]
+    if i > 0:
+        acc -= kc_band[i] * y[i - 1] + kc_band[3 * n + i] * y[n + i - 1]
+    if i < n - 1:
+        acc -= kc_band[2 * n + i] * y[i + 1] + kc_band[5 * n + i] * y[n + i + 1]
+    at, nb = ints[I_EX], 7 * n
+    for e in range(ints[I_NEX]):
+        if ints[at + 2 * e] == i:
+            acc -= kc_band[nb + e] * y[ints[at + 2 * e + 1]]
+    return acc
+
+
+@njit(cache=True, fastmath=_FAST, forceinline=True)
+def _band_rows(y, ints, kc_band, o):
+    """``o[n:] = J^-1 (load - [K | C] y)``, all rows (the band of :func:`pack`)."""
+    n = ints[I_N]
+    # The inner rows in one loop over equally offset contiguous slices (vectorised).
+    for i in range(1, n - 1):
+        o[n + i] = kc_band[6 * n + i] - (
+            kc_band[i] * y[i - 1]
+            + kc_band[n + i] * y[i]
+            + kc_band[2 * n + i] * y[i + 1]
+            + kc_band[3 * n + i] * y[n + i - 1]
+            + kc_band[4 * n + i] * y[n + i]
+            + kc_band[5 * n + i] * y[n + i + 1]
+        )
+    o[n] = kc_band[6 * n] - kc_band[n] * y[0] - kc_band[4 * n] * y[n]
+    if n > 1:
+        o[n] -= kc_band[2 * n] * y[1] + kc_band[5 * n] * y[n + 1]
+        m = n - 1
+        o[n + m] = kc_band[6 * n + m] - (
+            kc_band[m] * y[m - 1]
+            + kc_band[n + m] * y[m]
+            + kc_band[3 * n + m] * y[n + m - 1]
+            + kc_band[4 * n + m] * y[n + m]
+        )
+    at, nb = ints[I_EX], 7 * n
+    for e in range(ints[I_NEX]):
+        o[n + ints[at + 2 * e]] -= kc_band[nb + e] * y[ints[at + 2 * e + 1]]
 
 
 @njit(cache=True, fastmath=_FAST, _nrt=False)
-def acceleration(y, i, F, floats, ints, splines, fa_table, kc_dense):
+def acceleration(y, i, F, floats, ints, splines, fa_table, kc_band):
     """Vibratory acceleration of free coordinate ``i`` given the mesh force ``F``."""
-    acc = _row_force(i, y, floats, ints, kc_dense)
+    acc = _band_row(i, y, ints, kc_band)
     if i == ints[I_MI0]:
-        acc -= floats[F_MR0] * F
+        acc -= floats[F_MR0] * F * floats[ints[I_MINV] + i]
     if i == ints[I_MI1]:
-        acc -= floats[F_MR1] * F
-    return acc * floats[ints[I_MINV] + i]
+        acc -= floats[F_MR1] * F * floats[ints[I_MINV] + i]
+    return acc
 
 
 @njit(cache=True, fastmath=_FAST, _nrt=False)
-def rhs(t, y, mode, floats, ints, splines, fa_table, kc_dense, dy):
+def rhs(t, y, mode, floats, ints, splines, fa_table, kc_band, dy):
     """Write ``dy/dt`` into ``dy``; return the mesh force (N)."""
     # a typed (not literal) row index: rhs_row is then compiled once for every caller
     # (a literal 0 here and 12 in the step loop were two more compilations of it, ~1/4 of
     # the kernels' compile time)
-    return rhs_row(t, y, mode, floats, ints, splines, fa_table, kc_dense, dy[None, :], np.int64(0))
+    return rhs_row(t, y, mode, floats, ints, splines, fa_table, kc_band, dy[None, :], np.int64(0))
 
 
 @njit(cache=True, fastmath=_FAST, _nrt=False)
-def rhs_row(t, y, mode, floats, ints, splines, fa_table, kc_dense, out, r):
+def rhs_row(t, y, mode, floats, ints, splines, fa_table, kc_band, out, r):
     """``dy/dt`` into row ``r`` of ``out`` (the integrator's stage array); the mesh force."""
     n = ints[I_N]
-    F = mesh_eval(t, y, mode, floats, ints, splines, fa_table, kc_dense)[0]
+    F = mesh_eval(t, y, mode, floats, ints, splines, fa_table, kc_band)[0]
+    # a 1-d view: the band loop vectorises on it, not on the 2-d array's rows
+    o = out[r]
+    _band_rows(y, ints, kc_band, o)
     ominv = ints[I_MINV]
-    for i in range(n):
-        out[r, n + i] = _row_force(i, y, floats, ints, kc_dense) * floats[ominv + i]
     m0, m1 = ints[I_MI0], ints[I_MI1]
-    out[r, n + m0] -= floats[F_MR0] * F * floats[ominv + m0]
-    out[r, n + m1] -= floats[F_MR1] * F * floats[ominv + m1]
+    o[n + m0] -= floats[F_MR0] * F * floats[ominv + m0]
+    o[n + m1] -= floats[F_MR1] * F * floats[ominv + m1]
     for i in range(n):
-        out[r, i] = y[n + i]
+        o[i] = y[n + i]
     return F
 
 

@@ -39,10 +39,11 @@ The compiled functions take their arrays in a few named groups:
   free coordinates and their rates, rad and rad/s) and its derivative, float64
   of length ``2 n``; ``st = [t, h, mode]`` carries time, suggested step and
   contact mode (1 drive contact, 0 separated, -1 back-side contact) across calls;
-- ``model = (floats, ints, splines, fa_table, kc_dense)``: the packed rig of
+- ``model = (floats, ints, splines, fa_table, kc_band)``: the packed rig of
   :func:`dynamics.equations.pack` (float and integer scalars with the matrices'
   sparse parts, the periodic splines of ``e`` and ``k``, the force-approach
-  table and the dense row-major ``[K | C]``), read-only;
+  table and ``[K | C] / J`` as three diagonals each and the loop-closing entries),
+  read-only;
 - ``ctrl`` (:data:`Control`): tolerances (``rtol``, ``atol`` per component,
   ``h_max``), the output grid (``sample_start + k sample_dt``), the reference
   state ``y_ref`` the error is measured from, the step budget and ``need``, the
@@ -259,7 +260,7 @@ def _stages(t, y, h, first, end, mode, model, K, y_stage):
     Row ``s``: ``f(t + c_s h, y + h sum_j a_sj K[j])``, the stage sums row by row
     (contiguous, vectorisable); rows below ``first`` must hold their stages already.
     """
-    floats, ints, splines, fa_table, kc_dense = model
+    floats, ints, splines, fa_table, kc_band = model
     ny = y.shape[0]
     for s in range(first, end):
         for i in range(ny):
@@ -269,7 +270,7 @@ def _stages(t, y, h, first, end, mode, model, K, y_stage):
             if a != 0.0:
                 for i in range(ny):
                     y_stage[i] += a * K[j, i]
-        rhs_row(t + _C[s] * h, y_stage, mode, floats, ints, splines, fa_table, kc_dense, K, s)
+        rhs_row(t + _C[s] * h, y_stage, mode, floats, ints, splines, fa_table, kc_band, K, s)
 
 
 @njit(cache=True, _nrt=False)
@@ -326,8 +327,8 @@ def _dense_state(Fd, y, x, out):
 @njit(cache=True, _nrt=False)
 def _switch_value(t, y, model, which):
     """Switching function: ``s`` (drive flank, ``which = 0``) or ``s + 2 b`` (back flank)."""
-    floats, ints, splines, fa_table, kc_dense = model
-    s = mesh_eval(t, y, 0, floats, ints, splines, fa_table, kc_dense)[1]
+    floats, ints, splines, fa_table, kc_band = model
+    s = mesh_eval(t, y, 0, floats, ints, splines, fa_table, kc_band)[1]
     if which == 0:
         return s
     return s + 2.0 * half_backlash(floats)
@@ -367,7 +368,7 @@ def _find_event(t, y, y_new, f, f_new, h, mode, model, work):
     functions and rates at the step start (those of the previous step's end;
     ``valid = 0`` after an event); on return it holds them at the step end.
     """
-    floats, ints, splines, fa_table, kc_dense = model
+    floats, ints, splines, fa_table, kc_band = model
     if contact_law(ints) == 0:
         return 2.0, mode
     gcache, gnext, needed = work.g_cache, work.g_next, work.needed
@@ -396,9 +397,9 @@ def _find_event(t, y, y_new, f, f_new, h, mode, model, work):
             g0, d0 = sign * gcache[1 + 2 * which], sign * gcache[2 + 2 * which]
         else:
             g0 = sign * _switch_value(t, y, model, which)
-            d0 = sign * compression_rate(t, y, f, floats, ints, splines, fa_table, kc_dense)
+            d0 = sign * compression_rate(t, y, f, floats, ints, splines, fa_table, kc_band)
         g1u = _switch_value(t + h, y_new, model, which)
-        d1u = compression_rate(t + h, y_new, f_new, floats, ints, splines, fa_table, kc_dense)
+        d1u = compression_rate(t + h, y_new, f_new, floats, ints, splines, fa_table, kc_band)
         gnext[2 * which] = g1u
         gnext[1 + 2 * which] = d1u
         g1, d1 = sign * g1u, sign * d1u
@@ -447,16 +448,16 @@ def _find_event(t, y, y_new, f, f_new, h, mode, model, work):
 @njit(cache=True, _nrt=False)
 def _sample(t, y, mode, model, out):
     """Write output sample ``out.cursor[0]`` of the state ``(t, y)``."""
-    floats, ints, splines, fa_table, kc_dense = model
+    floats, ints, splines, fa_table, kc_band = model
     k = out.cursor[0]
-    F, s, e, xi = mesh_eval(t, y, mode, floats, ints, splines, fa_table, kc_dense)
+    F, s, e, xi = mesh_eval(t, y, mode, floats, ints, splines, fa_table, kc_band)
     out.phase[k] = xi - math.floor(xi)
     out.approach[k] = s + e
     out.excitation[k] = e
     out.force[k] = F
     out.state[k] = 1 if contact_law(ints) == 0 else mode
-    out.acc11[k] = acceleration(y, mesh_dof(ints, 0), F, floats, ints, splines, fa_table, kc_dense)
-    out.acc12[k] = acceleration(y, mesh_dof(ints, 1), F, floats, ints, splines, fa_table, kc_dense)
+    out.acc11[k] = acceleration(y, mesh_dof(ints, 0), F, floats, ints, splines, fa_table, kc_band)
+    out.acc12[k] = acceleration(y, mesh_dof(ints, 1), F, floats, ints, splines, fa_table, kc_band)
     if out.states.shape[0] > 0:
         for i in range(y.shape[0]):
             out.states[k, i] = y[i]
@@ -472,7 +473,7 @@ def _advance(st, y, f, t_end, model, ctrl, out, work):
     ``|y - ctrl.y_ref|``. ``y``, ``f``, ``model``, ``ctrl`` and ``work`` are the views
     of :func:`work_block`.
     """
-    floats, ints, splines, fa_table, kc_dense = model
+    floats, ints, splines, fa_table, kc_band = model
     ny = y.shape[0]
     n_out = out.approach.shape[0]
     K = work.stages
@@ -521,7 +522,7 @@ def _advance(st, y, f, t_end, model, ctrl, out, work):
             if b != 0.0:
                 for i in range(ny):
                     y_new[i] += b * K[j, i]
-        rhs_row(t + h_try, y_new, mode, floats, ints, splines, fa_table, kc_dense, K, np.int64(_NS))
+        rhs_row(t + h_try, y_new, mode, floats, ints, splines, fa_table, kc_band, K, np.int64(_NS))
         stats[2] += _NS
         # error estimate (5th and 3rd order combination, as in DOP853)
         for i in range(ny):
@@ -604,7 +605,7 @@ def _advance(st, y, f, t_end, model, ctrl, out, work):
                 y[i] = y_dense[i]
             t = t_valid
             mode = new_mode
-            rhs(t, y, mode, floats, ints, splines, fa_table, kc_dense, f)
+            rhs(t, y, mode, floats, ints, splines, fa_table, kc_band, f)
             stats[2] += 1
             k = stats[3]
             if k < out.event_time.shape[0]:
@@ -642,9 +643,9 @@ def work_block(
     and stores). Built here, in Python, so that the compiled code allocates nothing
     (and compiles faster: no allocation, reshape or slice-copy code to generate).
     """
-    floats, ints, splines, fa_table, kc_dense = model
+    floats, ints, splines, fa_table, kc_band = model
     ny = y.shape[0]
-    nk = kc_dense.size
+    nk = kc_band.size
     sizes = (ny, ny, ny, ny, (_NS + 4) * ny, ny, ny, ny, ny, nk, 7 * ny, ny, ny, 16)
     offs = np.concatenate([[0], np.cumsum(np.add(sizes, _GAP))])
     raw = np.zeros(int(offs[-1]) + _ALIGN // 8)
@@ -656,8 +657,8 @@ def work_block(
         return view if shape is None else view.reshape(shape)
 
     yb, fb, atb, yrb = part(0), part(1), part(2), part(3)
-    kc_block = part(9, kc_dense.shape)
-    yb[:], fb[:], atb[:], yrb[:], kc_block[:] = y, f, atol, y_ref, kc_dense
+    kc_block = part(9, kc_band.shape)
+    yb[:], fb[:], atb[:], yrb[:], kc_block[:] = y, f, atol, y_ref, kc_band
     small = part(13)
     flags = np.zeros(3, np.bool_)
     work = Work(
