@@ -166,11 +166,12 @@ def make_system(
 # - ``fa_table``: ``(2, n_s, n_seg, degree + 1)``, the force-approach law of the
 #   nonlinear mesh model: F(xi, s_j) (row 0) and dF/ds (row 1) at the approach nodes
 #   s_j = j s_step, each a periodic spline in xi;
-# - ``kc_band``: ``[K | C]`` and the loads divided by the inertias, flat: seven rows of
-#   ``n`` (the sub-, main and super-diagonal of ``J^-1 K``, the same of ``J^-1 C``, then
-#   ``J^-1 load``), followed by the values of the entries off the three diagonals, whose
-#   (row, column of ``[q | q']``) pairs are in ``ints`` at ``ints[I_EX]``, ``ints[I_NEX]``
-#   of them (the rig is a chain: two such entries per matrix where the loop closes).
+# - ``kc_band``: ``[K | C]`` and the loads divided by the inertias, flat: three rows of
+#   ``2 n``, the sub-, main and super-diagonal of ``J^-1 K`` followed by the same of
+#   ``J^-1 C`` (so that one pass over the state ``[q | q']`` multiplies both), then
+#   ``J^-1 load`` (``n``), then ``(J^-1 K)_ij, (J^-1 C)_ij`` of each entry off the three
+#   diagonals, whose ``(i, j)`` pairs are in ``ints`` at ``ints[I_EX]``, ``ints[I_NEX]``
+#   of them (the rig is a chain: two such entries, where its loop closes).
 #
 # Passing a namedtuple of ~20 arrays costs a reference-count update per array per
 # call, which dominated the right-hand side (the non-inlined kernels below are also
@@ -244,21 +245,22 @@ def pack(P: System) -> tuple[np.ndarray, ...]:
         for jj in range(P.cp[i], P.cp[i + 1]):
             Cm[i, P.ci[jj]] += P.cd[jj]
     minv = np.asarray(P.minv, float)
-    band = np.zeros((7, n))
+    band = np.zeros((3, 2 * n))
     extra_at, extra_value = [], []
     for i in range(n):
-        for A, first, col0 in ((K, 0, 0), (Cm, 3, n)):
-            for j in np.nonzero(A[i])[0]:
-                if abs(int(j) - i) <= 1:
-                    band[first + 1 + int(j) - i, i] = A[i, j] * minv[i]
-                else:
-                    extra_at += [i, col0 + int(j)]
-                    extra_value.append(A[i, j] * minv[i])
-    band[6] = np.asarray(P.load, float) * minv
-    head_i[I_NEX] = len(extra_value)
+        for j in sorted(set(np.nonzero(K[i])[0]) | set(np.nonzero(Cm[i])[0])):
+            j = int(j)
+            if abs(j - i) <= 1:
+                band[1 + j - i, i] = K[i, j] * minv[i]
+                band[1 + j - i, n + i] = Cm[i, j] * minv[i]
+            else:
+                extra_at += [i, j]
+                extra_value += [K[i, j] * minv[i], Cm[i, j] * minv[i]]
+    head_i[I_NEX] = len(extra_at) // 2
     head_i[I_EX] = io
     ints.append(np.asarray(extra_at, np.int64))
-    kc_band = np.concatenate([band.ravel(), np.asarray(extra_value, float)])
+    loads = np.asarray(P.load, float) * minv
+    kc_band = np.concatenate([band.ravel(), loads, np.asarray(extra_value, float)])
     return np.concatenate(floats), np.concatenate(ints), splines, fa_table, kc_band
 
 
@@ -440,45 +442,45 @@ def compression_rate(t, y, dy, floats, ints, splines, fa_table, kc_band):
 def _band_row(i, y, ints, kc_band):
     """``(J^-1 (load - [K | C] y))_i`` of one row from the band of :func:`pack`, any ``i``."""
     n = ints[I_N]
-    acc = kc_band[6 * n + i] - kc_band[n + i] * y[i] - kc_band[4 * n + i] * y[n + i]
+    ny = 2 * n
+    acc = kc_band[3 * ny + i] - kc_band[ny + i] * y[i] - kc_band[ny + n + i] * y[n + i]
     if i > 0:
-        acc -= kc_band[i] * y[i - 1] + kc_band[3 * n + i] * y[n + i - 1]
+        acc -= kc_band[i] * y[i - 1] + kc_band[n + i] * y[n + i - 1]
     if i < n - 1:
-        acc -= kc_band[2 * n + i] * y[i + 1] + kc_band[5 * n + i] * y[n + i + 1]
-    at, nb = ints[I_EX], 7 * n
+        acc -= kc_band[2 * ny + i] * y[i + 1] + kc_band[2 * ny + n + i] * y[n + i + 1]
+    at, nb = ints[I_EX], 3 * ny + n
     for e in range(ints[I_NEX]):
         if ints[at + 2 * e] == i:
-            acc -= kc_band[nb + e] * y[ints[at + 2 * e + 1]]
+            j = ints[at + 2 * e + 1]
+            acc -= kc_band[nb + 2 * e] * y[j] + kc_band[nb + 2 * e + 1] * y[n + j]
     return acc
 
 
 @njit(cache=True, fastmath=_FAST, forceinline=True)
 def _band_rows(y, ints, kc_band, o):
-    """``o[n:] = J^-1 (load - [K | C] y)``, all rows (the band of :func:`pack`)."""
+    """``o[n:] = J^-1 (load - [K | C] y)``, all rows (the band of :func:`pack`); ``o[:n]``
+    is overwritten (scratch)."""
     n = ints[I_N]
-    # The inner rows in one loop over equally offset contiguous slices (vectorised).
-    for i in range(1, n - 1):
-        o[n + i] = kc_band[6 * n + i] - (
-            kc_band[i] * y[i - 1]
-            + kc_band[n + i] * y[i]
-            + kc_band[2 * n + i] * y[i + 1]
-            + kc_band[3 * n + i] * y[n + i - 1]
-            + kc_band[4 * n + i] * y[n + i]
-            + kc_band[5 * n + i] * y[n + i + 1]
-        )
-    o[n] = kc_band[6 * n] - kc_band[n] * y[0] - kc_band[4 * n] * y[n]
-    if n > 1:
-        o[n] -= kc_band[2 * n] * y[1] + kc_band[5 * n] * y[n + 1]
-        m = n - 1
-        o[n + m] = kc_band[6 * n + m] - (
-            kc_band[m] * y[m - 1]
-            + kc_band[n + m] * y[m]
-            + kc_band[3 * n + m] * y[n + m - 1]
-            + kc_band[4 * n + m] * y[n + m]
-        )
-    at, nb = ints[I_EX], 7 * n
+    ny = 2 * n
+    # First the three diagonals' products over the whole state [q | q'] into o (one
+    # pass, 2 n long: the compiler's vector loop needs ~26 iterations before it pays,
+    # and it takes loops over views that start at the loop's first element, not at
+    # offsets like [2 n + i] into one array). The products that cross from q to q' have
+    # zero coefficients (no row couples q_{n-1} to q'_0).
+    p = o[1:]
+    t_lo, t_mid, t_hi = kc_band[1:], kc_band[ny + 1 :], kc_band[2 * ny + 1 :]
+    y_lo, y_mid, y_hi = y[0:], y[1:], y[2:]
+    for j in range(ny - 2):
+        p[j] = t_lo[j] * y_lo[j] + t_mid[j] * y_mid[j] + t_hi[j] * y_hi[j]
+    o[0] = kc_band[ny] * y[0] + kc_band[2 * ny] * y[1]
+    o[ny - 1] = kc_band[ny - 1] * y[ny - 2] + kc_band[2 * ny - 1] * y[ny - 1]
+    load = kc_band[3 * ny :]
+    for i in range(n):
+        o[n + i] = load[i] - (o[i] + o[n + i])
+    at, nb = ints[I_EX], 3 * ny + n
     for e in range(ints[I_NEX]):
-        o[n + ints[at + 2 * e]] -= kc_band[nb + e] * y[ints[at + 2 * e + 1]]
+        j = ints[at + 2 * e + 1]
+        o[n + ints[at + 2 * e]] -= kc_band[nb + 2 * e] * y[j] + kc_band[nb + 2 * e + 1] * y[n + j]
 
 
 @njit(cache=True, fastmath=_FAST, _nrt=False)
@@ -501,9 +503,13 @@ def rhs(t, y, mode, floats, ints, splines, fa_table, kc_band, dy):
     return rhs_row(t, y, mode, floats, ints, splines, fa_table, kc_band, dy[None, :], np.int64(0))
 
 
-@njit(cache=True, fastmath=_FAST, _nrt=False)
+@njit(cache=True, fastmath=_FAST, forceinline=True)
 def rhs_row(t, y, mode, floats, ints, splines, fa_table, kc_band, out, r):
-    """``dy/dt`` into row ``r`` of ``out`` (the integrator's stage array); the mesh force."""
+    """``dy/dt`` into row ``r`` of ``out`` (the integrator's stage array); the mesh force.
+
+    Inlined into its callers: a call passed ~60 words of array descriptors, and its
+    inlined stage loop lets the compiler keep them in registers (0.9x the integration).
+    """
     n = ints[I_N]
     F = mesh_eval(t, y, mode, floats, ints, splines, fa_table, kc_band)[0]
     # a 1-d view: the band loop vectorises on it, not on the 2-d array's rows

@@ -253,6 +253,17 @@ def initial_step(
     return min(100 * h0, h1, h_max)
 
 
+#: Column indices of the non-zero entries of each row of the tableau's A (row s:
+#: ``_A_NZ[s, :_A_NNZ[s]]``): the stage sums loop over these instead of testing every
+#: coefficient for zero (a branch per coefficient, mispredicted from stage to stage).
+_A_NNZ = np.array([np.count_nonzero(_A[s, :s]) for s in range(_A.shape[0])], np.int64)
+_A_NZ = np.zeros((_A.shape[0], max(1, int(_A_NNZ.max()))), np.int64)
+for _s in range(_A.shape[0]):
+    _A_NZ[_s, : _A_NNZ[_s]] = np.nonzero(_A[_s, :_s])[0]
+#: The stages the error estimate weighs (non-zero in ``_E5`` or ``_E3``).
+_E_NZ = np.array([j for j in range(_NS + 1) if _E5[j] != 0.0 or _E3[j] != 0.0], np.int64)
+
+
 @njit(cache=True, forceinline=True)
 def _stages(t, y, h, first, end, mode, model, K, y_stage):
     """Stages ``first .. end - 1`` of the tableau into the rows of ``K``.
@@ -265,11 +276,12 @@ def _stages(t, y, h, first, end, mode, model, K, y_stage):
     for s in range(first, end):
         for i in range(ny):
             y_stage[i] = y[i]
-        for j in range(s):
+        for k in range(_A_NNZ[s]):
+            j = _A_NZ[s, k]
             a = h * _A[s, j]
-            if a != 0.0:
-                for i in range(ny):
-                    y_stage[i] += a * K[j, i]
+            Kj = K[j]  # 1-d rows: the loops over them vectorise, over K[j, i] not
+            for i in range(ny):
+                y_stage[i] += a * Kj[i]
         rhs_row(t + _C[s] * h, y_stage, mode, floats, ints, splines, fa_table, kc_band, K, s)
 
 
@@ -288,13 +300,15 @@ def _dense_coefficients(t, y, y_new, f, f_new, h, mode, model, work):
         Fd[1, i] = h * f[i] - dy
         Fd[2, i] = 2.0 * dy - h * (f_new[i] + f[i])
     for r in range(4):
+        Fr = Fd[3 + r]
         for i in range(ny):
-            Fd[3 + r, i] = 0.0
+            Fr[i] = 0.0
         for j in range(_NS + 4):
             d = h * _D[r, j]
             if d != 0.0:
+                Kj = K[j]
                 for i in range(ny):
-                    Fd[3 + r, i] += d * K[j, i]
+                    Fr[i] += d * Kj[i]
 
 
 @njit(cache=True, _nrt=False)
@@ -514,26 +528,24 @@ def _advance(st, y, f, t_end, model, ctrl, out, work):
         # --- one step attempt (stage sums row by row: contiguous, vectorisable)
         for i in range(ny):
             K[0, i] = f[i]
-        _stages(t, y, h_try, 1, _NS, mode, model, K, y_stage)
+        # stage 12 is f(t + h, y_new): row 12 of the tableau is the weights B, so the
+        # stage loop computes y_new itself (one inlined right-hand side fewer to compile)
+        _stages(t, y, h_try, 1, _NS + 1, mode, model, K, y_stage)
         for i in range(ny):
-            y_new[i] = y[i]
-        for j in range(_NS):
-            b = h_try * _B[j]
-            if b != 0.0:
-                for i in range(ny):
-                    y_new[i] += b * K[j, i]
-        rhs_row(t + h_try, y_new, mode, floats, ints, splines, fa_table, kc_band, K, np.int64(_NS))
+            y_new[i] = y_stage[i]
         stats[2] += _NS
         # error estimate (5th and 3rd order combination, as in DOP853)
         for i in range(ny):
             err5[i] = 0.0
             err3[i] = 0.0
-        for j in range(_NS + 1):
+        for k in range(_E_NZ.shape[0]):
+            j = _E_NZ[k]
             c5 = _E5[j]
             c3 = _E3[j]
+            Kj = K[j]
             for i in range(ny):
-                err5[i] += c5 * K[j, i]
-                err3[i] += c3 * K[j, i]
+                err5[i] += c5 * Kj[i]
+                err3[i] += c3 * Kj[i]
         e5 = 0.0
         e3 = 0.0
         for i in range(ny):
