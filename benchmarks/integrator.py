@@ -24,12 +24,15 @@ Usage::
 Without ``--ltca`` the synthetic FE-like tables of :mod:`dynamics.meshtable` are used.
 
 ``--baseline COMMIT`` (with ``--ltca``, ``--force-approach``, ``--geometry``): the default
-survey of each case and the steady run at 6533 Hz, integration time, of this tree against
-the tree of ``COMMIT`` (``git archive``, its numba cache warmed first, not timed), each run
-in a fresh interpreter, alternating this tree and the baseline, medians of ``--repeats``;
-with the ratios and how far the K_V windows and the steady K_V moved::
+survey of each case and the default steady run at 6533 Hz (rtol 1e-6, 0.2 s transient,
+0.2 s record), integration time (CPU of the step loop, user + system, and wall), of this
+tree against the tree of ``COMMIT`` (``git archive``, its numba cache warmed first, not
+timed), each run in a fresh interpreter, alternating this tree and the baseline, medians
+of ``--repeats`` (the linear survey and the steady run; one run of the other two cases);
+with the ratios and how far the K_V windows and the steady K_V moved (``--reference-rtol
+1e-8``: and how far each tree's are from this tree's at that tolerance)::
 
-    .venv/bin/python benchmarks/integrator.py --baseline 7b15490 --ltca results/fem/ltca_150Nm.csv \
+    .venv/bin/python benchmarks/integrator.py --baseline 186842e --ltca results/fem/ltca_150Nm.csv \
         --force-approach results/fem/force_approach.csv --geometry results/geometry/pair.json
 """
 
@@ -39,6 +42,7 @@ import argparse
 import json
 import os
 import statistics
+import subprocess
 import sys
 import tempfile
 import time
@@ -58,11 +62,23 @@ _RUN = """
 import json, sys, time
 sys.path.insert(0, sys.argv[1])
 from pipeline.config import section_defaults
-from dynamics import runs
-ltca, fa, geometry, rig = sys.argv[3:7]
+from dynamics import integrator, runs
+# the integration's CPU time: the step loop's calls (every chunk), not the set-up
+_cpu = [0.0]
+_advance = integrator._advance
+def _timed(*args):
+    c = time.process_time()
+    try:
+        return _advance(*args)
+    finally:
+        _cpu[0] += time.process_time() - c
+integrator._advance = _timed
+ltca, fa, geometry, rig, rtol = sys.argv[3:8]
 p = section_defaults("dynamics")
+p["survey"]["rtol"] = float(rtol)
 if sys.argv[2] == "steady":
-    p["steady"].update(rtol=1e-6, transient_s=1.0, record_s=0.2)
+    # the default workflow's steady run (config.yaml: rtol 1e-6, 0.2 s transient + 0.2 s)
+    p["steady"].update(rtol=float(rtol), transient_s=0.2, record_s=0.2)
     res = runs.steady(p, ltca, fa, geometry, rig, 6533.0, progress=False)
     kv = [runs.steady_summary(res)["kv"]]
 else:
@@ -74,19 +90,29 @@ else:
                     res.solution.contact_state)
     kv = w.kv.tolist()
 a = res.attrs
-print(json.dumps({"wall": a["wall_s"], "steps": a["n_steps"], "rejected": a["n_rejected"],
-                  "per_period": a["steps_per_mesh_period"], "kv": kv}))
+print(json.dumps({"wall": a["wall_s"], "cpu": _cpu[0], "steps": a["n_steps"],
+                  "rejected": a["n_rejected"], "per_period": a["steps_per_mesh_period"],
+                  "kv": kv}))
 """
 
 
-def _walls(found: list[dict]) -> str:
-    return ", ".join(f"{r['wall']:.2f}" for r in found)
+def _times(found: list[dict], key: str) -> str:
+    return ", ".join(f"{r[key]:.2f}" for r in found)
 
 
-def baseline(commit: str, tables: tuple[str, str, str, str], repeats: int) -> None:
+def _one(root: Path, case: str, tables: tuple[str, ...], rtol: float) -> dict:
+    out = subprocess.run(
+        [sys.executable, "-c", _RUN, str(root), case, *tables, repr(rtol)], check=True,
+        capture_output=True, text=True, cwd=root,
+    ).stdout  # fmt: skip
+    return json.loads(out.splitlines()[-1])
+
+
+def baseline(
+    commit: str, tables: tuple[str, str, str, str], repeats: int, reference_rtol: float | None
+) -> None:
     """This tree's survey and steady integration against ``commit``'s (see the docstring)."""
     import shutil
-    import subprocess
 
     import numpy as np
 
@@ -103,23 +129,30 @@ def baseline(commit: str, tables: tuple[str, str, str, str], repeats: int) -> No
             found: dict[str, list[dict]] = {"this tree": [], commit: []}
             for _ in range(repeats if case in ("linear", "steady") else 1):
                 for label, root in (("this tree", ROOT), (commit, base)):
-                    out = subprocess.run(
-                        [sys.executable, "-c", _RUN, str(root), case, *tables], check=True,
-                        capture_output=True, text=True, cwd=root,
-                    ).stdout  # fmt: skip
-                    found[label].append(json.loads(out.splitlines()[-1]))
-            med = {k: statistics.median(r["wall"] for r in v) for k, v in found.items()}
+                    found[label].append(_one(root, case, tables, 1e-6))
+            cpu = {k: statistics.median(r["cpu"] for r in v) for k, v in found.items()}
+            wall = {k: statistics.median(r["wall"] for r in v) for k, v in found.items()}
             a, b = found["this tree"][0], found[commit][0]
             dkv = float(np.max(np.abs(np.subtract(a["kv"], b["kv"]))))
-            name = "steady 6533 Hz, 1.2 s" if case == "steady" else f"survey {case}, 15 s"
+            name = "steady 6533 Hz, 0.4 s" if case == "steady" else f"survey {case}, 15 s"
             print(
-                f"{name}: integration {med['this tree']:.2f} s against {med[commit]:.2f} s "
-                f"({commit}), ratio {med['this tree'] / med[commit]:.2f} (medians of "
-                f"{len(found[commit])}: {_walls(found['this tree'])}"
-                f" / {_walls(found[commit])}); steps {a['steps']} "
-                f"({a['per_period']:.1f} per mesh period, {a['rejected']} rejected) against "
-                f"{b['steps']} ({b['per_period']:.1f}, {b['rejected']}); max |K_V change| {dkv:.1e}"
+                f"{name}: integration CPU {cpu['this tree']:.2f} s against {cpu[commit]:.2f} s "
+                f"({commit}), ratio {cpu['this tree'] / cpu[commit]:.2f} (medians of "
+                f"{len(found[commit])}: {_times(found['this tree'], 'cpu')} / "
+                f"{_times(found[commit], 'cpu')}); wall {wall['this tree']:.2f} s against "
+                f"{wall[commit]:.2f} s; steps {a['steps']} ({a['per_period']:.1f} per mesh "
+                f"period, {a['rejected']} rejected) against {b['steps']} ({b['per_period']:.1f}, "
+                f"{b['rejected']}); max |K_V change| {dkv:.1e}",
+                flush=True,
             )
+            if reference_rtol is not None and case in ("linear", "steady"):
+                ref = _one(ROOT, case, tables, reference_rtol)["kv"]
+                print(
+                    f"  against this tree at rtol {reference_rtol:g}: max |K_V error| "
+                    f"{np.max(np.abs(np.subtract(a['kv'], ref))):.1e} (this tree), "
+                    f"{np.max(np.abs(np.subtract(b['kv'], ref))):.1e} ({commit})",
+                    flush=True,
+                )
     finally:
         shutil.rmtree(base, ignore_errors=True)
 
@@ -218,6 +251,13 @@ def main(argv: list[str] | None = None) -> int:
     )
     ap.add_argument("--no-survey", action="store_true")
     ap.add_argument("--baseline", metavar="COMMIT", help="survey and steady run against COMMIT")
+    ap.add_argument(
+        "--reference-rtol",
+        type=float,
+        default=None,
+        help="with --baseline: also the linear survey and steady run of this tree at this "
+        "tighter rtol, and both trees' K_V errors against it",
+    )
     args = ap.parse_args(argv)
     if args.baseline:
         if not (args.ltca and args.force_approach and args.geometry):
@@ -225,7 +265,7 @@ def main(argv: list[str] | None = None) -> int:
         rig = str(ROOT / "data" / "rig_table4.yaml")
         tables = tuple(str(Path(x).resolve()) for x in (args.ltca, args.force_approach,
                                                           args.geometry)) + (rig,)  # fmt: skip
-        baseline(args.baseline, tables, args.repeats)
+        baseline(args.baseline, tables, args.repeats, args.reference_rtol)
         return 0
     if args.fresh_compile:
         os.environ["NUMBA_CACHE_DIR"] = tempfile.mkdtemp(prefix="numba_cache_")

@@ -260,6 +260,8 @@ _A_NNZ = np.array([np.count_nonzero(_A[s, :s]) for s in range(_A.shape[0])], np.
 _A_NZ = np.zeros((_A.shape[0], max(1, int(_A_NNZ.max()))), np.int64)
 for _s in range(_A.shape[0]):
     _A_NZ[_s, : _A_NNZ[_s]] = np.nonzero(_A[_s, :_s])[0]
+#: The stages the dense output weighs (non-zero in a row of ``_D``).
+_D_NZ = np.array([j for j in range(_D.shape[1]) if np.any(_D[:, j] != 0.0)], np.int64)
 #: The stages the error estimate weighs (non-zero in ``_E5`` or ``_E3``).
 _E_NZ = np.array([j for j in range(_NS + 1) if _E5[j] != 0.0 or _E3[j] != 0.0], np.int64)
 
@@ -299,16 +301,23 @@ def _dense_coefficients(t, y, y_new, f, f_new, h, mode, model, work):
         Fd[0, i] = dy
         Fd[1, i] = h * f[i] - dy
         Fd[2, i] = 2.0 * dy - h * (f_new[i] + f[i])
-    for r in range(4):
-        Fr = Fd[3 + r]
+    # the four rows in one pass per stage (the stages they weigh are the same: _D_NZ)
+    F3, F4, F5, F6 = Fd[3], Fd[4], Fd[5], Fd[6]
+    for i in range(ny):
+        F3[i] = 0.0
+        F4[i] = 0.0
+        F5[i] = 0.0
+        F6[i] = 0.0
+    for k in range(_D_NZ.shape[0]):
+        j = _D_NZ[k]
+        d3, d4, d5, d6 = h * _D[0, j], h * _D[1, j], h * _D[2, j], h * _D[3, j]
+        Kj = K[j]
         for i in range(ny):
-            Fr[i] = 0.0
-        for j in range(_NS + 4):
-            d = h * _D[r, j]
-            if d != 0.0:
-                Kj = K[j]
-                for i in range(ny):
-                    Fr[i] += d * Kj[i]
+            kj = Kj[i]
+            F3[i] += d3 * kj
+            F4[i] += d4 * kj
+            F5[i] += d5 * kj
+            F6[i] += d6 * kj
 
 
 @njit(cache=True, _nrt=False)
