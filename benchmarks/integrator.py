@@ -76,6 +76,14 @@ integrator._advance = _timed
 ltca, fa, geometry, rig, rtol = sys.argv[3:8]
 p = section_defaults("dynamics")
 p["survey"]["rtol"] = float(rtol)
+if sys.argv[2] != "steady":
+    p["mesh_model"] = sys.argv[2]
+# load the kernels from the numba cache first (a job pays that once, before any step;
+# it is reported apart): a 1 ms steady run of the same law
+short = {**p, "steady": {**p["steady"], "transient_s": 0.0, "record_s": 1e-3}}
+runs.steady(short, ltca, fa, geometry, rig, 6533.0, progress=False)
+load = _cpu[0]
+_cpu[0] = 0.0
 if sys.argv[2] == "steady":
     # the default workflow's steady run (config.yaml: rtol 1e-6, 0.2 s transient + 0.2 s)
     p["steady"].update(rtol=float(rtol), transient_s=0.2, record_s=0.2)
@@ -83,14 +91,13 @@ if sys.argv[2] == "steady":
     kv = [runs.steady_summary(res)["kv"]]
 else:
     from dynamics.kv import windowed_kv
-    p["mesh_model"] = sys.argv[2]
     res = runs.survey(p, ltca, fa, geometry, rig, sys.argv[2], progress=False)
     w = windowed_kv(res.rigid_phase, res.mesh_frequency_Hz, res.solution.mesh_force_N,
                     res.attrs["static_mesh_force_N"], p["survey"]["kv_window_mesh_periods"],
                     res.solution.contact_state)
     kv = w.kv.tolist()
 a = res.attrs
-print(json.dumps({"wall": a["wall_s"], "cpu": _cpu[0], "steps": a["n_steps"],
+print(json.dumps({"wall": a["wall_s"], "cpu": _cpu[0], "load": load, "steps": a["n_steps"],
                   "rejected": a["n_rejected"], "per_period": a["steps_per_mesh_period"],
                   "kv": kv}))
 """
@@ -109,7 +116,11 @@ def _one(root: Path, case: str, tables: tuple[str, ...], rtol: float) -> dict:
 
 
 def baseline(
-    commit: str, tables: tuple[str, str, str, str], repeats: int, reference_rtol: float | None
+    commit: str,
+    tables: tuple[str, str, str, str],
+    repeats: int,
+    reference_rtol: float | None,
+    cases: tuple[str, ...] = ("linear", "nonlinear", "paper", "steady"),
 ) -> None:
     """This tree's survey and steady integration against ``commit``'s (see the docstring)."""
     import shutil
@@ -125,7 +136,7 @@ def baseline(
         for root in (ROOT, base):  # compile (or load) both trees' kernels before timing
             subprocess.run([sys.executable, "-m", "dynamics", "warm", "--rig", rig], cwd=root,
                            check=True, capture_output=True)  # fmt: skip
-        for case in ("linear", "nonlinear", "paper", "steady"):
+        for case in cases:
             found: dict[str, list[dict]] = {"this tree": [], commit: []}
             for _ in range(repeats if case in ("linear", "steady") else 1):
                 for label, root in (("this tree", ROOT), (commit, base)):
@@ -142,7 +153,8 @@ def baseline(
                 f"{_times(found[commit], 'cpu')}); wall {wall['this tree']:.2f} s against "
                 f"{wall[commit]:.2f} s; steps {a['steps']} ({a['per_period']:.1f} per mesh "
                 f"period, {a['rejected']} rejected) against {b['steps']} ({b['per_period']:.1f}, "
-                f"{b['rejected']}); max |K_V change| {dkv:.1e}",
+                f"{b['rejected']}); max |K_V change| {dkv:.1e}; kernel load (first call, "
+                f"not in the figures) {a['load']:.2f} s / {b['load']:.2f} s CPU",
                 flush=True,
             )
             if reference_rtol is not None and case in ("linear", "steady"):
@@ -258,6 +270,11 @@ def main(argv: list[str] | None = None) -> int:
         help="with --baseline: also the linear survey and steady run of this tree at this "
         "tighter rtol, and both trees' K_V errors against it",
     )
+    ap.add_argument(
+        "--cases",
+        default="linear,nonlinear,paper,steady",
+        help="with --baseline: comma-separated runs (survey cases and/or steady)",
+    )
     args = ap.parse_args(argv)
     if args.baseline:
         if not (args.ltca and args.force_approach and args.geometry):
@@ -265,7 +282,8 @@ def main(argv: list[str] | None = None) -> int:
         rig = str(ROOT / "data" / "rig_table4.yaml")
         tables = tuple(str(Path(x).resolve()) for x in (args.ltca, args.force_approach,
                                                           args.geometry)) + (rig,)  # fmt: skip
-        baseline(args.baseline, tables, args.repeats, args.reference_rtol)
+        cases = tuple(c for c in args.cases.split(",") if c)
+        baseline(args.baseline, tables, args.repeats, args.reference_rtol, cases)
         return 0
     if args.fresh_compile:
         os.environ["NUMBA_CACHE_DIR"] = tempfile.mkdtemp(prefix="numba_cache_")

@@ -43,3 +43,10 @@ def test_error_estimators_vanish_on_polynomials_they_integrate_exactly():
     # the error weights (b - bhat) annihilate low-order quadrature: sum e_i = 0
     for e in (T["E3"], T["E5"]):
         assert abs(float(e.sum())) < 1e-14
+
+
+def test_stage_12_is_the_step_end_with_the_solution_weights():
+    # the step loop takes y_new from its stage loop: row 12 of A must be B to the bit, at c = 1
+    assert np.array_equal(T["A"][N_STAGES, :N_STAGES], T["B"])
+    assert not np.any(T["A"][N_STAGES, N_STAGES:])
+    assert T["C"][N_STAGES] == 1.0
