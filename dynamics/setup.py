@@ -15,7 +15,7 @@ Choices (documented here and in the schema)
   (the Snakemake rule sets ``mesh_model`` from the case name).
 - Tolerances: ``rtol`` from config, applied to the deviation from the static
   equilibrium (not to the static loop twist, which is ~100x the vibration);
-  ``atol = rtol * 1 um / r_b`` on the angles and ``* 2 pi f_max`` on the rates.
+  ``atol = rtol * 10 um / r_b`` on the angles and ``* 2 pi f_max`` on the rates.
 - The linear model uses ``--ltca`` when its file name states the configured
   torque (``ltca_{torque}Nm.csv``); otherwise (preload sensitivity) ``lste``
   and ``k_tangent`` come from the force-approach law at that torque.
@@ -93,10 +93,14 @@ PARAMS = {
     },
 }
 
-#: Absolute-tolerance scale of the vibratory angles (rad): 1 um along the line of
+#: Absolute-tolerance scale of the vibratory angles (rad): 10 um along the line of
 #: action of the test gears; rates scale with 2 pi f_max. The error is measured
-#: from the static equilibrium, so rtol applies to the vibration itself.
-ATOL_ANGLE_RAD = 1e-6 / 0.0645
+#: from the static equilibrium, so rtol applies to the vibration itself. At rtol 1e-6
+#: that is 10 pm per step: against 1 pm (the scale before) a survey takes 0.63x the
+#: steps, its K_V windows stay within 7e-4 of a run at rtol 1e-8 (1e-3 before: the
+#: error of a 15 s ramp is mostly accumulated phase, not the local tolerance) and a
+#: steady K_V within 2e-5 (docs/performance.md, "The step loop's cost per step").
+ATOL_ANGLE_RAD = 1e-5 / 0.0645
 #: A ramp whose inertia load leaves the test mesh less than this fraction of its static
 #: force at rest (mean static force during the ramp) is warned about.
 RAMP_FORCE_WARN = 0.8

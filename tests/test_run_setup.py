@@ -52,8 +52,8 @@ def test_tolerances_are_the_documented_scales(pair):
     p = section_defaults("dynamics")
     setup = runs.prepare(p, FE_LTCA, None, pair, RIG, 1400.0, 0.0, 9800.0, 1e-6)
     n = setup.model.system.n
-    assert ATOL_ANGLE_RAD == pytest.approx(1e-6 / 0.0645, rel=1e-12)
-    assert np.allclose(setup.atol[:n], 1e-6 * 1e-6 / 0.0645, rtol=1e-12)
+    assert ATOL_ANGLE_RAD == pytest.approx(1e-5 / 0.0645, rel=1e-12)
+    assert np.allclose(setup.atol[:n], 1e-6 * 1e-5 / 0.0645, rtol=1e-12)
     assert np.allclose(setup.atol[n:], setup.atol[:n] * 2 * math.pi * 9800.0, rtol=1e-12)
     assert setup.h_max == pytest.approx(0.5 / 9800.0)
 

@@ -53,7 +53,10 @@ def test_tiled_nominal_table_reproduces_the_mesh_periodic_run(pair, tmp_path):
     over = runs.steady(p, None, None, str(pair), RIG, 6533.0, progress=False, turn_table=str(turn))
     assert over.setup.periods == 56 and nominal.setup.periods == 1
     Fa, Fb = nominal.solution.mesh_force_N, over.solution.mesh_force_N
-    assert np.max(np.abs(Fa - Fb)) < 2e-5 * F0
+    # two integrations with different step sequences (the turn law's splines are in
+    # hunting periods): each force is within ~2.5e-5 F0 of the exact one at the default
+    # tolerances (docs/performance.md), so they agree to twice that
+    assert np.max(np.abs(Fa - Fb)) < 5e-5 * F0
     np.testing.assert_allclose(over.mesh_frequency_Hz, 6533.0)
     np.testing.assert_allclose(over.rigid_phase, nominal.rigid_phase, rtol=1e-12)
     s = runs.steady_summary(over)
