@@ -500,7 +500,14 @@ def rhs(t, y, mode, floats, ints, splines, fa_table, kc_band, dy):
     # a typed (not literal) row index: rhs_row is then compiled once for every caller
     # (a literal 0 here and 12 in the step loop were two more compilations of it, ~1/4 of
     # the kernels' compile time)
-    return rhs_row(t, y, mode, floats, ints, splines, fa_table, kc_band, dy[None, :], np.int64(0))
+    return rhs_stage(t, y, mode, floats, ints, splines, fa_table, kc_band, dy[None, :], np.int64(0))
+
+
+@njit(cache=True, fastmath=_FAST, _nrt=False)
+def rhs_stage(t, y, mode, floats, ints, splines, fa_table, kc_band, out, r):
+    """:func:`rhs_row` as a called (not inlined) kernel: one compiled copy for the callers
+    whose speed matters less than their compile time (the dense output, :func:`rhs`)."""
+    return rhs_row(t, y, mode, floats, ints, splines, fa_table, kc_band, out, r)
 
 
 @njit(cache=True, fastmath=_FAST, forceinline=True)

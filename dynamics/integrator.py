@@ -95,6 +95,7 @@ from dynamics.equations import (
     phase_dof,
     rhs,
     rhs_row,
+    rhs_stage,
 )
 
 _NS = N_STAGES  # 12
@@ -287,6 +288,25 @@ def _stages(t, y, h, first, end, mode, model, K, y_stage):
         rhs_row(t + _C[s] * h, y_stage, mode, floats, ints, splines, fa_table, kc_band, K, s)
 
 
+@njit(cache=True, forceinline=True)
+def _dense_stages(t, y, h, mode, model, K, y_stage):
+    """The dense output's three extra stages (rows 13..15), as :func:`_stages` does them
+    but through the called :func:`dynamics.equations.rhs_stage`: 3 of the 15 right-hand
+    sides of a step with output samples, not worth a second inlined copy to compile."""
+    floats, ints, splines, fa_table, kc_band = model
+    ny = y.shape[0]
+    for s in range(_NS + 1, _NS + 4):
+        for i in range(ny):
+            y_stage[i] = y[i]
+        for k in range(_A_NNZ[s]):
+            j = _A_NZ[s, k]
+            a = h * _A[s, j]
+            Kj = K[j]
+            for i in range(ny):
+                y_stage[i] += a * Kj[i]
+        rhs_stage(t + _C[s] * h, y_stage, mode, floats, ints, splines, fa_table, kc_band, K, s)
+
+
 @njit(cache=True, _nrt=False)
 def _dense_coefficients(t, y, y_new, f, f_new, h, mode, model, work):
     """The 7 dense-output rows of the step ``(t, y) -> (t + h, y_new)`` into ``work.dense``.
@@ -295,7 +315,7 @@ def _dense_coefficients(t, y, y_new, f, f_new, h, mode, model, work):
     """
     ny = y.shape[0]
     K, Fd = work.stages, work.dense
-    _stages(t, y, h, _NS + 1, _NS + 4, mode, model, K, work.y_dense_stage)
+    _dense_stages(t, y, h, mode, model, K, work.y_dense_stage)
     for i in range(ny):
         dy = y_new[i] - y[i]
         Fd[0, i] = dy
