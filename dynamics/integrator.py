@@ -39,10 +39,11 @@ The compiled functions take their arrays in a few named groups:
   free coordinates and their rates, rad and rad/s) and its derivative, float64
   of length ``2 n``; ``st = [t, h, mode]`` carries time, suggested step and
   contact mode (1 drive contact, 0 separated, -1 back-side contact) across calls;
-- ``model = (floats, ints, splines, fa_table, kc_dense)``: the packed rig of
+- ``model = (floats, ints, splines, fa_table, kc_band)``: the packed rig of
   :func:`dynamics.equations.pack` (float and integer scalars with the matrices'
   sparse parts, the periodic splines of ``e`` and ``k``, the force-approach
-  table and the dense row-major ``[K | C]``), read-only;
+  table and ``[K | C] / J`` as three diagonals each and the loop-closing entries),
+  read-only;
 - ``ctrl`` (:data:`Control`): tolerances (``rtol``, ``atol`` per component,
   ``h_max``), the output grid (``sample_start + k sample_dt``), the reference
   state ``y_ref`` the error is measured from, the step budget and ``need``, the
@@ -94,6 +95,7 @@ from dynamics.equations import (
     phase_dof,
     rhs,
     rhs_row,
+    rhs_stage,
 )
 
 _NS = N_STAGES  # 12
@@ -252,6 +254,19 @@ def initial_step(
     return min(100 * h0, h1, h_max)
 
 
+#: Column indices of the non-zero entries of each row of the tableau's A (row s:
+#: ``_A_NZ[s, :_A_NNZ[s]]``): the stage sums loop over these instead of testing every
+#: coefficient for zero (a branch per coefficient, mispredicted from stage to stage).
+_A_NNZ = np.array([np.count_nonzero(_A[s, :s]) for s in range(_A.shape[0])], np.int64)
+_A_NZ = np.zeros((_A.shape[0], max(1, int(_A_NNZ.max()))), np.int64)
+for _s in range(_A.shape[0]):
+    _A_NZ[_s, : _A_NNZ[_s]] = np.nonzero(_A[_s, :_s])[0]
+#: The stages the dense output weighs (non-zero in a row of ``_D``).
+_D_NZ = np.array([j for j in range(_D.shape[1]) if np.any(_D[:, j] != 0.0)], np.int64)
+#: The stages the error estimate weighs (non-zero in ``_E5`` or ``_E3``).
+_E_NZ = np.array([j for j in range(_NS + 1) if _E5[j] != 0.0 or _E3[j] != 0.0], np.int64)
+
+
 @njit(cache=True, forceinline=True)
 def _stages(t, y, h, first, end, mode, model, K, y_stage):
     """Stages ``first .. end - 1`` of the tableau into the rows of ``K``.
@@ -259,17 +274,37 @@ def _stages(t, y, h, first, end, mode, model, K, y_stage):
     Row ``s``: ``f(t + c_s h, y + h sum_j a_sj K[j])``, the stage sums row by row
     (contiguous, vectorisable); rows below ``first`` must hold their stages already.
     """
-    floats, ints, splines, fa_table, kc_dense = model
+    floats, ints, splines, fa_table, kc_band = model
     ny = y.shape[0]
     for s in range(first, end):
         for i in range(ny):
             y_stage[i] = y[i]
-        for j in range(s):
+        for k in range(_A_NNZ[s]):
+            j = _A_NZ[s, k]
             a = h * _A[s, j]
-            if a != 0.0:
-                for i in range(ny):
-                    y_stage[i] += a * K[j, i]
-        rhs_row(t + _C[s] * h, y_stage, mode, floats, ints, splines, fa_table, kc_dense, K, s)
+            Kj = K[j]  # 1-d rows: the loops over them vectorise, over K[j, i] not
+            for i in range(ny):
+                y_stage[i] += a * Kj[i]
+        rhs_row(t + _C[s] * h, y_stage, mode, floats, ints, splines, fa_table, kc_band, K, s)
+
+
+@njit(cache=True, forceinline=True)
+def _dense_stages(t, y, h, mode, model, K, y_stage):
+    """The dense output's three extra stages (rows 13..15), as :func:`_stages` does them
+    but through the called :func:`dynamics.equations.rhs_stage`: 3 of the 15 right-hand
+    sides of a step with output samples, not worth a second inlined copy to compile."""
+    floats, ints, splines, fa_table, kc_band = model
+    ny = y.shape[0]
+    for s in range(_NS + 1, _NS + 4):
+        for i in range(ny):
+            y_stage[i] = y[i]
+        for k in range(_A_NNZ[s]):
+            j = _A_NZ[s, k]
+            a = h * _A[s, j]
+            Kj = K[j]
+            for i in range(ny):
+                y_stage[i] += a * Kj[i]
+        rhs_stage(t + _C[s] * h, y_stage, mode, floats, ints, splines, fa_table, kc_band, K, s)
 
 
 @njit(cache=True, _nrt=False)
@@ -280,20 +315,29 @@ def _dense_coefficients(t, y, y_new, f, f_new, h, mode, model, work):
     """
     ny = y.shape[0]
     K, Fd = work.stages, work.dense
-    _stages(t, y, h, _NS + 1, _NS + 4, mode, model, K, work.y_dense_stage)
+    _dense_stages(t, y, h, mode, model, K, work.y_dense_stage)
     for i in range(ny):
         dy = y_new[i] - y[i]
         Fd[0, i] = dy
         Fd[1, i] = h * f[i] - dy
         Fd[2, i] = 2.0 * dy - h * (f_new[i] + f[i])
-    for r in range(4):
+    # the four rows in one pass per stage (the stages they weigh are the same: _D_NZ)
+    F3, F4, F5, F6 = Fd[3], Fd[4], Fd[5], Fd[6]
+    for i in range(ny):
+        F3[i] = 0.0
+        F4[i] = 0.0
+        F5[i] = 0.0
+        F6[i] = 0.0
+    for k in range(_D_NZ.shape[0]):
+        j = _D_NZ[k]
+        d3, d4, d5, d6 = h * _D[0, j], h * _D[1, j], h * _D[2, j], h * _D[3, j]
+        Kj = K[j]
         for i in range(ny):
-            Fd[3 + r, i] = 0.0
-        for j in range(_NS + 4):
-            d = h * _D[r, j]
-            if d != 0.0:
-                for i in range(ny):
-                    Fd[3 + r, i] += d * K[j, i]
+            kj = Kj[i]
+            F3[i] += d3 * kj
+            F4[i] += d4 * kj
+            F5[i] += d5 * kj
+            F6[i] += d6 * kj
 
 
 @njit(cache=True, _nrt=False)
@@ -326,8 +370,8 @@ def _dense_state(Fd, y, x, out):
 @njit(cache=True, _nrt=False)
 def _switch_value(t, y, model, which):
     """Switching function: ``s`` (drive flank, ``which = 0``) or ``s + 2 b`` (back flank)."""
-    floats, ints, splines, fa_table, kc_dense = model
-    s = mesh_eval(t, y, 0, floats, ints, splines, fa_table, kc_dense)[1]
+    floats, ints, splines, fa_table, kc_band = model
+    s = mesh_eval(t, y, 0, floats, ints, splines, fa_table, kc_band)[1]
     if which == 0:
         return s
     return s + 2.0 * half_backlash(floats)
@@ -367,7 +411,7 @@ def _find_event(t, y, y_new, f, f_new, h, mode, model, work):
     functions and rates at the step start (those of the previous step's end;
     ``valid = 0`` after an event); on return it holds them at the step end.
     """
-    floats, ints, splines, fa_table, kc_dense = model
+    floats, ints, splines, fa_table, kc_band = model
     if contact_law(ints) == 0:
         return 2.0, mode
     gcache, gnext, needed = work.g_cache, work.g_next, work.needed
@@ -396,9 +440,9 @@ def _find_event(t, y, y_new, f, f_new, h, mode, model, work):
             g0, d0 = sign * gcache[1 + 2 * which], sign * gcache[2 + 2 * which]
         else:
             g0 = sign * _switch_value(t, y, model, which)
-            d0 = sign * compression_rate(t, y, f, floats, ints, splines, fa_table, kc_dense)
+            d0 = sign * compression_rate(t, y, f, floats, ints, splines, fa_table, kc_band)
         g1u = _switch_value(t + h, y_new, model, which)
-        d1u = compression_rate(t + h, y_new, f_new, floats, ints, splines, fa_table, kc_dense)
+        d1u = compression_rate(t + h, y_new, f_new, floats, ints, splines, fa_table, kc_band)
         gnext[2 * which] = g1u
         gnext[1 + 2 * which] = d1u
         g1, d1 = sign * g1u, sign * d1u
@@ -447,16 +491,16 @@ def _find_event(t, y, y_new, f, f_new, h, mode, model, work):
 @njit(cache=True, _nrt=False)
 def _sample(t, y, mode, model, out):
     """Write output sample ``out.cursor[0]`` of the state ``(t, y)``."""
-    floats, ints, splines, fa_table, kc_dense = model
+    floats, ints, splines, fa_table, kc_band = model
     k = out.cursor[0]
-    F, s, e, xi = mesh_eval(t, y, mode, floats, ints, splines, fa_table, kc_dense)
+    F, s, e, xi = mesh_eval(t, y, mode, floats, ints, splines, fa_table, kc_band)
     out.phase[k] = xi - math.floor(xi)
     out.approach[k] = s + e
     out.excitation[k] = e
     out.force[k] = F
     out.state[k] = 1 if contact_law(ints) == 0 else mode
-    out.acc11[k] = acceleration(y, mesh_dof(ints, 0), F, floats, ints, splines, fa_table, kc_dense)
-    out.acc12[k] = acceleration(y, mesh_dof(ints, 1), F, floats, ints, splines, fa_table, kc_dense)
+    out.acc11[k] = acceleration(y, mesh_dof(ints, 0), F, floats, ints, splines, fa_table, kc_band)
+    out.acc12[k] = acceleration(y, mesh_dof(ints, 1), F, floats, ints, splines, fa_table, kc_band)
     if out.states.shape[0] > 0:
         for i in range(y.shape[0]):
             out.states[k, i] = y[i]
@@ -472,7 +516,7 @@ def _advance(st, y, f, t_end, model, ctrl, out, work):
     ``|y - ctrl.y_ref|``. ``y``, ``f``, ``model``, ``ctrl`` and ``work`` are the views
     of :func:`work_block`.
     """
-    floats, ints, splines, fa_table, kc_dense = model
+    floats, ints, splines, fa_table, kc_band = model
     ny = y.shape[0]
     n_out = out.approach.shape[0]
     K = work.stages
@@ -513,26 +557,24 @@ def _advance(st, y, f, t_end, model, ctrl, out, work):
         # --- one step attempt (stage sums row by row: contiguous, vectorisable)
         for i in range(ny):
             K[0, i] = f[i]
-        _stages(t, y, h_try, 1, _NS, mode, model, K, y_stage)
+        # stage 12 is f(t + h, y_new): row 12 of the tableau is the weights B, so the
+        # stage loop computes y_new itself (one inlined right-hand side fewer to compile)
+        _stages(t, y, h_try, 1, _NS + 1, mode, model, K, y_stage)
         for i in range(ny):
-            y_new[i] = y[i]
-        for j in range(_NS):
-            b = h_try * _B[j]
-            if b != 0.0:
-                for i in range(ny):
-                    y_new[i] += b * K[j, i]
-        rhs_row(t + h_try, y_new, mode, floats, ints, splines, fa_table, kc_dense, K, np.int64(_NS))
+            y_new[i] = y_stage[i]
         stats[2] += _NS
         # error estimate (5th and 3rd order combination, as in DOP853)
         for i in range(ny):
             err5[i] = 0.0
             err3[i] = 0.0
-        for j in range(_NS + 1):
+        for k in range(_E_NZ.shape[0]):
+            j = _E_NZ[k]
             c5 = _E5[j]
             c3 = _E3[j]
+            Kj = K[j]
             for i in range(ny):
-                err5[i] += c5 * K[j, i]
-                err3[i] += c3 * K[j, i]
+                err5[i] += c5 * Kj[i]
+                err3[i] += c3 * Kj[i]
         e5 = 0.0
         e3 = 0.0
         for i in range(ny):
@@ -604,7 +646,7 @@ def _advance(st, y, f, t_end, model, ctrl, out, work):
                 y[i] = y_dense[i]
             t = t_valid
             mode = new_mode
-            rhs(t, y, mode, floats, ints, splines, fa_table, kc_dense, f)
+            rhs(t, y, mode, floats, ints, splines, fa_table, kc_band, f)
             stats[2] += 1
             k = stats[3]
             if k < out.event_time.shape[0]:
@@ -642,9 +684,9 @@ def work_block(
     and stores). Built here, in Python, so that the compiled code allocates nothing
     (and compiles faster: no allocation, reshape or slice-copy code to generate).
     """
-    floats, ints, splines, fa_table, kc_dense = model
+    floats, ints, splines, fa_table, kc_band = model
     ny = y.shape[0]
-    nk = kc_dense.size
+    nk = kc_band.size
     sizes = (ny, ny, ny, ny, (_NS + 4) * ny, ny, ny, ny, ny, nk, 7 * ny, ny, ny, 16)
     offs = np.concatenate([[0], np.cumsum(np.add(sizes, _GAP))])
     raw = np.zeros(int(offs[-1]) + _ALIGN // 8)
@@ -656,8 +698,8 @@ def work_block(
         return view if shape is None else view.reshape(shape)
 
     yb, fb, atb, yrb = part(0), part(1), part(2), part(3)
-    kc_block = part(9, kc_dense.shape)
-    yb[:], fb[:], atb[:], yrb[:], kc_block[:] = y, f, atol, y_ref, kc_dense
+    kc_block = part(9, kc_band.shape)
+    yb[:], fb[:], atb[:], yrb[:], kc_block[:] = y, f, atol, y_ref, kc_band
     small = part(13)
     flags = np.zeros(3, np.bool_)
     work = Work(
