@@ -92,7 +92,8 @@ def session_root(tmp_path_factory) -> Path:
 @pytest.fixture(scope="session")
 def tiny_workflow(session_root):
     """A scratch project on which the whole tiny workflow (tests/data/tiny_overrides.yaml,
-    the default target) ran once: built by the first worker that needs it, then shared.
+    the default target and one Poincare map, ``workflow_utils.TINY_POINCARE_MAP``) ran
+    once: built by the first worker that needs it, then shared.
 
     Read only: a test that changes the project, its config or its results, works on a
     copy (``workflow_utils.copy_workflow``); a test that wrote into it fails the session's
@@ -102,7 +103,7 @@ def tiny_workflow(session_root):
 
     def build(work: Path) -> None:
         wf.copy_project(work, wf.tiny_config())
-        wf.snakemake(work, "--cores", "2", timeout=1500)
+        wf.snakemake(work, "--cores", "2", "all", wf.TINY_POINCARE_MAP, timeout=1500)
 
     work = wf.shared_workflow(session_root, "tiny", build)
     yield work

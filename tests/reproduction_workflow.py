@@ -2,7 +2,10 @@
 
 Called by tests/test_e2e.py on a copy of its finished project (one tiny default run
 serves both): the reproduction config writes every row of its table into its own
-folder, and the default workflow's files are byte-identical before and after.
+folder, and the default workflow's files are byte-identical before and after. Only the
+reproduction table's jobs run (its target, ``results/paper/reproduction.csv``, 25 jobs):
+the paper config's other outputs (figures, its summary) are the default target's rules,
+which the tiny workflow runs.
 """
 
 from __future__ import annotations
@@ -12,10 +15,13 @@ import hashlib
 import subprocess
 from pathlib import Path
 
+import yaml
+
 from report.reproduction import row_specs
 from tests.workflow_utils import planned_jobs, snakemake
 
 PAPER = "results/paper"
+REDUCED = (Path(__file__).parent / "data" / "paper_tiny_overrides.yaml").resolve()
 
 
 def _digests(results: Path) -> dict[str, str]:
@@ -32,9 +38,16 @@ def run_and_check(built: Path, dest: Path) -> None:
     """Copy ``built``, run the reduced reproduction there, check the table and the default."""
     subprocess.run(["cp", "-a", str(built), str(dest)], check=True)
     before = _digests(dest / "results")
-    reduced = (Path(__file__).parent / "data" / "paper_tiny_overrides.yaml").resolve()
     snakemake(
-        dest, "--cores", "2", "--configfile", "configs/paper.yaml", str(reduced), timeout=1500
+        dest,
+        "--cores",
+        "2",
+        "--configfile",
+        "configs/paper.yaml",
+        str(REDUCED),
+        "--",
+        f"{PAPER}/reproduction.csv",
+        timeout=1500,
     )
     rows = list(csv.DictReader((dest / PAPER / "reproduction.csv").open()))
     keys = [r["key"] for r in rows]
@@ -64,7 +77,9 @@ def run_and_check(built: Path, dest: Path) -> None:
 
 
 def _spec_settings() -> dict:
-    """The settings row_specs reads (its number of rows does not depend on the values)."""
+    """The settings row_specs reads (its number of rows depends only on the Poincare
+    maps' damping ratios, those of the reduced config)."""
+    reduced = yaml.safe_load(REDUCED.read_text())
     return {
         "endurance_Hz": 6533.0,
         "quasi_static_Hz": 140.0,
@@ -74,6 +89,6 @@ def _spec_settings() -> dict:
         "multiple": 1000.0,
         "f_start_Hz": 1400.0,
         "damping_band_max_Hz": 3733.0,
-        "resonance_zeta": 0.01,
-        "poincare_zetas": [0.001, 0.005, 0.015],
+        "resonance_zeta": 0.015,
+        "poincare_zetas": reduced["analysis"]["poincare"]["mesh_damping_ratios"],
     }

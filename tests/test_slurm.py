@@ -2,40 +2,61 @@
 
 ``scripts/slurm-single-node.sh`` (the README's recipe) installs Debian's
 ``slurm-wlm`` and ``munge`` when missing and starts munged, slurmctld and slurmd
-as root in a temporary state directory, without accounting storage. The tiny
-workflow then runs with every job submitted by ``sbatch``, and locally (from a copy of
-the session's finished tiny workflow); every result table must be identical. The
-daemons are stopped by their process ids in the fixture's teardown whatever the outcome
-(and by the script's watchdog if this process dies). Skips, saying why, where SLURM
-cannot be installed.
+as root in a temporary state directory, without accounting storage. A copy of the
+session's finished tiny workflow (``tiny_workflow``) loses the outputs of a slice of
+its jobs: two group jobs (the geometry figure, alone in its group; a Poincare run with
+its map) and, outside any group, the Campbell crossings and the summary that reads
+them, so that one submitted job waits for another.
+Only that slice runs, every job submitted by ``sbatch``; each file it writes must be
+byte-identical to the local run's. The daemons are stopped by their process ids in the
+fixture's teardown whatever the outcome (and by the script's watchdog if this process
+dies). Skips, saying why, where SLURM cannot be installed.
 """
 
 from __future__ import annotations
 
+import json
 import os
 import subprocess
 import sys
 from pathlib import Path
 
+import h5py
+import numpy as np
 import pytest
-import yaml
 
 from tests.conftest import ROOT
 from tests.workflow_utils import (
     SNAKEMAKE,
-    cluster_submissions,
-    copy_project,
+    TINY_POINCARE_MAP,
     copy_workflow,
-    dag_outputs,
+    job_stats,
     planned_jobs,
-    rule_groups,
-    snakemake,
-    tiny_config,
 )
 
 SCRIPT = ROOT / "scripts" / "slurm-single-node.sh"
 # Exit status of the script when SLURM is not installed and cannot be.
 CANNOT_INSTALL = 3
+
+_POINCARE_RUN = TINY_POINCARE_MAP.replace("/poincare_", "/steady_").removesuffix(".png")
+#: The slice the cluster reruns: each rule, and the outputs of its job that are deleted.
+SLICE = {
+    "geometry_figure": ["results/geometry/tooth_pair.png"],
+    "analysis_poincare_run": [f"{_POINCARE_RUN}.h5", f"{_POINCARE_RUN}.json"],
+    "analysis_poincare_map": [
+        TINY_POINCARE_MAP.removesuffix(".png") + ext for ext in (".png", ".csv", ".json")
+    ],
+    "dynamics_campbell": [
+        "results/dynamics/campbell_crossings.csv",
+        "results/dynamics/modal_campbell.png",
+    ],
+}
+#: What then runs: the slice, and the summary, which reads the Campbell crossings.
+PLANNED = {rule: 1 for rule in SLICE} | {"report_summary": 1, "all": 1}
+#: Batch jobs: the geometry group, the Poincare group (run and map in one), the
+#: crossings, then the summary (the target rule `all` runs locally).
+SUBMITTED = 4
+TARGETS = ("all", TINY_POINCARE_MAP)
 
 
 def _alive(pid: int) -> bool:
@@ -83,75 +104,79 @@ def slurm_conf(tmp_path_factory) -> Path:
         assert not left, f"daemons still running after stop: {left}"
 
 
-def _tables(results: Path) -> dict[str, bytes]:
-    return {str(p.relative_to(results)): p.read_bytes() for p in sorted(results.rglob("*.csv"))}
+def _results(work: Path) -> dict[str, int]:
+    """Modification time of every result file (logs left out)."""
+    out = {}
+    for p in sorted((work / "results").rglob("*")):
+        rel = p.relative_to(work).as_posix()
+        if p.is_file() and not rel.startswith("results/logs/"):
+            out[rel] = p.stat().st_mtime_ns
+    return out
+
+
+def _content(path: Path):
+    """What a result holds: the bytes of a table, figure or text; a JSON's or an HDF5
+    file's values without the run's wall time (``wall_s``, the only field that differs
+    between two runs of the same job)."""
+    if path.suffix == ".json":
+        data = json.loads(path.read_text())
+        data.pop("wall_s", None)
+        return data
+    if path.suffix == ".h5":
+        with h5py.File(path) as h5:
+            attrs = {k: np.asarray(v).tolist() for k, v in h5.attrs.items() if k != "wall_s"}
+            return attrs, {k: h5[k][()].tobytes() for k in sorted(h5)}
+    return path.read_bytes()
 
 
 @pytest.mark.slow
-def test_tiny_workflow_on_slurm_gives_the_local_tables(slurm_conf, tmp_path, monkeypatch, request):
-    config = tiny_config()
-    # One mesh law: the cluster path does not depend on it, and it halves the job count
-    # (35 jobs instead of 58), which keeps this test a few minutes.
-    config["dynamics"]["cases"] = ["linear"]
-    config["analysis"]["sensitivity"]["cases"] = ["linear"]
+def test_slice_of_the_tiny_workflow_on_slurm_gives_the_local_files(
+    slurm_conf, tiny_workflow, tmp_path, monkeypatch
+):
     monkeypatch.setenv("SLURM_CONF", str(slurm_conf))
     # A cluster without accounting, where the plugin's default status command
     # (sacct) fails: the profile's squeue must carry the run.
     sacct = subprocess.run(["sacct"], capture_output=True, text=True, timeout=30)
     assert "accounting storage is disabled" in sacct.stdout + sacct.stderr
 
-    remote = copy_project(tmp_path / "slurm", config)
-    # the default target and the Poincare study (whose runs and maps travel in groups)
-    targets = ("all", "poincare")
-    jobs = planned_jobs(remote, *targets)
-    # Tiny jobs travel in one batch job with the job they follow (the rules' `group:`):
-    # geometry figure with the geometry, gather and gauges with their torque's sweep,
-    # each Poincare map with its run.
-    submitted = cluster_submissions(remote, *targets)
-    grouped = sum(n for rule, n in jobs.items() if rule in rule_groups(remote))
-    assert grouped >= 6 and submitted < sum(n for r, n in jobs.items() if r not in targets), jobs
-    # The local reference is made while the SLURM run waits between status checks.
+    local = _results(tiny_workflow)
+    remote = copy_workflow(tiny_workflow, tmp_path / "slurm")
+    deleted = [f for files in SLICE.values() for f in files]
+    assert set(deleted) <= set(local), sorted(set(deleted) - set(local))
+    for rel in deleted:
+        (remote / rel).unlink()
+
     log = tmp_path / "slurm.log"
     with log.open("w") as out:
-        slurm_run = subprocess.Popen(
+        proc = subprocess.run(
             [
                 *SNAKEMAKE,
                 "--profile",
                 "profiles/slurm",
-                # A status check every few seconds instead of the plugin's 40 s: the
+                # The first status check after 1 s instead of the plugin's 40 s: the
                 # jobs here take seconds. Everything else is the profile as users get it.
                 "--slurm-init-seconds-before-status-checks",
-                "3",
-                *targets,
+                "1",
+                *TARGETS,
             ],
             cwd=remote,
             env=dict(os.environ, PYTHONPATH=str(remote)),
             stdout=out,
             stderr=subprocess.STDOUT,
+            timeout=900,
         )
-    try:
-        # The local run: a copy of the session's finished tiny workflow (every mesh law)
-        # with this config, so only the jobs that read the cases and the Poincare study run.
-        local = copy_workflow(request.getfixturevalue("tiny_workflow"), tmp_path / "local")
-        (local / "config.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
-        snakemake(local, "--cores", "2", *targets, timeout=1500)
-        assert slurm_run.wait(timeout=1500) == 0, log.read_text()[-6000:]
-    finally:
-        if slurm_run.poll() is None:
-            slurm_run.kill()
-            slurm_run.wait()
     stdout = log.read_text()
-    n_sbatch = stdout.count("has been submitted with SLURM jobid")
-    assert n_sbatch == submitted, stdout[-4000:]
-    assert "group job" in stdout.lower(), stdout[-4000:]
+    assert proc.returncode == 0, stdout[-6000:]
+    assert job_stats(stdout) == PLANNED, stdout[-4000:]
+    assert stdout.count("has been submitted with SLURM jobid") == SUBMITTED, stdout[-4000:]
+    assert stdout.lower().count("group job") >= 2, stdout[-4000:]
     assert "Slurm accounting storage is disabled" not in stdout
 
-    # the local tables of this config's DAG (the copy also holds the other laws' tables)
-    outputs = dag_outputs(local, *targets)
-    want = {k: v for k, v in _tables(local / "results").items() if f"results/{k}" in outputs}
-    got = _tables(remote / "results")
-    assert len(want) >= 20, sorted(want)
-    assert sorted(got) == sorted(want)
-    differ = [name for name in want if got[name] != want[name]]
-    assert not differ, f"tables that differ between the SLURM and the local run: {differ}"
-    assert planned_jobs(remote, *targets) == {}, "after the SLURM run nothing is left to do"
+    got = _results(remote)
+    assert sorted(got) == sorted(local)
+    rewritten = sorted(rel for rel in got if got[rel] != local[rel])
+    # every deleted file written again by the cluster, and the summary it feeds
+    assert set(deleted) | {"results/summary.md"} <= set(rewritten), rewritten
+    differ = [r for r in rewritten if _content(remote / r) != _content(tiny_workflow / r)]
+    assert not differ, f"files that differ between the SLURM and the local run: {differ}"
+    assert planned_jobs(remote, *TARGETS) == {}, "after the SLURM run nothing is left to do"

@@ -29,6 +29,11 @@ def merge(base: dict, over: dict) -> dict:
     return out
 
 
+#: The one Poincare map (run and map, a group job) the shared tiny workflow makes beside its
+#: default target: the SLURM test reruns it on the cluster, the rerun matrix's studies reuse it.
+TINY_POINCARE_MAP = "results/analysis/poincare/poincare_6533Hz_zeta0.05_x0um.png"
+
+
 def tiny_config() -> dict:
     """config.yaml with tests/data/tiny_overrides.yaml over it: the whole workflow in minutes."""
     base = yaml.safe_load((ROOT / "config.yaml").read_text())
@@ -163,7 +168,11 @@ def snakemake(workdir: Path, *args: str, timeout: float = 1200, check: bool = Tr
 
 def planned_jobs(workdir: Path, *targets: str) -> dict[str, int]:
     """Rules (and job counts) that a dry run of ``targets`` would execute."""
-    out = snakemake(workdir, "-n", "--cores", "2", *targets).stdout
+    return job_stats(snakemake(workdir, "-n", "--cores", "2", *targets).stdout)
+
+
+def job_stats(out: str) -> dict[str, int]:
+    """Rules and job counts of the first "Job stats" table in Snakemake's output ``out``."""
     jobs: dict[str, int] = {}
     if "Job stats:" not in out:
         return jobs
