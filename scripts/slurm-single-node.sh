@@ -82,6 +82,16 @@ spawn() {
     echo "$name $!" >>"$pids"
 }
 
+# True while process $1 runs. An exited daemon that its parent (here: init, which some
+# containers' init does only every second or two) has not reaped yet is a zombie: done.
+running() {
+    kill -0 "$1" 2>/dev/null || return 1
+    local stat
+    stat="$(cat "/proc/$1/stat" 2>/dev/null)" || return 1
+    stat="${stat##*) }"
+    [ "${stat%% *}" != Z ]
+}
+
 stop_cluster() {
     [ -f "$pids" ] || return 0
     # Cancel whatever is still queued or running, so no job step outlives slurmd.
@@ -93,15 +103,22 @@ stop_cluster() {
         done
     fi
     local name pid
-    # Stop in reverse start order: slurmd, slurmctld, munged (then the watchdog).
+    # Stop in reverse start order: the watchdog, slurmd, slurmctld, munged.
     tac "$pids" | while read -r name pid; do
         [ "$pid" = "$$" ] && continue # the watchdog, running this stop itself
-        kill -TERM "$pid" 2>/dev/null || continue
-        for _ in $(seq 50); do
-            kill -0 "$pid" 2>/dev/null || break
-            sleep 0.2
+        if [ "$name" = watchdog ]; then
+            # its whole process group: bash acts on TERM only once its `sleep` is over
+            kill -TERM -- "-$pid" 2>/dev/null || kill -TERM "$pid" 2>/dev/null || continue
+        else
+            kill -TERM "$pid" 2>/dev/null || continue
+        fi
+        for _ in $(seq 100); do
+            running "$pid" || break
+            sleep 0.1
         done
-        kill -KILL "$pid" 2>/dev/null && log "killed $name ($pid) after TERM did not stop it" || true
+        if running "$pid"; then
+            kill -KILL "$pid" 2>/dev/null && log "killed $name ($pid) after TERM did not stop it" || true
+        fi
     done
     # Job step daemons (slurmstepd) detach from slurmd; end those of this cluster,
     # recognised by the SLURM_CONF they inherited.

@@ -1,10 +1,10 @@
 """The reduced reproduction through Snakemake on a finished tiny default workflow.
 
-Called by tests/test_e2e.py on a copy of its finished project (one tiny default run
-serves both): the reproduction config writes every row of its table into its own
-folder, and the default workflow's files are byte-identical before and after. Only the
-reproduction table's jobs run (its target, ``results/paper/reproduction.csv``, 25 jobs):
-the paper config's other outputs (figures, its summary) are the default target's rules,
+Called by tests/test_e2e_reproduction.py on a copy of the session's finished tiny
+project: the reproduction config writes every row of its table into its own folder, and
+the default workflow's files are byte-identical before and after. Only the reproduction
+table's jobs run (its target, ``results/paper/reproduction.csv``, 25 jobs): the paper
+config's other outputs (figures, its summary) come from the default target's rules,
 which the tiny workflow runs.
 """
 

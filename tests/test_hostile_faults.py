@@ -6,7 +6,7 @@ config.yaml, a rig whose loop is open, truncated ``.npz`` / ``.h5`` intermediate
 and stage arguments the config schema refuses. Property-based tests over the
 readers (mesh tables as the modal analysis and the runs read them, rig files,
 ``--params``) assert "a clear error naming the file or key, or a valid result".
-The kill -9 recovery is in test_e2e.py (it needs a built workflow).
+The kill -9 recovery is in test_e2e_recovery.py (it needs a built workflow).
 """
 
 from __future__ import annotations

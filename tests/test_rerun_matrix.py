@@ -86,7 +86,7 @@ SPECIAL: dict[str, Any] = {
 }
 #: Keys with no value the matrix workflow accepts alone: the reproduction needs the paper
 #: case's studies (report/reproduction_checks.py refuses it without them); its rules run
-#: in tests/test_e2e.py (the reduced reproduction).
+#: in tests/test_e2e_reproduction.py (the reduced reproduction).
 UNCHANGEABLE = {"report.reproduction.enabled"}
 #: Keys that need a partner value to stay valid (both measured gauge files or none).
 PARTNER: dict[str, dict[str, Any]] = {
