@@ -45,7 +45,9 @@ sensitivity poincare studies: setup
 # `tiny_workflow`). The files go out in the order tests/conftest.py gives them (the
 # longest first), not xdist's default by number of tests; the 25 slowest tests are
 # listed at the end.
-test: setup browser dynamics/__pycache__/.warm
+# The kernel compile (CPU) and the browser's install (apt-get, network) run side by side.
+test: setup
+	$(MAKE) --no-print-directory -j2 browser dynamics/__pycache__/.warm
 	$(BIN)/python -m pytest -q -n $(CORES) --dist loadfile --no-loadscope-reorder --durations=25
 
 # The report's browser test (tests/test_report_rules.py) runs Debian's chromium: installed

@@ -111,25 +111,28 @@ def tiny_workflow(session_root):
 
 
 #: The long test files, in the order the workers take them. xdist's loadfile hands a worker
-#: the next file whenever it has two tests or fewer left, so the first worker gets
-#: test_e2e.py (8 tests), which builds the shared tiny workflow (``tiny_workflow``), and
-#: the second gets the SLURM test and the module half of the rerun matrix at once (one
-#: test each): the SLURM run needs the tiny workflow only for its local reference, after
-#: its cluster run has started, and the module half builds (or waits for) the matrix
-#: workflow. The key half is a file of its own too, so that it need not follow the module
-#: half on the same worker; the short files fill whatever gap is left at the end.
+#: the next file whenever it has two tests or fewer left. The first worker gets
+#: test_e2e.py, which builds the shared tiny workflow (``tiny_workflow``); the second runs
+#: files that need no shared workflow meanwhile (the report rules, the non-identical pair).
+#: Then come the files that start from the tiny workflow, the longest first: the two halves
+#: of the rerun matrix (the first of them builds the matrix workflow from the tiny one),
+#: the reduced reproduction, the SLURM run and the kill-and-recover test, one worker or the
+#: other taking each as it frees up; the other long files and the short ones fill the gaps
+#: left at the end.
 LONGEST = (
     "test_e2e.py",
-    "test_slurm.py",
-    "test_rerun_matrix_modules.py",
     "test_report_rules.py",
-    "test_rerun_matrix.py",
-    "test_sweeps.py",
     "test_fem_workflow.py",
-    "test_mesh_tables.py",
+    "test_rerun_matrix.py",
+    "test_rerun_matrix_modules.py",
+    "test_e2e_reproduction.py",
+    "test_slurm.py",
+    "test_e2e_recovery.py",
+    "test_sweeps.py",
     "test_space_in_path.py",
-    "test_report.py",
     "test_cluster.py",
+    "test_mesh_tables.py",
+    "test_report.py",
     "test_unknowns.py",
 )
 

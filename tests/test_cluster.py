@@ -18,7 +18,9 @@ def test_generic_cluster_executor_runs_jobs_as_separate_processes(tmp_path):
     config["dynamics"]["modal"]["use_fe_tables"] = False
     work = copy_project(tmp_path, config)
     targets = ["results/geometry/pair.json", "results/dynamics/modal.csv"]
-    proc = snakemake(work, "--profile", "profiles/cluster-generic", *targets, timeout=900)
+    # A status check every second instead of every 10 s: the two jobs take seconds.
+    checks = ("--seconds-between-status-checks", "1")
+    proc = snakemake(work, "--profile", "profiles/cluster-generic", *checks, *targets, timeout=900)
     assert proc.stdout.count("with external jobid") >= 2, proc.stdout[-3000:]
     pair = json.loads((work / targets[0]).read_text())
     assert pair["base_radius_mm"] == pytest.approx(64.4566, abs=1e-3)

@@ -168,7 +168,8 @@ def test_poincare_and_sensitivity_jobs_call_the_integrator(tmp_path):
             "steady": {"mesh_frequencies_Hz": [6533.3], "transient_s": 0.02, "record_s": 0.01},
         },
         "analysis": {
-            "poincare": {"include_peak": True, "mesh_frequencies_Hz": [6000.0],
+            # at the peak only (a given frequency: the tiny workflow's map, tests/test_slurm.py)
+            "poincare": {"include_peak": True, "mesh_frequencies_Hz": [],
                          "mesh_damping_ratios": [0.05], "initial_dte_um": [0.0, 5.0]},
             "sensitivity": {"ramp_duration_s": 0.3, "cases": ["linear"],
                             "mesh_damping_ratio": [0.02],
@@ -178,7 +179,7 @@ def test_poincare_and_sensitivity_jobs_call_the_integrator(tmp_path):
     (tmp_path / "config.yaml").write_text(yaml.safe_dump(cfg))
     targets = [
         "results/analysis/poincare/poincare_peakHz_zeta0.05_x0um.png",
-        "results/analysis/poincare/poincare_6000Hz_zeta0.05_x5um.png",
+        "results/analysis/poincare/poincare_peakHz_zeta0.05_x5um.png",
         "results/analysis/sensitivity/mesh_damping_ratio.png",
         "results/analysis/sensitivity/te_amplitude_scale.png",
         "results/analysis/sensitivity/torque_Nm.png",
@@ -201,6 +202,8 @@ def test_poincare_and_sensitivity_jobs_call_the_integrator(tmp_path):
     )
     assert 4500 < info["mesh_frequency_Hz"] < 5500
     assert info["initial_offset_um"] == 0.0
+    shifted = (tmp_path / "results/analysis/poincare/steady_peakHz_zeta0.05_x5um.json").read_text()
+    assert json.loads(shifted)["initial_offset_um"] == 5.0
     # sample rate = samples_per_period x mesh frequency (grid-exact Poincare samples)
     assert info["sample_rate_Hz"] == pytest.approx(32 * info["mesh_frequency_Hz"])
 
