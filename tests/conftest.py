@@ -113,7 +113,7 @@ def tiny_workflow(session_root):
 #: The long test files, in the order the workers take them. xdist's loadfile hands a worker
 #: the next file whenever it has two tests or fewer left. The first worker gets
 #: test_e2e.py, which builds the shared tiny workflow (``tiny_workflow``); the second runs
-#: files that need no shared workflow meanwhile (the report rules, the non-identical pair).
+#: files that need no shared workflow meanwhile (the report rules, the unknowns study).
 #: Then come the files that start from the tiny workflow, the longest first: the two halves
 #: of the rerun matrix (the first of them builds the matrix workflow from the tiny one),
 #: the reduced reproduction, the SLURM run and the kill-and-recover test, one worker or the
@@ -122,18 +122,19 @@ def tiny_workflow(session_root):
 LONGEST = (
     "test_e2e.py",
     "test_report_rules.py",
-    "test_fem_workflow.py",
+    "test_unknowns_workflow.py",
     "test_rerun_matrix.py",
     "test_rerun_matrix_modules.py",
     "test_e2e_reproduction.py",
     "test_slurm.py",
     "test_e2e_recovery.py",
     "test_sweeps.py",
+    "test_unknowns.py",
+    "test_fem_workflow.py",
     "test_space_in_path.py",
-    "test_cluster.py",
     "test_mesh_tables.py",
     "test_report.py",
-    "test_unknowns.py",
+    "test_cluster.py",
 )
 
 
