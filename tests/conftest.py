@@ -92,7 +92,8 @@ def session_root(tmp_path_factory) -> Path:
 @pytest.fixture(scope="session")
 def tiny_workflow(session_root):
     """A scratch project on which the whole tiny workflow (tests/data/tiny_overrides.yaml,
-    the default target) ran once: built by the first worker that needs it, then shared.
+    the default target and one Poincare map, ``workflow_utils.TINY_POINCARE_MAP``) ran
+    once: built by the first worker that needs it, then shared.
 
     Read only: a test that changes the project, its config or its results, works on a
     copy (``workflow_utils.copy_workflow``); a test that wrote into it fails the session's
@@ -102,7 +103,7 @@ def tiny_workflow(session_root):
 
     def build(work: Path) -> None:
         wf.copy_project(work, wf.tiny_config())
-        wf.snakemake(work, "--cores", "2", timeout=1500)
+        wf.snakemake(work, "--cores", "2", "all", wf.TINY_POINCARE_MAP, timeout=1500)
 
     work = wf.shared_workflow(session_root, "tiny", build)
     yield work
@@ -110,26 +111,30 @@ def tiny_workflow(session_root):
 
 
 #: The long test files, in the order the workers take them. xdist's loadfile hands a worker
-#: the next file whenever it has two tests or fewer left, so the first worker gets
-#: test_e2e.py (8 tests), which builds the shared tiny workflow (``tiny_workflow``), and
-#: the second gets the SLURM test and the module half of the rerun matrix at once (one
-#: test each): the SLURM run needs the tiny workflow only for its local reference, after
-#: its cluster run has started, and the module half builds (or waits for) the matrix
-#: workflow. The key half is a file of its own too, so that it need not follow the module
-#: half on the same worker; the short files fill whatever gap is left at the end.
+#: the next file whenever it has two tests or fewer left. The first worker gets
+#: test_e2e.py, which builds the shared tiny workflow (``tiny_workflow``); the second runs
+#: files that need no shared workflow meanwhile (the report rules, the unknowns study).
+#: Then come the files that start from the tiny workflow, the longest first: the two halves
+#: of the rerun matrix (the first of them builds the matrix workflow from the tiny one),
+#: the reduced reproduction, the SLURM run and the kill-and-recover test, one worker or the
+#: other taking each as it frees up; the other long files and the short ones fill the gaps
+#: left at the end.
 LONGEST = (
     "test_e2e.py",
-    "test_slurm.py",
-    "test_rerun_matrix_modules.py",
     "test_report_rules.py",
+    "test_unknowns_workflow.py",
     "test_rerun_matrix.py",
+    "test_rerun_matrix_modules.py",
+    "test_e2e_reproduction.py",
+    "test_slurm.py",
+    "test_e2e_recovery.py",
     "test_sweeps.py",
+    "test_unknowns.py",
     "test_fem_workflow.py",
-    "test_mesh_tables.py",
     "test_space_in_path.py",
+    "test_mesh_tables.py",
     "test_report.py",
     "test_cluster.py",
-    "test_unknowns.py",
 )
 
 
