@@ -61,7 +61,10 @@ def read(
         except ValueError:
             cols[name] = np.array(values)
         if numeric(name) if callable(numeric) else name in numeric:
-            bad = [i for i, v in enumerate(values) if not is_number(v)]
+            if cols[name].dtype.kind == "f":  # parsed: an empty cell is NaN, so not finite
+                bad = np.flatnonzero(~np.isfinite(cols[name])).tolist()
+            else:
+                bad = [i for i, v in enumerate(values) if not is_number(v)]
             if bad:
                 i = bad[0]
                 raise ContractError(
