@@ -24,6 +24,7 @@ import ast
 import atexit
 import copy
 import functools
+import hashlib
 import importlib
 import json
 import os
@@ -349,39 +350,88 @@ def _resolve(name: str) -> str | None:
     return None
 
 
-def _imports(nodes: Iterable[ast.AST]) -> set[str]:
-    """Project modules named by the import statements among ``nodes`` (not descending)."""
-    out: set[str] = set()
-    for node in nodes:
-        names: list[str] = []
+#: The fields of a statement that hold statements (an except clause's and a match case's
+#: fields hold them too).
+_BLOCKS = ("body", "orelse", "finalbody", "handlers", "cases")
+#: Import statements of each source read so far, by the SHA-1 of its text: every Snakemake
+#: start computes the closures of all commands, and parsing the ~160 project modules
+#: again each time was a second of it.
+_STATEMENTS_FILE = ROOT / "pipeline" / "__pycache__" / "import_statements.json"
+_statements_cache: dict[str, list] | None = None
+_statements_new: dict[str, list] = {}
+
+
+def _import_statements(tree: ast.Module) -> list[tuple[list[str], list[str]]]:
+    """Each import statement: its module names and the functions it is defined in.
+
+    An import is a statement, so only statement blocks are searched, not expressions.
+    Statements under ``if TYPE_CHECKING:`` are left out: imports for type hints never run.
+    """
+    out: list[tuple[list[str], list[str]]] = []
+    todo: list[tuple[ast.AST, list[str]]] = [(tree, [])]
+    while todo:
+        node, within = todo.pop()
         if isinstance(node, ast.Import):
-            names = [a.name for a in node.names]
+            out.append(([a.name for a in node.names], within))
         elif isinstance(node, ast.ImportFrom) and node.module and not node.level:
             names = [node.module] + [f"{node.module}.{a.name}" for a in node.names]
-        for name in names:
-            mod = _resolve(name)
-            if mod:
-                out.add(mod)
+            out.append((names, within))
+        if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
+            within = [*within, node.name]
+        for child in (c for block in _BLOCKS for c in getattr(node, block, ())):
+            if isinstance(child, ast.If) and ast.unparse(child.test) == "TYPE_CHECKING":
+                todo.extend((c, within) for c in child.orelse)
+                continue
+            todo.append((child, within))
     return out
+
+
+def _statements_of(module: str) -> list:
+    """:func:`_import_statements` of a module, from the cache when its text is known."""
+    global _statements_cache
+    text = module_file(module).read_bytes()
+    key = hashlib.sha1(text).hexdigest()
+    if _statements_cache is None:
+        try:
+            _statements_cache = json.loads(_STATEMENTS_FILE.read_text())
+        except (OSError, ValueError):
+            _statements_cache = {}
+        atexit.unregister(_save_statements)  # once, however often the cache is reloaded
+        atexit.register(_save_statements)
+    found = _statements_cache.get(key)
+    if found is None:
+        found = _import_statements(ast.parse(text))
+        _statements_cache[key] = _statements_new[key] = found
+    return found
+
+
+def _save_statements() -> None:
+    """Add what this process parsed to the cache file (a lost race only costs a parse)."""
+    if not _statements_new:
+        return
+    try:
+        known = json.loads(_STATEMENTS_FILE.read_text())
+    except (OSError, ValueError):
+        known = {}
+    known.update(_statements_new)
+    # the newest entries: the sources of a few hundred past edits
+    known = dict(list(known.items())[-2000:])
+    try:
+        _STATEMENTS_FILE.parent.mkdir(exist_ok=True)
+        tmp = _STATEMENTS_FILE.with_name(f"{_STATEMENTS_FILE.name}.{os.getpid()}.tmp")
+        tmp.write_text(json.dumps(known))
+        os.replace(tmp, _STATEMENTS_FILE)
+    except OSError:
+        pass  # a read-only checkout: parse again next time
 
 
 @functools.cache
 def _module_imports(module: str, skip: frozenset[str] = frozenset()) -> frozenset[str]:
     """Project modules a module imports anywhere, except in the functions named ``skip``."""
-    tree = ast.parse(module_file(module).read_text())
-    nodes: list[ast.AST] = []
-    todo: list[ast.AST] = [tree]
-    while todo:
-        node = todo.pop()
-        nodes.append(node)
-        for child in ast.iter_child_nodes(node):
-            if isinstance(child, ast.FunctionDef | ast.AsyncFunctionDef) and child.name in skip:
-                continue
-            if isinstance(child, ast.If) and ast.unparse(child.test) == "TYPE_CHECKING":
-                todo.extend(child.orelse)  # imports for type hints only never run
-                continue
-            todo.append(child)
-    found = _imports(nodes)
+    found: set[str] = set()
+    for names, within in _statements_of(module):
+        if skip.isdisjoint(within):
+            found |= {mod for mod in map(_resolve, names) if mod}
     # importing a.b.c runs a/__init__.py and a/b/__init__.py first
     parents = {".".join(m.split(".")[:i]) for m in found for i in range(1, m.count(".") + 1)}
     return frozenset(found | parents)
