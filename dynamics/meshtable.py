@@ -53,7 +53,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from scipy.interpolate import CubicSpline, PchipInterpolator, PPoly, make_interp_spline
 
 from formats import force_approach as force_approach_file
 from formats import ltca as ltca_file
@@ -111,20 +110,19 @@ class PeriodicSpline:
         n = len(phase)
         step = 1.0 / n
         uniform = np.allclose(np.diff(phase), step, rtol=1e-6, atol=1e-9)
-        if not uniform or (n_uniform is not None and n_uniform != n):
-            # Resample a periodic spline through the given nodes on a fine uniform grid.
-            m = n_uniform or 4 * n
-            through = _periodic_ppoly(phase, values, degree)
-            x0 = float(phase[0])
-            grid = x0 + np.arange(m) / m
-            return cls.fit(grid, through(grid), None, degree)
-        pp = _periodic_ppoly(phase, values, degree)
-        first = int(np.argmin(np.abs(pp.x - phase[0])))
-        c = pp.c[:, first : first + n]  # (degree + 1, n), descending powers of (x - x_i)
-        coef = np.empty((n, degree + 1))
-        for p in range(degree + 1):
-            coef[:, p] = c[degree - p] * step**p
-        return cls(coef, float(phase[0]))
+        if uniform and degree % 2 == 1:
+            spline = cls(_uniform_periodic_coef(values, degree), float(phase[0]))
+            if n_uniform is None or n_uniform == n:
+                return spline
+            through = spline
+        elif uniform and (n_uniform is None or n_uniform == n):
+            return cls(_scipy_uniform_coef(phase, values, degree), float(phase[0]))
+        else:
+            through = _scipy_periodic_ppoly(phase, values, degree)
+        # Resample the periodic spline through the given nodes on a fine uniform grid.
+        m = n_uniform or 4 * n
+        grid = float(phase[0]) + np.arange(m) / m
+        return cls.fit(grid, through(grid), None, degree)
 
     def __call__(self, x: np.ndarray | float, derivative: int = 0) -> np.ndarray:
         """Value (or first derivative w.r.t. the phase) at ``x``, any real ``x``."""
@@ -158,12 +156,62 @@ class PeriodicSpline:
         return float(np.mean(self.coef @ (1.0 / np.arange(1, m + 1))))
 
 
-def _periodic_ppoly(phase: np.ndarray, values: np.ndarray, degree: int) -> PPoly:
+def _bspline_pieces(degree: int) -> np.ndarray:
+    """Pieces of the cardinal B-spline of ``degree`` (support [0, degree + 1]).
+
+    Row ``j`` holds the ascending powers of ``u`` of ``B(j + u)``, ``u`` in [0, 1),
+    from the truncated-power form ``B(x) = sum_l (-1)^l C(k+1, l) (x - l)_+^k / k!``.
+    """
+    k = degree
+    pieces = np.zeros((k + 1, k + 1))
+    for j in range(k + 1):
+        for lag in range(j + 1):
+            w = (-1) ** lag * math.comb(k + 1, lag) / math.factorial(k)
+            a = j - lag  # (a + u)^k expanded in powers of u
+            for p in range(k + 1):
+                pieces[j, p] += w * math.comb(k, p) * float(a) ** (k - p)
+    return pieces
+
+
+def _uniform_periodic_coef(values: np.ndarray, degree: int) -> np.ndarray:
+    """Segment coefficients of the periodic interpolating spline of odd ``degree``.
+
+    On a uniform periodic grid the spline ``sum_m c_m B(x - m)`` (knots at the nodes)
+    interpolates when the circulant system ``y_i = sum_j b_j c_(i-j)``, ``b_j = B(j)``,
+    holds; an FFT solves it (its symbol has no zero for odd degree). Segment ``i`` is
+    then ``sum_j c_(i-j) B(j + u)``. This is the spline of SciPy's ``CubicSpline`` /
+    ``make_interp_spline(..., bc_type="periodic")`` (to round-off,
+    ``tests/test_periodic_spline_fit.py``), written out because importing
+    ``scipy.interpolate`` (which loads ``scipy.optimize`` and ``scipy.special``) cost
+    every steady job ~0.3-0.6 s of CPU, more than its integration.
+    """
+    n = len(values)
+    pieces = _bspline_pieces(degree)
+    symbol = np.zeros(n)
+    np.add.at(symbol, np.arange(degree + 1) % n, pieces[:, 0])
+    c = np.fft.irfft(np.fft.rfft(values) / np.fft.rfft(symbol), n)
+    shifted = np.stack([np.roll(c, j) for j in range(degree + 1)])  # c_(i-j) at [j, i]
+    return shifted.T @ pieces
+
+
+def _scipy_periodic_ppoly(phase: np.ndarray, values: np.ndarray, degree: int):
+    """SciPy's periodic spline through any grid (imported here: its import is slow)."""
+    from scipy.interpolate import CubicSpline, PPoly, make_interp_spline
+
     x = np.append(phase, phase[0] + 1.0)
     y = np.append(values, values[0])
     if degree == 3:
         return CubicSpline(x, y, bc_type="periodic")
     return PPoly.from_spline(make_interp_spline(x, y, k=degree, bc_type="periodic"))
+
+
+def _scipy_uniform_coef(phase: np.ndarray, values: np.ndarray, degree: int) -> np.ndarray:
+    """:class:`PeriodicSpline` coefficients from SciPy's fit (even degrees)."""
+    n = len(phase)
+    pp = _scipy_periodic_ppoly(phase, values, degree)
+    first = int(np.argmin(np.abs(pp.x - phase[0])))
+    c = pp.c[:, first : first + n]  # (degree + 1, n), descending powers of (x - x_i)
+    return np.stack([c[degree - p] * (1.0 / n) ** p for p in range(degree + 1)], axis=1)
 
 
 # --------------------------------------------------------------------------- tables
@@ -580,6 +628,13 @@ def _scaled_about_mean(spline: PeriodicSpline, scale: float) -> PeriodicSpline:
     return spline.scaled(scale, (1.0 - scale) * m)
 
 
+def _pchip(x: np.ndarray, y: np.ndarray):
+    """SciPy's monotone cubic (the force-approach laws only: its import is slow)."""
+    from scipy.interpolate import PchipInterpolator
+
+    return PchipInterpolator(x, y)
+
+
 def linear_from_force_approach(fa: ForceApproachTable, static_force_N: float) -> LtcaTable:
     """``lste`` and ``k_tangent`` at ``static_force_N`` from the force-approach law."""
     lste, e0, kt = [], [], []
@@ -589,7 +644,7 @@ def linear_from_force_approach(fa: ForceApproachTable, static_force_N: float) ->
                 f"{fa.source}: mesh_phase {ph:.6g}: static force {static_force_N:.1f} N is above "
                 f"the largest tabulated load {f[-1]:.1f} N"
             )
-        law = PchipInterpolator(f, a)
+        law = _pchip(f, a)
         lste.append(float(law(static_force_N)))
         kt.append(1.0 / float(law.derivative()(static_force_N)))
         e0.append(float(a[0]))
@@ -608,7 +663,7 @@ def nonlinear_law(
     F = np.empty((len(phase), n_s))
     D = np.empty((len(phase), n_s))
     for i, (f, a) in enumerate(zip(fa.force_N, fa.approach_m, strict=True)):
-        law = PchipInterpolator(a - a[0], f)  # monotone and C1 in s
+        law = _pchip(a - a[0], f)  # monotone and C1 in s
         F[i] = law(s_grid)
         D[i] = law.derivative()(s_grid)
     # Fit on a common uniform grid so all nodes share the segment layout.
