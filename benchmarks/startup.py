@@ -14,6 +14,7 @@ On a shared machine compare the CPU times and the ratios, not the wall times.
 
     .venv/bin/python benchmarks/startup.py --baseline 186842e [--repeats 5]
         [--workflow DIR]   # a finished default workflow (results/ and .snakemake/metadata)
+        [--only steady campbell]   # only the job kinds whose label contains one of these
 """
 
 from __future__ import annotations
@@ -204,11 +205,16 @@ def main() -> int:
     ap.add_argument("--baseline", required=True, help="commit to compare with, e.g. main")
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--workflow", type=Path, default=ROOT, help="a finished default workflow")
+    ap.add_argument(
+        "--only", nargs="+", metavar="TEXT", help="only the job kinds whose label contains a TEXT"
+    )
     args = ap.parse_args()
     commands = _commands(args.workflow)
     missing = [label for label, _, _ in JOBS if label not in commands]
     if missing:
         print(f"not in {args.workflow}/.snakemake/metadata (skipped): {', '.join(missing)}")
+    if args.only:
+        commands = {k: v for k, v in commands.items() if any(t in k for t in args.only)}
     scratch = Path(tempfile.mkdtemp(prefix="gear-rig-startup-"))
     try:
         trees = {

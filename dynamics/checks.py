@@ -42,7 +42,7 @@ def check_mesh_tables(section: dict[str, Any]) -> None:
     mt = section.get("mesh_tables") or {}
     ltca, fa = mt.get("ltca"), mt.get("force_approach")
     if ltca is None and fa is None:
-        return  # (the table reader imports scipy.interpolate: only when there are tables)
+        return  # (the table reader is imported only when there are tables)
     from dynamics.meshtable import MeshTableError, load_force_approach, read_ltca_table
 
     for key, path, reader in (
