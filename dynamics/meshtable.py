@@ -183,7 +183,8 @@ def _uniform_periodic_coef(values: np.ndarray, degree: int) -> np.ndarray:
     ``make_interp_spline(..., bc_type="periodic")`` (to round-off,
     ``tests/test_periodic_spline_fit.py``), written out because importing
     ``scipy.interpolate`` (which loads ``scipy.optimize`` and ``scipy.special``) cost
-    every steady job ~0.3-0.6 s of CPU, more than its integration.
+    every job that fits a table more than its integration: the default steady job took
+    2.13 s of CPU with it, 1.60 s without (``benchmarks/startup.py``, medians of 5).
     """
     n = len(values)
     pieces = _bspline_pieces(degree)

@@ -47,7 +47,7 @@ def test_numpy_fit_is_scipys_periodic_spline(degree, n):
         falling = np.array([math.perm(p, order) for p in range(degree + 1)], float)
         at_end = sp.coef @ falling  # d^order/du^order at u = 1 of segment i
         at_start = np.roll(sp.coef[:, order], -1) * math.factorial(order)  # u = 0 of i + 1
-        assert np.max(np.abs(at_end - at_start)) < 1e-10 * np.max(np.abs(at_start) + 1e-300)
+        assert np.max(np.abs(at_end - at_start)) < 1e-10 * np.max(np.abs(at_start))
 
 
 def test_steady_job_does_not_import_scipy_interpolate(tmp_path):
