@@ -32,6 +32,9 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from tests.workflow_utils import copy_project  # noqa: E402
 
 #: job kinds measured: (label, rule, a text the job's command contains)
 JOBS = [
@@ -172,23 +175,8 @@ def _tree(commit: str, workflow: Path, dest: Path) -> Path:
 
 
 def _this_tree(workflow: Path, dest: Path) -> Path:
-    """This tree's files (tracked and untracked, git's view) with a copy of the results."""
-    files = subprocess.run(
-        ["git", "ls-files", "--cached", "--others", "--exclude-standard"],
-        cwd=ROOT,
-        check=True,
-        capture_output=True,
-        text=True,
-    ).stdout.split()
-    for rel in files:
-        if (ROOT / rel).is_file() and not rel.startswith("results/"):
-            (dest / rel).parent.mkdir(parents=True, exist_ok=True)
-            shutil.copy2(ROOT / rel, dest / rel)
-    cache = ROOT / "dynamics" / "__pycache__"
-    (dest / "dynamics" / "__pycache__").mkdir(exist_ok=True)
-    for f in cache.glob("*"):
-        if f.suffix in (".nbi", ".nbc") or f.name == "numba_kernels.sha1":
-            shutil.copy2(f, dest / "dynamics" / "__pycache__" / f.name)
+    """This tree's project files and warm kernels, as the tests copy them, with the results."""
+    copy_project(dest)
     shutil.copytree(workflow / "results", dest / "results", symlinks=True)
     return dest
 

@@ -91,6 +91,53 @@ class PeriodicResponse:
         return self.stiffness(xi) * (a - self.excitation(xi)) + self.c_mesh * ad
 
 
+@dataclass(frozen=True)
+class _Terms:
+    """What the balance needs of a model, the same at every speed."""
+
+    v: np.ndarray  # the mesh's direction in the rig's coordinates
+    harm: np.ndarray  # the harmonics -H..H
+    g: np.ndarray  # harmonics of k e
+    T: np.ndarray  # kappa_(n - m): the stiffness ripple, its mean left out
+    Cm: np.ndarray  # damping with the mesh's
+    Km: np.ndarray  # stiffness with the mesh's mean, D_0
+
+
+def _terms(model: RigModel, n_harmonics: int, n_fft: int) -> _Terms:
+    """The checks of a harmonic balance and its speed-independent terms."""
+    P = model.system
+    if model.law.model not in LINEAR_KERNEL:
+        raise ValueError(
+            f"harmonic balance needs a law linear in the compression {LINEAR_KERNEL}, "
+            f"got {model.law.model!r}"
+        )
+    if P.alpha != 0.0:
+        raise ValueError("harmonic balance needs a constant speed (alpha = 0)")
+    if n_fft <= 4 * n_harmonics:
+        raise ValueError(f"n_fft = {n_fft} must exceed 4 n_harmonics = {4 * n_harmonics}")
+    v = np.zeros(P.n)
+    for d, r in zip(P.mi, P.mr, strict=True):
+        v[int(d)] += float(r)
+    k_of, e_of = model.law.stiffness, model.law.excitation
+    tau = P.xi0 + np.arange(n_fft) / n_fft
+    k_tau = k_of(tau)
+    kk = np.fft.fft(k_tau) / n_fft
+    gg = np.fft.fft(k_tau * e_of(tau)) / n_fft
+    # phases measured from xi0: the harmonic m of f(xi0 + f t) is c_m exp(i m w t)
+    H = int(n_harmonics)
+    harm = np.arange(-H, H + 1)
+    T = kk[(harm[:, None] - harm[None, :]) % n_fft]
+    np.fill_diagonal(T, 0.0)
+    return _Terms(
+        v=v,
+        harm=harm,
+        g=gg[harm % n_fft],
+        T=T,
+        Cm=model.C + P.c_mesh * np.outer(v, v),
+        Km=model.K + kk[0].real * np.outer(v, v),
+    )
+
+
 def periodic_response(
     model: RigModel, f_mesh_Hz: float, n_harmonics: int = 100, n_fft: int = 4096
 ) -> PeriodicResponse:
@@ -108,54 +155,30 @@ def periodic_response(
         Phases at which ``k`` and ``k e`` are sampled (``> 4 H``).
     """
     P = model.system
-    if model.law.model not in LINEAR_KERNEL:
-        raise ValueError(
-            f"harmonic balance needs a law linear in the compression {LINEAR_KERNEL}, "
-            f"got {model.law.model!r}"
-        )
-    if P.alpha != 0.0:
-        raise ValueError("harmonic balance needs a constant speed (alpha = 0)")
-    if n_fft <= 4 * n_harmonics:
-        raise ValueError(f"n_fft = {n_fft} must exceed 4 n_harmonics = {4 * n_harmonics}")
+    z = _terms(model, n_harmonics, n_fft)
     if not f_mesh_Hz > 0.0:
         raise ValueError(f"f_mesh_Hz must be > 0, got {f_mesh_Hz}")
-    n = P.n
-    v = np.zeros(n)
-    for d, r in zip(P.mi, P.mr, strict=True):
-        v[int(d)] += float(r)
-    k_of, e_of = model.law.stiffness, model.law.excitation
-    tau = P.xi0 + np.arange(n_fft) / n_fft
-    kk = np.fft.fft(k_of(tau)) / n_fft
-    gg = np.fft.fft(k_of(tau) * e_of(tau)) / n_fft
-    # phases measured from xi0: the harmonic m of f(xi0 + f t) is c_m exp(i m w t)
-    H = int(n_harmonics)
-    harm = np.arange(-H, H + 1)
-    k_mean = kk[0].real
+    v, harm, H = z.v, z.harm, int(n_harmonics)
     w = 2.0 * math.pi * f_mesh_Hz
-    Cm = model.C + P.c_mesh * np.outer(v, v)
-    Km = model.K + k_mean * np.outer(v, v)
     hw = (harm * w)[:, None, None]
-    D = -(hw**2) * np.diag(model.M)[None] + 1j * hw * Cm[None] + Km[None]  # (2H + 1, n, n)
-    Dinv_v = np.linalg.solve(D, np.broadcast_to(v.astype(complex), (2 * H + 1, n))[..., None])[
+    D = -(hw**2) * np.diag(model.M)[None] + 1j * hw * z.Cm[None] + z.Km[None]  # (2H + 1, n, n)
+    Dinv_v = np.linalg.solve(D, np.broadcast_to(v.astype(complex), (2 * H + 1, P.n))[..., None])[
         ..., 0
     ]
     Dinv_load = np.linalg.solve(D[H], np.asarray(P.load, float).astype(complex))
     hn = Dinv_v @ v
-    g = gg[harm % n_fft]
-    r = hn * g
+    r = hn * z.g
     r[H] += v @ Dinv_load
-    T = kk[(harm[:, None] - harm[None, :]) % n_fft]  # kappa_(n - m): the ripple, no mean
-    np.fill_diagonal(T, 0.0)
-    A = np.linalg.solve(np.eye(2 * H + 1) + hn[:, None] * T, r)
-    Q = Dinv_v * (g - T @ A)[:, None]
+    A = np.linalg.solve(np.eye(2 * H + 1) + hn[:, None] * z.T, r)
+    Q = Dinv_v * (z.g - z.T @ A)[:, None]
     Q[H] += Dinv_load
     return PeriodicResponse(
         f_mesh_Hz=float(f_mesh_Hz),
         xi0=float(P.xi0),
         harmonics=harm,
         Q=Q,
-        stiffness=k_of,
-        excitation=e_of,
+        stiffness=model.law.stiffness,
+        excitation=model.law.excitation,
         v=v,
         c_mesh=float(P.c_mesh),
     )
@@ -191,15 +214,7 @@ def periodic_curve(
     called after each batch of ``k`` frequencies.
     """
     P = model.system
-    if model.law.model not in LINEAR_KERNEL:
-        raise ValueError(
-            f"harmonic balance needs a law linear in the compression {LINEAR_KERNEL}, "
-            f"got {model.law.model!r}"
-        )
-    if P.alpha != 0.0:
-        raise ValueError("harmonic balance needs a constant speed (alpha = 0)")
-    if n_fft <= 4 * n_harmonics:
-        raise ValueError(f"n_fft = {n_fft} must exceed 4 n_harmonics = {4 * n_harmonics}")
+    z = _terms(model, n_harmonics, n_fft)
     freqs = np.asarray(f_mesh_Hz, float)
     if not np.all(freqs > 0.0):
         raise ValueError(f"f_mesh_Hz must be > 0, got {freqs[~(freqs > 0.0)][0]}")
@@ -207,23 +222,10 @@ def periodic_curve(
     n_pts = n_points or max(1024, 4 * (2 * H + 1))
     if n_pts <= 2 * (2 * H + 1):
         raise ValueError(f"n_points = {n_pts} must exceed 2 (2H + 1)")
-    n = P.n
-    v = np.zeros(n)
-    for d, r in zip(P.mi, P.mr, strict=True):
-        v[int(d)] += float(r)
+    n, v, harm, g, T = P.n, z.v, z.harm, z.g, z.T
     k_of, e_of = model.law.stiffness, model.law.excitation
-    tau = P.xi0 + np.arange(n_fft) / n_fft
-    k_tau = k_of(tau)
-    kk = np.fft.fft(k_tau) / n_fft
-    gg = np.fft.fft(k_tau * e_of(tau)) / n_fft
-    harm = np.arange(-H, H + 1)
-    g = gg[harm % n_fft]
-    T = kk[(harm[:, None] - harm[None, :]) % n_fft]  # kappa_(n - m): the ripple, no mean
-    np.fill_diagonal(T, 0.0)
     eye = np.eye(2 * H + 1)
-    k_mean = kk[0].real
-    Cm = (model.C + P.c_mesh * np.outer(v, v)).astype(complex)
-    Km = (model.K + k_mean * np.outer(v, v)).astype(complex)
+    Cm, Km = z.Cm.astype(complex), z.Km.astype(complex)
     m_diag = np.diag(model.M)
     # D_0 = Km: the static part of the response, the same at every speed
     Dinv_load = np.linalg.solve(Km, np.asarray(P.load, float).astype(complex))
