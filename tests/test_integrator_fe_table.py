@@ -20,6 +20,7 @@ from dynamics.equations import NumpyRHS
 from dynamics.integrator import integrate
 from dynamics.meshtable import linear_law, read_ltca_table
 from dynamics.rig import load_rig
+from dynamics.setup import ATOL_ANGLE_RAD
 from pipeline.config import section_defaults
 from tests.conftest import R_B, RIG, ROOT
 
@@ -40,9 +41,9 @@ def model():
     )
 
 
-def _atol(m, rtol, f_max=6533.0):
+def _atol(m, rtol, f_max=6533.0, q=ATOL_ANGLE_RAD):
+    """The runs' absolute tolerances (``dynamics.setup``'s scale unless ``q`` is given)."""
     n = m.system.n
-    q = 1e-6 / R_B
     return np.concatenate([np.full(n, rtol * q), np.full(n, rtol * q * 2 * np.pi * f_max)])
 
 
@@ -59,7 +60,7 @@ def test_fe_table_kinks_match_scipy_dop853(model):
         np.zeros_like(y0),
         method="DOP853",
         rtol=1e-10,
-        atol=_atol(m, 1e-10),
+        atol=_atol(m, 1e-10, q=0.1 * ATOL_ANGLE_RAD),  # a floor ten times tighter still
         t_eval=np.arange(0.0, t1, 1e-5),
     )
     assert sol_ref.success
