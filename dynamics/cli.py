@@ -203,20 +203,25 @@ def _cmd_survey(args: argparse.Namespace) -> int:
     return 0
 
 
+def _steady_section(args: argparse.Namespace) -> dict[str, Any]:
+    """The steady command's ``--params``, parsed and checked for its ``--frequency-Hz``."""
+    from pipeline.cli import check_in_section
+
+    params = _params(args)
+    check_in_section(  # the rules of a configured steady frequency (speed limit, sampling)
+        params, "dynamics", "steady.mesh_frequencies_Hz", args.frequency_Hz, "--frequency-Hz"
+    )
+    return params
+
+
 def _cmd_steady(args: argparse.Namespace) -> int:
     import json
 
     from dynamics.runs import steady, steady_summary, write_h5
     from formats import steady as steady_file
-    from pipeline.cli import check_in_section
 
     # steady-turn passes its runs' section parsed and checked once per speed
-    params = getattr(args, "parsed", None)
-    if params is None:
-        params = _params(args)
-        check_in_section(  # the rules of a configured steady frequency (speed limit, sampling)
-            params, "dynamics", "steady.mesh_frequencies_Hz", args.frequency_Hz, "--frequency-Hz"
-        )
+    params = getattr(args, "parsed", None) or _steady_section(args)
     res = steady(
         params,
         args.ltca,
@@ -335,8 +340,6 @@ def _cmd_steady_turn(args: argparse.Namespace) -> int:
     params = _params(args)
     n_periods = hunting_periods(args.geometry)
     turns = int(params["band"]["record_turns"])
-    from pipeline.cli import check_in_section
-
     checked: dict[float, dict[str, Any]] = {}
     # table by table, so each table's law is built once for all its speeds (turn_law)
     for r, (f, i) in sorted(enumerate(runs), key=lambda run: run[1][1]):
@@ -349,10 +352,8 @@ def _cmd_steady_turn(args: argparse.Namespace) -> int:
             steady.params = json.dumps(
                 {**{k: v for k, v in params.items() if k != "band"}, "steady": sd}
             )
-            checked[f] = _params(steady)
-            check_in_section(
-                checked[f], "dynamics", "steady.mesh_frequencies_Hz", f, "--frequency-Hz"
-            )
+            steady.frequency_Hz = f
+            checked[f] = _steady_section(steady)
         steady.parsed = checked[f]
         steady.turn_table = tables[i]
         steady.frequency_Hz = f

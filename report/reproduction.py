@@ -159,10 +159,10 @@ def local_peaks(
     table: dict[str, np.ndarray], f_min: float, prominence: float = PEAK_PROMINENCE
 ) -> list[tuple[float, float]]:
     """Every local K_V peak above ``f_min`` standing out by ``prominence``: ``(f Hz, K_V)``."""
-    from scipy.signal import find_peaks
+    from report.kv import prominent_peaks
 
     f, kv = table["mesh_frequency_Hz"], table["kv"]
-    idx, _ = find_peaks(kv, prominence=prominence)
+    idx = prominent_peaks(kv, prominence)
     return [(float(f[i]), float(kv[i])) for i in idx if f[i] > f_min]
 
 
