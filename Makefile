@@ -44,10 +44,12 @@ sensitivity poincare studies: setup
 # that several files read is built once for both workers (tests/conftest.py,
 # `tiny_workflow`). The files go out in the order tests/conftest.py gives them (the
 # longest first), not xdist's default by number of tests; the 25 slowest tests are
-# listed at the end.
+# listed at the end. The project's bytecode is written first (pipeline/bytecode.py): the
+# tests start hundreds of the stages' processes.
 # The kernel compile (CPU) and the browser's install (apt-get, network) run side by side.
 test: setup
 	$(MAKE) --no-print-directory -j2 browser dynamics/__pycache__/.warm
+	$(BIN)/python -m pipeline.bytecode
 	$(BIN)/python -m pytest -q -n $(CORES) --dist loadfile --no-loadscope-reorder --durations=25
 
 # The report's browser test (tests/test_report_rules.py) runs Debian's chromium: installed
@@ -62,6 +64,7 @@ browser:
 	fi
 
 test-fast: setup dynamics/__pycache__/.warm
+	$(BIN)/python -m pipeline.bytecode
 	$(BIN)/python -m pytest -q -m "not slow"
 
 lint: setup

@@ -49,6 +49,12 @@ if _unwritable("results"):
         + " (make it writable, or remove it to rebuild its outputs); nothing was run"
     )
 
+# The project's modules compiled to bytecode once for all the jobs (pipeline/bytecode.py):
+# where the environment says not to write bytecode, every job compiled them again.
+from pipeline.bytecode import write_bytecode as _write_bytecode
+
+_write_bytecode()
+
 # benchmarks/cold_run.py sets this to record each job's wall time, CPU time and peak
 # memory (GNU time); `env` lets a command start with environment assignments, as the
 # integrator jobs' do.

@@ -81,6 +81,26 @@ def copy_numba_cache(dest: Path) -> None:
     for f in cache.iterdir():
         if f.suffix in (".nbi", ".nbc") or f.name == "numba_kernels.sha1":
             shutil.copy2(f, target / f.name)
+    copy_bytecode(dest)
+
+
+def copy_bytecode(dest: Path) -> None:
+    """Copy the project's module bytecode (``pipeline/bytecode.py``) into ``dest``.
+
+    Python accepts a copied ``.pyc`` because copy_project keeps the sources' sizes and
+    modification times, which is what it checks; otherwise the scratch workflow's
+    Snakefile compiles them once (0.3 s).
+    """
+    from pipeline.params import PACKAGES
+
+    for name in PACKAGES:
+        for cache in (ROOT / name).glob("**/__pycache__"):
+            if not (dest / cache.parent.relative_to(ROOT)).is_dir():
+                continue  # a folder the copy does not hold
+            target = dest / cache.relative_to(ROOT)
+            target.mkdir(exist_ok=True)
+            for f in cache.glob("*.pyc"):
+                shutil.copy2(f, target / f.name)
 
 
 def copy_workflow(src: Path, dest: Path) -> Path:
