@@ -61,6 +61,11 @@ try:  # as the tree's own entry point does, where it has one
     one_blas_thread()
 except ImportError:
     pass
+try:
+    from pipeline.process import rare_collections
+    rare_collections()
+except ImportError:
+    pass
 t_start = time.process_time()
 import numba.core.caching as caching
 t_numba = time.process_time() - t_start
@@ -187,13 +192,23 @@ def _tree(commit: str, workflow: Path, dest: Path) -> Path:
         capture_output=True,
     )
     print(f"{commit}: kernels compiled in {time.perf_counter() - t:.1f} s")
+    _write_bytecode(dest)
     return dest
+
+
+def _write_bytecode(tree: Path) -> None:
+    """The project's bytecode, where the tree writes it at a workflow's start (its Snakefile)."""
+    if (tree / "pipeline" / "bytecode.py").is_file():
+        subprocess.run(
+            [sys.executable, "-m", "pipeline.bytecode"], cwd=tree, check=True, env=_env(tree)
+        )
 
 
 def _this_tree(workflow: Path, dest: Path) -> Path:
     """This tree's project files and warm kernels, as the tests copy them, with the results."""
     copy_project(dest)
     shutil.copytree(workflow / "results", dest / "results", symlinks=True)
+    _write_bytecode(dest)
     return dest
 
 

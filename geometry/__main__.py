@@ -6,9 +6,13 @@ import argparse
 import sys
 from pathlib import Path
 
-from pipeline import cli, params
-from pipeline.config import ConfigError
-from pipeline.process import exit_now
+from pipeline.process import exit_now, rare_collections
+
+if __name__ == "__main__":
+    rare_collections()  # before the commands' modules load
+
+from pipeline import cli, params  # noqa: E402
+from pipeline.config import ConfigError  # noqa: E402
 
 #: Config keys each subcommand reads; the rules pass exactly these (pipeline/params.py).
 PARAMS = {

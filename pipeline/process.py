@@ -1,8 +1,10 @@
-"""A stage command's process: one BLAS thread, and its exit without the interpreter's teardown."""
+"""A stage command's process: one BLAS thread, rare garbage collections, and its exit
+without the interpreter's teardown."""
 
 from __future__ import annotations
 
 import atexit
+import gc
 import os
 import sys
 from typing import NoReturn
@@ -23,6 +25,27 @@ def one_blas_thread() -> None:
     """
     for name in BLAS_THREAD_VARIABLES:
         os.environ.setdefault(name, "1")
+
+
+#: Net allocations of container objects between two collections of Python's youngest
+#: generation in a stage process (Python's default: 700).
+COLLECT_EVERY = 500_000
+
+
+def rare_collections() -> None:
+    """Let Python's cyclic garbage collector run only every :data:`COLLECT_EVERY` allocations.
+
+    Call it first in a stage process. A job builds its long-lived objects at start-up:
+    170 000 containers in a steady run, mostly numba's typing and lowering registries,
+    which at the default threshold the collector walked in 240 young and 2 full
+    collections, 0.09-0.13 s of a 1 s job, and found nothing to free. Reference counting
+    frees everything that is not in a cycle at once, whatever the threshold; what the
+    collector still does here is collect the cycles a long job leaves (matplotlib's
+    figures, for one) once per :data:`COLLECT_EVERY` allocations instead of never, so the
+    memory they hold stays bounded (the workflow's per-job peak memory is unchanged,
+    docs/performance.md).
+    """
+    gc.set_threshold(COLLECT_EVERY, *gc.get_threshold()[1:])
 
 
 def exit_now(status: int | None) -> NoReturn:

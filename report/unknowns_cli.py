@@ -16,7 +16,12 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
+from pipeline.process import exit_now, rare_collections
+
+if __name__ == "__main__":
+    rare_collections()  # before NumPy and the study's modules load
+
+import numpy as np  # noqa: E402
 
 #: Config keys each subcommand reads (pipeline/params.py).
 PARAMS = {
@@ -130,4 +135,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    exit_now(main())

@@ -62,6 +62,56 @@ def test_every_stage_process_runs_one_blas_thread():
         assert proc.stdout.strip().splitlines()[-1] == "1 [1]", (stage, proc.stdout)
 
 
+def test_every_stage_process_collects_garbage_rarely():
+    from pipeline.process import COLLECT_EVERY
+
+    for module in ("geometry", "fem", "dynamics", "report", "sweeps", "report.unknowns_cli"):
+        code = (
+            "import gc, runpy, sys\n"
+            f"sys.argv = [{module!r}, '--help']\n"
+            "try:\n"
+            f"    runpy.run_module({module!r}, run_name='__main__')\n"
+            "except SystemExit:\n"
+            "    pass\n"
+            "print(gc.get_threshold()[0])\n"
+        )
+        proc = subprocess.run(
+            [sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=120
+        )
+        assert proc.returncode == 0, proc.stderr
+        assert proc.stdout.split()[-1] == str(COLLECT_EVERY), (module, proc.stdout)
+
+
+def test_rare_collections_still_free_cycles():
+    """A cycle outlives a thousand allocations (the default would collect it) but not more
+    than the raised threshold; the older generations' thresholds stay Python's."""
+    import gc
+    import weakref
+
+    from pipeline.process import COLLECT_EVERY, rare_collections
+
+    class Node:
+        pass
+
+    before = gc.get_threshold()
+    try:
+        rare_collections()
+        assert gc.get_threshold() == (COLLECT_EVERY, *before[1:])
+        gc.collect()
+        first = Node()
+        first.other = Node()
+        first.other.other = first  # reference counting alone never frees it
+        alive = weakref.ref(first)
+        del first
+        keep = [[] for _ in range(10 * before[0])]
+        assert alive() is not None
+        keep.extend([] for _ in range(COLLECT_EVERY))
+        assert alive() is None
+        del keep
+    finally:
+        gc.set_threshold(*before)
+
+
 def test_one_blas_thread_keeps_what_the_caller_set(monkeypatch):
     from pipeline.process import BLAS_THREAD_VARIABLES, one_blas_thread
 
