@@ -41,9 +41,9 @@ def rare_collections() -> None:
     collections, 0.09-0.13 s of a 1 s job, and found nothing to free. Reference counting
     frees everything that is not in a cycle at once, whatever the threshold; what the
     collector still does here is collect the cycles a long job leaves (matplotlib's
-    figures, for one) once per :data:`COLLECT_EVERY` allocations instead of never, so the
-    memory they hold stays bounded (the workflow's per-job peak memory is unchanged,
-    docs/performance.md).
+    figures, for one) once per :data:`COLLECT_EVERY` allocations, where turning it off
+    would never collect them, so the memory they hold stays bounded (each default job's
+    peak memory within 8.5 MiB of the default threshold's, docs/performance.md).
     """
     gc.set_threshold(COLLECT_EVERY, *gc.get_threshold()[1:])
 
