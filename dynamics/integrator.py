@@ -21,11 +21,21 @@ restart point is taken just on the new side of the switching surface).
 
 Output
 ------
-The solution is resampled from the dense output on a fixed grid
-``t_k = t_s + k dt`` (the rig's 100 kHz acquisition by default): approach,
-excitation, mesh force, mode and the two test gears' vibratory accelerations
-(and, optionally, the whole state). Long runs are integrated in chunks so a
-progress bar can be updated; the state carries over exactly.
+The solution is resampled on a fixed grid ``t_k = t_s + k dt`` (the rig's 100 kHz
+acquisition by default): approach, excitation, mesh force, mode and the two test
+gears' vibratory accelerations (and, optionally, the whole state), from the 7th-order
+dense output, or, where the caller asks for it (the surveys), from the cubic Hermite
+interpolant of each step's end states and rates. The dense output costs three
+right-hand sides more in every step that holds a sample, a quarter of a survey's
+integration; the Hermite samples cost none, and are less accurate, by an amount a
+survey's own tolerance hides: on the default survey at rtol 1e-6 its K_V windows are
+within 4.3e-5 of the dense output's (1.3e-6 at rtol 1e-9), where the windows at rtol
+1e-6 are 6.3e-4 from those of a run at rtol 1e-9; a sampled signal is within about
+5e-5 of its amplitude (against 1e-5 with the dense output: tests/test_integrator.py).
+Steady runs keep the dense output: their K_V, spectra and gauge records are verified to
+2e-5 (docs/performance.md). Events are always located on the dense output. Long runs
+are integrated in chunks so a progress bar can be updated; the state carries over
+exactly.
 
 Failures (step-size underflow, a non-finite state, endless event chattering)
 return a status code that :func:`integrate` turns into :class:`IntegrationError`
@@ -162,8 +172,12 @@ N_STATS = 5
 #: Step control and output grid of one run (see the module docstring, "Kernels").
 Control = namedtuple(
     "Control",
-    ["rtol", "atol", "h_max", "sample_start", "sample_dt", "max_steps", "y_ref", "need"],
+    ["rtol", "atol", "h_max", "sample_start", "sample_dt", "max_steps", "y_ref", "need", "samples"],
 )
+#: How the output samples are interpolated inside a step (``Control.samples``; module
+#: docstring, "Output"): the 7th-order dense output, or the cubic Hermite of the step's ends.
+SAMPLES_DENSE, SAMPLES_HERMITE = 0, 1
+SAMPLE_INTERPOLANTS = {"dense": SAMPLES_DENSE, "hermite": SAMPLES_HERMITE}
 #: Output arrays of one run, filled sample by sample (``cursor[0]`` = next sample).
 Outputs = namedtuple(
     "Outputs",
@@ -392,6 +406,7 @@ def _g_dense(y, t0, h, x, model, work, which):
 
 @njit(cache=True, _nrt=False)
 def _hermite(g0, g1, d0, d1, h, x):
+    """The cubic Hermite interpolant of values ``g0, g1`` and rates ``d0, d1`` at fraction ``x``."""
     x2 = x * x
     x3 = x2 * x
     return (
@@ -621,16 +636,21 @@ def _advance(st, y, f, t_end, model, ctrl, out, work):
         # (a sample a hair beyond the step end, from round-off in k dt, is taken here)
         while cursor[0] < n_out and ts0 + cursor[0] * dt <= t_valid + 1e-9 * dt:
             tk = ts0 + cursor[0] * dt
-            if not work.dense_ready[0]:
-                _dense_coefficients(t, y, y_new, f, f_new, h_try, mode, model, work)
-                work.dense_ready[0] = True
             xk = (tk - t) / h_try
-            if out.states.shape[0] > 0:
-                _dense_state(work.dense, y, xk, y_dense)
-            else:
-                # only the coordinates the outputs read (mesh, phase, their neighbours)
+            if ctrl.samples == SAMPLES_HERMITE and out.states.shape[0] == 0:
+                # only the coordinates the outputs read, from the step's ends: no stage
                 for c in ctrl.need:
-                    y_dense[c] = _dense_component(work.dense, y, c, xk)
+                    y_dense[c] = _hermite(y[c], y_new[c], f[c], f_new[c], h_try, xk)
+            else:
+                if not work.dense_ready[0]:
+                    _dense_coefficients(t, y, y_new, f, f_new, h_try, mode, model, work)
+                    work.dense_ready[0] = True
+                if out.states.shape[0] > 0:
+                    _dense_state(work.dense, y, xk, y_dense)
+                else:
+                    # only the coordinates the outputs read (mesh, phase, their neighbours)
+                    for c in ctrl.need:
+                        y_dense[c] = _dense_component(work.dense, y, c, xk)
             _sample(tk, y_dense, mode, model, out)
             cursor[0] += 1
         if x_ev > 1.0:
@@ -777,12 +797,16 @@ def integrate(
     label: str = "run",
     max_events_logged: int = 100000,
     y_ref: np.ndarray | None = None,
+    samples: str = "dense",
 ) -> Solution:
     """Integrate ``P`` from ``(t0, y0)`` to ``t1`` and resample on ``sample_start + k dt``.
 
     The local error of each component is controlled to ``atol + rtol |y - y_ref|``:
     with ``y_ref`` the static equilibrium the tolerance is spent on the vibration,
-    not on the static loop twist (which is hundreds of times larger).
+    not on the static loop twist (which is hundreds of times larger). ``samples``: the
+    interpolant of the output samples inside a step, ``"dense"`` (7th order) or
+    ``"hermite"`` (cubic, from the step's ends; the whole state of ``keep_state`` is
+    always from the dense output); module docstring, "Output".
 
     Raises
     ------
@@ -793,6 +817,10 @@ def integrate(
         raise ValueError(f"{label}: end time {t1} must be after the start time {t0}")
     if not (rtol > 0):
         raise ValueError(f"{label}: rtol must be > 0, got {rtol}")
+    if samples not in SAMPLE_INTERPOLANTS:
+        raise ValueError(
+            f"{label}: samples must be one of {sorted(SAMPLE_INTERPOLANTS)}, got {samples!r}"
+        )
     ny = 2 * P.n
     Q = pack(P)
     y = np.array(y0, float).copy()
@@ -834,6 +862,7 @@ def integrate(
         max_steps=200_000_000,
         y_ref=yref,
         need=need,
+        samples=SAMPLE_INTERPOLANTS[samples],
     )
     edges = np.linspace(t0, t1, max(1, n_chunks) + 1)
     yb, fb, Qb, atb, yrb, work = work_block(Q, y, f, atol, yref)

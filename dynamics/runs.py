@@ -63,6 +63,7 @@ def _run(
     chunks: int,
     progress: bool,
     initial_offset_m: float = 0.0,
+    samples: str = "dense",
 ) -> RunResult:
     m = setup.model
     P = m.system
@@ -88,6 +89,7 @@ def _run(
         progress=progress,
         label=label,
         y_ref=m.y_ref,
+        samples=samples,
     )
     t = sol.time_s
     N = setup.periods  # the model's phase unit in mesh periods (dynamics.turn)
@@ -180,7 +182,11 @@ def survey(
         m.mode0 = run_in.mode_end
         xi_end = P0.xi0 + P0.f0 * settle
         m.system = m.system._replace(xi0=xi_end - math.floor(xi_end))
-    res = _run(setup, T, 0.0, sv["sample_rate_Hz"], f"survey {case}", chunks, progress)
+    # the samples from the steps' ends: a quarter of the integration less, within the
+    # survey's tolerance (dynamics.integrator, "Output")
+    res = _run(
+        setup, T, 0.0, sv["sample_rate_Hz"], f"survey {case}", chunks, progress, samples="hermite"
+    )
     res.attrs["settle_s"] = settle
     res.attrs.update(
         case=case, mesh_frequency_start_Hz=f0, mesh_frequency_end_Hz=f1, ramp_duration_s=T

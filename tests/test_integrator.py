@@ -202,6 +202,31 @@ def test_single_dof_forced_response_matches_analytic():
     assert abs(np.ptp(sol.approach_m) / (2 * abs(X)) - 1) < 1e-4
 
 
+def test_hermite_samples_keep_within_the_cubic_interpolation_bound():
+    """The surveys' samples (cubic Hermite of each step's ends) against the analytic
+    response: within h^4 max|x^(4)| / 384 of it (plus the spline's 1e-5), where the
+    dense output holds 1e-5 (above)."""
+    J, r, k, zeta, A, f = 0.0063, 0.0645, 30e6, 0.05, 2e-6, 1500.0
+    m = J / r**2
+    c = 2 * zeta * math.sqrt(k * m)
+    law = _constant_law(k, A * np.sin(2 * np.pi * np.arange(64) / 64))
+    P = _single_gear(J, r, law, c, 0.0, contact=0, f0=f)
+    w = 2 * np.pi * f
+    X = k * A / (k - m * w**2 + 1j * c * w)
+    y0 = np.array([X.imag / r, (X * 1j * w).imag / r])
+    dense = integrate(P, y0, 1, 0.0, 20 / f, 1e-10, 1e-16, 0.0, 1e-5)
+    cubic = integrate(P, y0, 1, 0.0, 20 / f, 1e-10, 1e-16, 0.0, 1e-5, samples="hermite")
+    assert cubic.n_steps == dense.n_steps
+    x_exact = (X * np.exp(1j * w * cubic.time_s)).imag
+    h = (20 / f) / cubic.n_steps  # the steps are even here (no rejection)
+    bound = h**4 * w**4 * abs(X) / 384
+    err = np.max(np.abs(cubic.approach_m - x_exact))
+    assert err < bound + 1e-5 * abs(X)
+    assert err > 2 * np.max(np.abs(dense.approach_m - x_exact))  # the bound is what limits it
+    with pytest.raises(ValueError, match="samples must be one of"):
+        integrate(P, y0, 1, 0.0, 1 / f, 1e-10, 1e-16, 0.0, 1e-5, samples="linear")
+
+
 def test_backlash_free_flight_then_impacts_at_predicted_times():
     J, r, k, b = 0.0063, 0.0645, 30e6, 20e-6
     m = J / r**2
@@ -241,6 +266,10 @@ def test_chunked_run_equals_single_run(tables):
     b = _run(m, 0.01, 1e-8, n_chunks=7, progress=True)
     assert len(a.time_s) == len(b.time_s) == 1001
     assert np.max(np.abs(a.mesh_force_N - b.mesh_force_N)) < 1e-5 * 150 / R_B
+    # the surveys' Hermite samples on the same steps: within 1e-4 of the static force
+    c = _run(m, 0.01, 1e-8, samples="hermite")
+    assert (c.n_steps, c.n_rejected) == (a.n_steps, a.n_rejected)
+    assert 0 < np.max(np.abs(c.mesh_force_N - a.mesh_force_N)) < 1e-4 * 150 / R_B
 
 
 def test_numerical_failure_names_run_and_time():
