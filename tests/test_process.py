@@ -103,7 +103,7 @@ def test_rare_collections_still_free_cycles():
         first.other.other = first  # reference counting alone never frees it
         alive = weakref.ref(first)
         del first
-        keep = [[] for _ in range(10 * before[0])]
+        keep = [[] for _ in range(7_000)]  # ten times the default threshold
         assert alive() is not None
         keep.extend([] for _ in range(COLLECT_EVERY))
         assert alive() is None
