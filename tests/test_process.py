@@ -83,7 +83,7 @@ def test_every_stage_process_collects_garbage_rarely():
 
 
 def test_rare_collections_still_free_cycles():
-    """A cycle outlives a thousand allocations (the default would collect it) but not more
+    """A cycle outlives 7 000 allocations (the default would collect it) but not more
     than the raised threshold; the older generations' thresholds stay Python's."""
     import gc
     import weakref
