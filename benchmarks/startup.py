@@ -56,16 +56,12 @@ JOBS = [
 #: run inside the job's interpreter (python -c): the command with its phases timed
 _PHASES = r"""
 import sys, time
-try:  # as the tree's own entry point does, where it has one
-    from pipeline.process import one_blas_thread
-    one_blas_thread()
+try:  # as the tree's own entry point does, with the start-up calls it has
+    import pipeline.process as _process
 except ImportError:
-    pass
-try:
-    from pipeline.process import rare_collections
-    rare_collections()
-except ImportError:
-    pass
+    _process = None
+for _name in ("one_blas_thread", "rare_collections"):
+    getattr(_process, _name, lambda: None)()
 t_start = time.process_time()
 import numba.core.caching as caching
 t_numba = time.process_time() - t_start

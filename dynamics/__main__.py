@@ -74,8 +74,7 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    from pipeline.process import exit_now, one_blas_thread, rare_collections
+    from pipeline.process import exit_now, start_stage
 
-    rare_collections()
-    one_blas_thread()  # before NumPy loads BLAS (the subcommand's module imports it)
+    start_stage()  # before NumPy loads BLAS (the subcommand's module imports it)
     exit_now(main())

@@ -30,8 +30,9 @@ right-hand sides more in every step that holds a sample, a quarter of a survey's
 integration; the Hermite samples cost none, and are less accurate, by an amount a
 survey's own tolerance hides: on the default survey at rtol 1e-6 its K_V windows are
 within 4.3e-5 of the dense output's (1.3e-6 at rtol 1e-9), where the windows at rtol
-1e-6 are 6.3e-4 from those of a run at rtol 1e-9; a sampled signal is within about
-5e-5 of its amplitude (against 1e-5 with the dense output: tests/test_integrator.py).
+1e-6 are 6.3e-4 from those of a run at rtol 1e-9; on an analytic single-DOF response a
+sample is 3.3e-5 of the amplitude off, within the cubic's interpolation bound, where the
+dense output holds 1e-5 (tests/test_integrator.py).
 Steady runs keep the dense output: their K_V, spectra and gauge records are verified to
 2e-5 (docs/performance.md). Events are always located on the dense output. Long runs
 are integrated in chunks so a progress bar can be updated; the state carries over

@@ -6,10 +6,12 @@ import argparse
 import sys
 from pathlib import Path
 
-from pipeline.process import exit_now, rare_collections
+from pipeline.process import exit_now, start_stage
 
 if __name__ == "__main__":
-    rare_collections()  # before the commands' modules load
+    # before the commands' modules load (the package has loaded NumPy already: its BLAS
+    # thread count comes from the workflow)
+    start_stage()
 
 from pipeline import cli, params  # noqa: E402
 from pipeline.config import ConfigError  # noqa: E402

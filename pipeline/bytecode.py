@@ -18,10 +18,10 @@ import compileall
 from collections.abc import Iterable
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
+from pipeline.params import PACKAGES, ROOT
 
 
-def write_bytecode(root: Path = ROOT, packages: Iterable[str] | None = None) -> bool:
+def write_bytecode(root: Path = ROOT, packages: Iterable[str] = PACKAGES) -> bool:
     """Compile the modules of ``packages`` under ``root`` whose bytecode is missing or stale.
 
     Parameters
@@ -38,8 +38,6 @@ def write_bytecode(root: Path = ROOT, packages: Iterable[str] | None = None) -> 
         that cannot be written) is left to the job importing it, which reports the error
         or compiles it in memory as Python always does.
     """
-    if packages is None:
-        from pipeline.params import PACKAGES as packages
     ok = True
     for name in packages:
         folder = Path(root) / name

@@ -17,11 +17,12 @@ def one_blas_thread() -> None:
     """Ask BLAS and OpenMP for one thread (unless the caller's environment says otherwise).
 
     Call it before NumPy is imported: the Snakefile does, for every job it starts, and
-    so do the stages' ``__main__`` modules whose package imports no NumPy (``geometry``'s
-    does: its commands get it from the workflow). Each job is serial and Snakemake runs
-    one per core: a threaded BLAS starts a thread per core that spins while it waits,
-    which took 0.2 s of CPU from a 1 s steady job (from the job beside it, on a 2-core
-    machine), and oversubscribed dense solves were 10-50 times slower.
+    so do the stages' entry points (:func:`start_stage`; ``geometry``'s package has
+    loaded NumPy by then, so its commands get it from the workflow). Each job is serial
+    and Snakemake runs one per core: a threaded BLAS starts a thread per core that
+    spins while it waits, which took 0.2 s of CPU from a 1 s steady job (from the job
+    beside it, on a 2-core machine), and oversubscribed dense solves were 10-50 times
+    slower.
     """
     for name in BLAS_THREAD_VARIABLES:
         os.environ.setdefault(name, "1")
@@ -46,6 +47,13 @@ def rare_collections() -> None:
     peak memory within 8.5 MiB of the default threshold's, docs/performance.md).
     """
     gc.set_threshold(COLLECT_EVERY, *gc.get_threshold()[1:])
+
+
+def start_stage() -> None:
+    """What a stage process does before it imports its commands: :func:`rare_collections`
+    and :func:`one_blas_thread`."""
+    rare_collections()
+    one_blas_thread()
 
 
 def exit_now(status: int | None) -> NoReturn:

@@ -1,10 +1,9 @@
 """``python -m report <subcommand> --help``."""
 
-from pipeline.process import exit_now, one_blas_thread, rare_collections
+from pipeline.process import exit_now, start_stage
 
 if __name__ == "__main__":
-    rare_collections()
-    one_blas_thread()  # before NumPy loads BLAS
+    start_stage()  # before NumPy loads BLAS
 
 from report.cli import main  # noqa: E402
 

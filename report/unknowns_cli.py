@@ -16,10 +16,10 @@ import sys
 import time
 from pathlib import Path
 
-from pipeline.process import exit_now, rare_collections
+from pipeline.process import exit_now, start_stage
 
 if __name__ == "__main__":
-    rare_collections()  # before NumPy and the study's modules load
+    start_stage()  # before NumPy and the study's modules load
 
 import numpy as np  # noqa: E402
 

@@ -1,7 +1,6 @@
-from pipeline.process import exit_now, one_blas_thread, rare_collections
+from pipeline.process import exit_now, start_stage
 
-rare_collections()
-one_blas_thread()  # before NumPy loads BLAS
+start_stage()  # before NumPy loads BLAS
 
 from sweeps.cli import main  # noqa: E402
 

@@ -185,16 +185,24 @@ def test_energy_conserved_undamped_constant_stiffness():
     assert np.max(np.abs(E - E[0])) / E[0] < 1e-6
 
 
-def test_single_dof_forced_response_matches_analytic():
+def _forced_single_dof():
+    """One gear on a mesh with a sinusoidal TE, started on its steady response.
+
+    Returns ``(P, y0, f, w, X)``: ``x = Im(X exp(i w t))`` for ``e = A sin(w t)``.
+    """
     J, r, k, zeta, A, f = 0.0063, 0.0645, 30e6, 0.05, 2e-6, 1500.0
     m = J / r**2
     c = 2 * zeta * math.sqrt(k * m)
-    phase = np.arange(64) / 64
-    law = _constant_law(k, A * np.sin(2 * np.pi * phase))
+    law = _constant_law(k, A * np.sin(2 * np.pi * np.arange(64) / 64))
     P = _single_gear(J, r, law, c, 0.0, contact=0, f0=f)
     w = 2 * np.pi * f
-    X = k * A / (k - m * w**2 + 1j * c * w)  # x = Im(X exp(i w t)) for e = A sin(w t)
+    X = k * A / (k - m * w**2 + 1j * c * w)
     y0 = np.array([X.imag / r, (X * 1j * w).imag / r])
+    return P, y0, f, w, X
+
+
+def test_single_dof_forced_response_matches_analytic():
+    P, y0, f, w, X = _forced_single_dof()
     sol = integrate(P, y0, 1, 0.0, 20 / f, 1e-10, 1e-16, 0.0, 1e-5)
     x_exact = (X * np.exp(1j * w * sol.time_s)).imag
     # the spline of e(xi) is the only approximation (64 nodes: ~1e-6 relative)
@@ -206,14 +214,7 @@ def test_hermite_samples_keep_within_the_cubic_interpolation_bound():
     """The surveys' samples (cubic Hermite of each step's ends) against the analytic
     response: within h^4 max|x^(4)| / 384 of it (plus the spline's 1e-5), where the
     dense output holds 1e-5 (above)."""
-    J, r, k, zeta, A, f = 0.0063, 0.0645, 30e6, 0.05, 2e-6, 1500.0
-    m = J / r**2
-    c = 2 * zeta * math.sqrt(k * m)
-    law = _constant_law(k, A * np.sin(2 * np.pi * np.arange(64) / 64))
-    P = _single_gear(J, r, law, c, 0.0, contact=0, f0=f)
-    w = 2 * np.pi * f
-    X = k * A / (k - m * w**2 + 1j * c * w)
-    y0 = np.array([X.imag / r, (X * 1j * w).imag / r])
+    P, y0, f, w, X = _forced_single_dof()
     dense = integrate(P, y0, 1, 0.0, 20 / f, 1e-10, 1e-16, 0.0, 1e-5)
     cubic = integrate(P, y0, 1, 0.0, 20 / f, 1e-10, 1e-16, 0.0, 1e-5, samples="hermite")
     assert cubic.n_steps == dense.n_steps

@@ -37,49 +37,47 @@ def test_a_stage_command_keeps_its_exit_status():
     assert "--params of 'steady' must be a mapping" in proc.stderr
 
 
+def _after_entry(module: str, then: str, env: dict | None = None) -> str:
+    """The last line ``then`` prints after ``python -m module --help`` ran in its process."""
+    code = (
+        "import gc, os, runpy, sys\n"
+        f"sys.argv = [{module!r}, '--help']\n"
+        "try:\n"
+        f"    runpy.run_module({module!r}, run_name='__main__')\n"
+        "except SystemExit:\n"
+        "    pass\n"
+        f"{then}\n"
+    )
+    proc = subprocess.run(
+        [sys.executable, "-c", code], cwd=ROOT, env=env, capture_output=True, text=True,
+        timeout=120,
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    return proc.stdout.strip().splitlines()[-1]
+
+
 def test_every_stage_process_runs_one_blas_thread():
     """The stage's entry point sets it before NumPy loads BLAS (idle threads spin on 2 cores)."""
     env = {k: v for k, v in os.environ.items() if not k.endswith("_NUM_THREADS")}
     # (geometry's package imports NumPy before its __main__ runs: the Snakefile sets it)
-    for stage in ("fem", "dynamics", "report", "sweeps"):
-        code = (
-            "import os, runpy, sys\n"
-            f"sys.argv = [{stage!r}, '--help']\n"
-            "try:\n"
-            f"    runpy.run_module({stage!r}, run_name='__main__')\n"
-            "except SystemExit:\n"
-            "    pass\n"
+    for stage in ("fem", "dynamics", "report", "sweeps", "report.unknowns_cli"):
+        last = _after_entry(
+            stage,
             "import numpy\n"
             "from threadpoolctl import threadpool_info\n"
             "print(os.environ.get('OPENBLAS_NUM_THREADS'),"
-            " sorted({i['num_threads'] for i in threadpool_info()}))\n"
+            " sorted({i['num_threads'] for i in threadpool_info()}))",
+            env,
         )
-        proc = subprocess.run(
-            [sys.executable, "-c", code], cwd=ROOT, env=env, capture_output=True, text=True,
-            timeout=120,
-        )  # fmt: skip
-        assert proc.returncode == 0, proc.stderr
-        assert proc.stdout.strip().splitlines()[-1] == "1 [1]", (stage, proc.stdout)
+        assert last == "1 [1]", (stage, last)
 
 
 def test_every_stage_process_collects_garbage_rarely():
     from pipeline.process import COLLECT_EVERY
 
     for module in ("geometry", "fem", "dynamics", "report", "sweeps", "report.unknowns_cli"):
-        code = (
-            "import gc, runpy, sys\n"
-            f"sys.argv = [{module!r}, '--help']\n"
-            "try:\n"
-            f"    runpy.run_module({module!r}, run_name='__main__')\n"
-            "except SystemExit:\n"
-            "    pass\n"
-            "print(gc.get_threshold()[0])\n"
-        )
-        proc = subprocess.run(
-            [sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=120
-        )
-        assert proc.returncode == 0, proc.stderr
-        assert proc.stdout.split()[-1] == str(COLLECT_EVERY), (module, proc.stdout)
+        last = _after_entry(module, "print(gc.get_threshold()[0])")
+        assert last == str(COLLECT_EVERY), (module, last)
 
 
 def test_rare_collections_still_free_cycles():

@@ -62,6 +62,7 @@ def copy_project(dest: Path, config: dict | None = None) -> Path:
     if config is not None:
         (dest / "config.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
     copy_numba_cache(dest)
+    copy_bytecode(dest)
     return dest
 
 
@@ -81,7 +82,6 @@ def copy_numba_cache(dest: Path) -> None:
     for f in cache.iterdir():
         if f.suffix in (".nbi", ".nbc") or f.name == "numba_kernels.sha1":
             shutil.copy2(f, target / f.name)
-    copy_bytecode(dest)
 
 
 def copy_bytecode(dest: Path) -> None:
